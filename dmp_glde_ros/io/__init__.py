@@ -1,0 +1,1 @@
+"""Reading and writing demonstrations and models (rosbags; no rclpy)."""

@@ -1,0 +1,1 @@
+"""ROS 2 nodes: the only part of dmp_glde_ros that imports rclpy."""
