@@ -33,7 +33,6 @@ setup(
     maintainer_email='dev@dmp-glde.invalid',
     description='SCT Dynamical Movement Primitives with LDS optimization, for ROS 2 Jazzy',
     license='MIT',
-    tests_require=['pytest'],
     entry_points={
         'console_scripts': [
             'dmp-glde = dmp_glde_ros.cli:main',

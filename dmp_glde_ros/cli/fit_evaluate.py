@@ -1,0 +1,143 @@
+"""``dmp-glde fit``, ``dmp-glde rollout`` and ``dmp-glde evaluate``."""
+from __future__ import annotations
+
+import argparse
+import json
+import numpy as np
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.fitting import evaluate, fit_dmp
+from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
+
+
+def parse_vector(text: str, name: str) -> np.ndarray:
+    """'x,y,z' -> array; ValueError naming the option when a number is malformed or not finite."""
+    try:
+        values = np.array([float(x) for x in text.split(',') if x.strip() != ''])
+    except ValueError:
+        raise ValueError(f'{name} must be comma-separated numbers, got {text!r}') from None
+    if values.size == 0 or not np.all(np.isfinite(values)):
+        raise ValueError(f'{name} must be finite comma-separated numbers, got {text!r}')
+    return values
+
+
+def _one_demo(path: str, args: argparse.Namespace) -> Trajectory:
+    demos = load_demonstrations(path, args)
+    if len(demos) != 1:
+        raise ValueError(f'{path!r} holds {len(demos)} demonstrations; choose one with '
+                         '--segment N')
+    return demos[0]
+
+
+def _space_of(demo: Trajectory) -> Space:
+    if demo.frame_id or demo.orientations is not None:
+        return Space.CARTESIAN
+    return Space.JOINT if demo.names else Space.GENERIC
+
+
+def run_fit(args: argparse.Namespace) -> int:
+    demos = load_demonstrations(args.demo, args)
+    if len(demos) != 1:
+        raise ValueError(f'{args.demo!r} holds {len(demos)} demonstrations; choose one with '
+                         '--segment N')
+    demo = demos[0]
+    formulation = Formulation.parse(args.formulation)
+    dmp = fit_dmp(formulation, demo, n_basis=args.n_basis)
+    training = {'demonstrations': [{'source': args.demo, 'duration': demo.duration,
+                                    'n_samples': demo.n_samples}],
+                'n_basis': args.n_basis, 'decoupled': bool(args.decoupled),
+                'optimized': False}
+    model = Model(dmp, _space_of(demo), demo.names, demo.frame_id,
+                  None if demo.orientations is None else demo.orientations[0],
+                  None if demo.orientations is None else demo.orientations[-1],
+                  training=training)
+    model_io.save(model, args.out)
+    report = evaluate(dmp, demo)
+    print(f'wrote {args.out}: {formulation.value} {"decoupled" if args.decoupled else "coupled"}'
+          f', {demo.n_dims} dims, tau {dmp.tau:.3f} s, position RMSE '
+          f'{report.position_rmse:.5f} m')
+    return 0
+
+
+def run_rollout(args: argparse.Namespace) -> int:
+    model = model_io.load(args.model)
+    dmp = model.dmp
+    goal = None if args.goal is None else parse_vector(args.goal, '--goal')
+    start = None if args.start is None else parse_vector(args.start, '--start')
+    for name, vec in (('--goal', goal), ('--start', start)):
+        if vec is not None and vec.size != dmp.n_dims:
+            raise ValueError(f'{name} has {vec.size} values; the model has {dmp.n_dims} '
+                             'dimensions')
+    if not args.dt > 0:
+        raise ValueError(f'--dt must be positive, got {args.dt!r}')
+    if not args.duration_factor >= 1.0:
+        raise ValueError(f'--duration-factor must be >= 1, got {args.duration_factor!r}')
+    times = dmp.time_grid(args.dt, args.duration_factor)
+    traj = dmp.rollout(times, start=start, goal=goal, integrator=Integrator(args.integrator))
+    traj.save_text(args.out)
+    print(f'wrote {args.out}: {traj.n_samples} steps of {args.dt} s')
+    return 0
+
+
+def run_evaluate(args: argparse.Namespace) -> int:
+    model = model_io.load(args.model)
+    demo = _one_demo(args.demo, args)
+    report = evaluate(model.dmp, demo, Integrator(args.integrator)).as_dict()
+    report.update(_training_figures(model))
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    width = max(len(k) for k in report)
+    for key, value in report.items():
+        if isinstance(value, list):
+            value = ' '.join(f'{x:.4g}' for x in value)
+        elif isinstance(value, float):
+            value = f'{value:.6g}'
+        print(f'{key:<{width}}  {value}')
+    return 0
+
+
+def _training_figures(model: Model) -> dict:
+    """Figures the model file keeps from its LDS optimization (empty when not optimized)."""
+    record = model.training.get('optimization') or {}
+    out = {}
+    for key in ('cost_before', 'cost_after', 'learning_curve'):
+        if key in record:
+            out[key] = record[key]
+    return out
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    fit = sub.add_parser('fit', help='fit a DMP to one demonstration')
+    fit.add_argument('demo', help='demonstration: a dataset text file or a rosbag2 bag')
+    fit.add_argument('--formulation', default='sct', choices=[f.value for f in Formulation])
+    fit.add_argument('--decoupled', action='store_true',
+                     help='one LDS parameter set per dimension (default: one shared set)')
+    fit.add_argument('--n-basis', type=int, default=10,
+                     help='basis functions of the forcing term (0: none)')
+    fit.add_argument('--out', required=True, help='model file to write (JSON)')
+    add_demo_arguments(fit)
+    fit.set_defaults(run=run_fit)
+
+    roll = sub.add_parser('rollout', help='integrate a model and write the 10-column format')
+    roll.add_argument('model')
+    roll.add_argument('--goal', help='goal position, comma-separated (default: the model\'s)')
+    roll.add_argument('--start', help='start position, comma-separated (default: the model\'s)')
+    roll.add_argument('--dt', type=float, default=0.01, help='time step, s')
+    roll.add_argument('--duration-factor', type=float, default=1.0,
+                      help='integrate this multiple of tau')
+    roll.add_argument('--integrator', default='exact', choices=[i.value for i in Integrator])
+    roll.add_argument('--out', required=True)
+    roll.set_defaults(run=run_rollout)
+
+    ev = sub.add_parser('evaluate', help='how well a model reproduces a demonstration')
+    ev.add_argument('model')
+    ev.add_argument('demo')
+    ev.add_argument('--json', action='store_true', help='print one JSON object')
+    ev.add_argument('--integrator', default='exact', choices=[i.value for i in Integrator])
+    add_demo_arguments(ev)
+    ev.set_defaults(run=run_evaluate)

@@ -1,0 +1,143 @@
+"""The forcing term: a radial basis function network over the phase, fitted by least squares.
+
+f_i(s) = sum_b w[i, b] psi_b(s), psi_b(s) = exp(-0.5 (s - c_b)^2 / sigma_b^2) (unnormalized
+Gaussians). Centres are spread evenly over the range of phase values the demonstration covers;
+widths are chosen so that neighbouring basis functions intersect at a given height.
+
+The transformation system receives v(t) f(s(t)). We fit the weights on the *gated* design
+matrix, v Psi w = F, rather than on F / v: the gating v goes to zero at the end of the
+movement and dividing by it makes the targets explode (DESIGN.md section 4). The plain fit on
+F / v that the authors' evaluation uses is available as ``fit_weights_on_quotient``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+DEFAULT_N_BASIS = 10
+DEFAULT_INTERSECTION = 0.5
+
+
+def _frozen(array) -> np.ndarray:
+    out = np.array(array, dtype=float)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True)
+class RbfBasis:
+    """Gaussian basis functions over the phase.
+
+    Attributes
+    ----------
+    centers : (B,) array, phase units
+    widths : (B,) array, standard deviations of the Gaussians, phase units
+    """
+
+    centers: np.ndarray
+    widths: np.ndarray
+
+    def __post_init__(self) -> None:
+        centers = _frozen(self.centers)
+        widths = _frozen(self.widths)
+        if centers.ndim != 1 or centers.size < 1:
+            raise ValueError(f'centers must be a non-empty 1-D array, got shape {centers.shape}')
+        if widths.shape != centers.shape:
+            raise ValueError(f'widths must have shape {centers.shape}, got {widths.shape}')
+        if not (np.all(np.isfinite(centers)) and np.all(np.isfinite(widths))):
+            raise ValueError('centers and widths must be finite')
+        if np.any(widths <= 0.0):
+            raise ValueError(f'widths must be positive, got min {widths.min()!r}')
+        object.__setattr__(self, 'centers', centers)
+        object.__setattr__(self, 'widths', widths)
+
+    @classmethod
+    def evenly_spaced(cls, phase_min: float, phase_max: float, n_basis: int = DEFAULT_N_BASIS,
+                      intersection_height: float = DEFAULT_INTERSECTION) -> 'RbfBasis':
+        """``n_basis`` centres evenly over [phase_min, phase_max]; neighbours intersect at height.
+
+        sigma = spacing / sqrt(-8 ln(height)) makes two Gaussians one spacing apart cross at
+        ``intersection_height``.
+
+        Raises
+        ------
+        ValueError
+            If n_basis < 1, the range is empty or the height is outside (0, 1).
+        """
+        if int(n_basis) != n_basis or n_basis < 1:
+            raise ValueError(f'n_basis must be a positive integer, got {n_basis!r}')
+        if not 0.0 < intersection_height < 1.0:
+            raise ValueError(f'intersection_height must be in (0, 1), got {intersection_height!r}')
+        if not phase_max > phase_min:
+            raise ValueError(f'phase range [{phase_min!r}, {phase_max!r}] is empty')
+        centers = np.linspace(phase_min, phase_max, int(n_basis))
+        spacing = (phase_max - phase_min) / max(int(n_basis) - 1, 1)
+        width = spacing / np.sqrt(-8.0 * np.log(intersection_height))
+        return cls(centers, np.full(int(n_basis), width))
+
+    @property
+    def n_basis(self) -> int:
+        return int(self.centers.size)
+
+    def activations(self, phase: np.ndarray) -> np.ndarray:
+        """psi_b(s) for phases (N,) -> (N, B)."""
+        diff = np.asarray(phase, dtype=float)[..., None] - self.centers
+        return np.exp(-0.5 * (diff / self.widths) ** 2)
+
+
+@dataclass(frozen=True)
+class ForcingTerm:
+    """An RBFN per dimension: weights (D, B) over a shared basis."""
+
+    basis: RbfBasis
+    weights: np.ndarray
+
+    def __post_init__(self) -> None:
+        weights = _frozen(self.weights)
+        if weights.ndim != 2 or weights.shape[1] != self.basis.n_basis:
+            raise ValueError(
+                f'weights must have shape (D, {self.basis.n_basis}), got {weights.shape}')
+        if not np.all(np.isfinite(weights)):
+            raise ValueError('weights contains NaN or inf')
+        object.__setattr__(self, 'weights', weights)
+
+    @property
+    def n_dims(self) -> int:
+        return int(self.weights.shape[0])
+
+    def evaluate(self, phase: np.ndarray) -> np.ndarray:
+        """f(s) for phases (N,) -> (N, D) (ungated)."""
+        return self.basis.activations(phase) @ self.weights.T
+
+
+def fit_weights(basis: RbfBasis, phase: np.ndarray, gating: np.ndarray,
+                targets: np.ndarray, regularization: float = 0.0) -> np.ndarray:
+    """Weights (D, B) minimizing |v Psi w - F|^2 (+ regularization |w|^2) per dimension.
+
+    Parameters
+    ----------
+    phase, gating : (N,) arrays
+    targets : (N, D) array, F = tau^2 ydd - (k (g_hat - y) - d tau yd)
+    regularization : ridge factor (0: plain least squares)
+    """
+    design = np.asarray(gating, dtype=float)[:, None] * basis.activations(phase)
+    return _least_squares(design, np.asarray(targets, dtype=float), regularization)
+
+
+def fit_weights_on_quotient(basis: RbfBasis, phase: np.ndarray, quotient_targets: np.ndarray
+                            ) -> np.ndarray:
+    """Weights (D, B) of plain least squares on Psi w = F / v (the authors' evaluation fit)."""
+    return _least_squares(basis.activations(phase), np.asarray(quotient_targets, dtype=float),
+                          0.0)
+
+
+def _least_squares(design: np.ndarray, targets: np.ndarray, regularization: float
+                   ) -> np.ndarray:
+    if not np.all(np.isfinite(targets)):
+        raise ValueError('forcing-term targets contain NaN or inf')
+    if regularization > 0.0:
+        gram = design.T @ design + regularization * np.eye(design.shape[1])
+        return np.linalg.solve(gram, design.T @ targets).T
+    weights, *_ = np.linalg.lstsq(design, targets, rcond=None)
+    return weights.T

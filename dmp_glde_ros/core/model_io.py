@@ -1,0 +1,282 @@
+"""Model files: a trained DMP with its metadata, as versioned, human-readable JSON.
+
+The file is one JSON object::
+
+    {"format": "dmp_glde_ros/model", "version": 1,
+     "formulation": "sct", "tau": 1.2, "start": [...], "goal": [...],
+     "lds": {"spring_constant": [...], "damping": [...], "goal_rate": [...],
+             "inflection_ratio": [...], "goal_shape": [...]},
+     "forcing": {"centers": [...], "widths": [...], "weights": [[...], ...]} | null,
+     "space": "joint" | "cartesian" | "generic", "names": [...], "frame_id": "...",
+     "start_orientation": [x, y, z, w] | null, "goal_orientation": [x, y, z, w] | null,
+     "parametric": {...} | null, "training": {...}}
+
+Floats are written with ``repr`` precision, so a save/load round trip is exact. Loading
+validates every field and names the first one that is wrong; files are written atomically
+(temporary file in the same directory, then rename), so a reader never sees half a model.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+import enum
+import json
+import math
+import os
+import tempfile
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
+
+FORMAT = 'dmp_glde_ros/model'
+VERSION = 1
+
+
+class Space(enum.Enum):
+    """What the model's dimensions are: joint positions, a Cartesian position, or unspecified."""
+
+    JOINT = 'joint'
+    CARTESIAN = 'cartesian'
+    GENERIC = 'generic'
+
+
+@dataclass(frozen=True)
+class Model:
+    """A DMP plus what a robot needs to play it.
+
+    Attributes
+    ----------
+    dmp : the DMP (formulation, LDS parameters, forcing term, tau, start, goal)
+    space : Space of the dimensions
+    names : joint names (JOINT) or axis names, one per dimension, may be empty
+    frame_id : frame of Cartesian positions
+    start_orientation, goal_orientation : unit quaternions (x, y, z, w) or None
+    parametric : JSON-able description of a parametric model (task parameter -> weights),
+        or None; see ``dmp_glde_ros.core.parametric``
+    training : JSON-able record of how the model was trained (optimizer, costs, demos)
+    """
+
+    dmp: Dmp
+    space: Space = Space.GENERIC
+    names: tuple = ()
+    frame_id: str = ''
+    start_orientation: Optional[np.ndarray] = None
+    goal_orientation: Optional[np.ndarray] = None
+    parametric: Optional[Dict[str, Any]] = None
+    training: Dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'space', Space(self.space))
+        names = tuple(str(n) for n in self.names)
+        if names and len(names) != self.dmp.n_dims:
+            raise ValueError(f'names has {len(names)} entries for {self.dmp.n_dims} dimensions')
+        if len(set(names)) != len(names):
+            raise ValueError(f'names must be unique, got {list(names)}')
+        object.__setattr__(self, 'names', names)
+        for attr in ('start_orientation', 'goal_orientation'):
+            q = getattr(self, attr)
+            if q is not None:
+                q = np.asarray(q, dtype=float)
+                if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 1e-9:
+                    raise ValueError(f'{attr} must be a finite non-zero quaternion [x, y, z, w]')
+                q = q / np.linalg.norm(q)
+                q.setflags(write=False)
+                object.__setattr__(self, attr, q)
+
+    def with_dmp(self, dmp: Dmp) -> 'Model':
+        return replace(self, dmp=dmp)
+
+
+# ------------------------------------------------------------------ to / from dict
+
+
+def model_to_dict(model: Model) -> Dict[str, Any]:
+    """The JSON-able dict of ``model`` (exact float round trip)."""
+    dmp = model.dmp
+    forcing = None
+    if dmp.forcing is not None:
+        forcing = {'centers': dmp.forcing.basis.centers.tolist(),
+                   'widths': dmp.forcing.basis.widths.tolist(),
+                   'weights': dmp.forcing.weights.tolist()}
+
+    def quat(q):
+        return None if q is None else np.asarray(q).tolist()
+
+    return {
+        'format': FORMAT, 'version': VERSION,
+        'formulation': dmp.formulation.value, 'tau': dmp.tau,
+        'start': dmp.start.tolist(), 'goal': dmp.goal.tolist(),
+        'lds': dmp.lds.as_dict(), 'forcing': forcing,
+        'space': model.space.value, 'names': list(model.names), 'frame_id': model.frame_id,
+        'start_orientation': quat(model.start_orientation),
+        'goal_orientation': quat(model.goal_orientation),
+        'parametric': model.parametric, 'training': model.training,
+    }
+
+
+def _field(data: Dict[str, Any], key: str, where: str = ''):
+    if key not in data:
+        raise ValueError(f'model field {where}{key!r} is missing')
+    return data[key]
+
+
+def _floats(value, key: str, ndim: int, length: Optional[int] = None) -> np.ndarray:
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f'model field {key!r} must be numbers, got {value!r:.80}') from None
+    if arr.ndim != ndim or arr.size == 0:
+        raise ValueError(f'model field {key!r} must be a non-empty {ndim}-D list of numbers')
+    if length is not None and arr.shape[0] != length:
+        raise ValueError(f'model field {key!r} must have {length} entries, got {arr.shape[0]}')
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f'model field {key!r} contains NaN or inf')
+    return arr
+
+
+def model_from_dict(data: Any) -> Model:
+    """Validate ``data`` (a parsed model file) and build the Model.
+
+    Raises
+    ------
+    ValueError
+        Naming the first field that is missing, of the wrong type or out of range, or the
+        format/version when the file is not a model of a version this code reads.
+    """
+    if not isinstance(data, dict):
+        raise ValueError('model file must hold a JSON object')
+    if data.get('format') != FORMAT:
+        raise ValueError(f'model field \'format\' must be {FORMAT!r}, got {data.get("format")!r}')
+    version = data.get('version')
+    if version != VERSION:
+        raise ValueError(f'model version {version!r} is not supported (this code reads '
+                         f'version {VERSION})')
+    formulation = Formulation.parse(_field(data, 'formulation'))
+    tau = _field(data, 'tau')
+    if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not math.isfinite(tau) \
+            or tau <= 0:
+        raise ValueError(f'model field \'tau\' must be a positive number, got {tau!r}')
+    start = _floats(_field(data, 'start'), 'start', 1)
+    n = start.size
+    goal = _floats(_field(data, 'goal'), 'goal', 1, n)
+    lds_data = _field(data, 'lds')
+    if not isinstance(lds_data, dict):
+        raise ValueError('model field \'lds\' must be an object')
+    lds_values = {name: _floats(_field(lds_data, name, 'lds.'), f'lds.{name}', 1, n)
+                  for name in ('spring_constant', 'damping', 'goal_rate', 'inflection_ratio',
+                               'goal_shape')}
+    try:
+        lds = LdsParameters(**lds_values)
+    except ValueError as exc:
+        raise ValueError(f'model field \'lds\': {exc}') from None
+    forcing = None
+    forcing_data = _field(data, 'forcing')
+    if forcing_data is not None:
+        if not isinstance(forcing_data, dict):
+            raise ValueError('model field \'forcing\' must be an object or null')
+        centers = _floats(_field(forcing_data, 'centers', 'forcing.'), 'forcing.centers', 1)
+        widths = _floats(_field(forcing_data, 'widths', 'forcing.'), 'forcing.widths', 1,
+                         centers.size)
+        weights = _floats(_field(forcing_data, 'weights', 'forcing.'), 'forcing.weights', 2, n)
+        try:
+            forcing = ForcingTerm(RbfBasis(centers, widths), weights)
+        except ValueError as exc:
+            raise ValueError(f'model field \'forcing\': {exc}') from None
+    try:
+        space = Space(data.get('space', 'generic'))
+    except ValueError:
+        raise ValueError(f'model field \'space\' must be one of '
+                         f'{[s.value for s in Space]}, got {data.get("space")!r}') from None
+    names = data.get('names', [])
+    if not isinstance(names, list) or not all(isinstance(x, str) for x in names):
+        raise ValueError('model field \'names\' must be a list of strings')
+    frame_id = data.get('frame_id', '')
+    if not isinstance(frame_id, str):
+        raise ValueError('model field \'frame_id\' must be a string')
+    orientations = {}
+    for key in ('start_orientation', 'goal_orientation'):
+        value = data.get(key)
+        orientations[key] = None if value is None else _floats(value, key, 1, 4)
+    parametric = data.get('parametric')
+    if parametric is not None and not isinstance(parametric, dict):
+        raise ValueError('model field \'parametric\' must be an object or null')
+    training = data.get('training', {})
+    if not isinstance(training, dict):
+        raise ValueError('model field \'training\' must be an object')
+    try:
+        dmp = Dmp(formulation, float(tau), start, goal, lds, forcing)
+        return Model(dmp, space, tuple(names), frame_id, orientations['start_orientation'],
+                     orientations['goal_orientation'], parametric, training)
+    except ValueError as exc:
+        raise ValueError(f'model: {exc}') from None
+
+
+# ------------------------------------------------------------------ files
+
+
+def dumps(model: Model) -> str:
+    """The model as a JSON string (what the trainer publishes on its model topic)."""
+    return json.dumps(model_to_dict(model), indent=1, allow_nan=False)
+
+
+def loads(text: str) -> Model:
+    """Parse and validate a model from a JSON string."""
+    try:
+        data = json.loads(text)
+    except (json.JSONDecodeError, TypeError) as exc:
+        raise ValueError(f'model is not valid JSON: {exc}') from None
+    return model_from_dict(data)
+
+
+def save(model: Model, path: str | os.PathLike) -> None:
+    """Write ``model`` to ``path`` atomically (temporary file in the same folder + rename).
+
+    Raises
+    ------
+    ValueError
+        If the folder does not exist or is not writable.
+    """
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f'cannot write model {path!r}: folder {folder!r} does not exist')
+    text = dumps(model)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix='.model-', suffix='.tmp', dir=folder)
+    except OSError as exc:
+        raise ValueError(f'cannot write model {path!r}: {exc.strerror}') from None
+    try:
+        with os.fdopen(fd, 'w', encoding='utf-8') as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise ValueError(f'cannot write model {path!r}: {exc.strerror}') from None
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def load(path: str | os.PathLike) -> Model:
+    """Read and validate a model file.
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, unreadable, not JSON, or any field is invalid.
+    """
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise ValueError(f'model file {path!r} does not exist')
+    try:
+        with open(path, encoding='utf-8') as f:
+            text = f.read()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f'cannot read model file {path!r}: {exc}') from None
+    try:
+        return loads(text)
+    except ValueError as exc:
+        raise ValueError(f'model file {path!r}: {exc}') from None

@@ -1,0 +1,424 @@
+"""Cleaning, segmenting and aligning recorded demonstrations (no ROS imports).
+
+Pipeline for one recorded stream (arrays in arrival order, as read from a bag):
+
+1. `clean`: reject large backward time jumps, drop or reject non-finite samples, sort, drop
+   duplicate stamps, resample to an even step, low-pass filter (Butterworth, zero-phase),
+   differentiate. Returns the `Trajectory` and a `CleaningReport` saying what was dropped.
+2. `find_segments` / `segment`: split at rest periods (speed below a threshold for a minimum
+   time) or by explicit time windows, trimming the rest at both ends.
+3. `align` (optional): dynamic time warping of several demonstrations onto one time base.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
+
+from dmp_glde_ros.core.trajectory import Trajectory
+
+
+def _positive(name: str, value: float) -> None:
+    if not (np.isfinite(value) and value > 0.0):
+        raise ValueError(f'{name} must be a positive number, got {value!r}')
+
+
+@dataclass(frozen=True)
+class CleaningOptions:
+    """How `clean` treats a raw stream.
+
+    Attributes
+    ----------
+    dt : output time step, s.
+    cutoff_hz : low-pass cutoff, Hz; None disables filtering. Must be below 1/(2 dt).
+    filter_order : Butterworth order (applied forward and backward, so the effective order
+        doubles and the phase lag cancels).
+    non_finite : ``'drop'`` NaN/inf samples (counted in the report) or ``'reject'`` them
+        with a ValueError.
+    max_backward_s : a time step backwards larger than this is an error (a clock jump or a
+        concatenated recording); smaller ones (out-of-order delivery) are sorted, s.
+    min_samples : fewest samples acceptable after dropping.
+    """
+
+    dt: float = 0.01
+    cutoff_hz: Optional[float] = 10.0
+    filter_order: int = 3
+    non_finite: str = 'drop'
+    max_backward_s: float = 0.1
+    min_samples: int = 20
+
+    def __post_init__(self) -> None:
+        _positive('dt', self.dt)
+        if self.cutoff_hz is not None:
+            _positive('cutoff_hz', self.cutoff_hz)
+            if self.cutoff_hz >= 0.5 / self.dt:
+                raise ValueError(f'cutoff_hz={self.cutoff_hz!r} must be below the Nyquist '
+                                 f'frequency 1/(2 dt) = {0.5 / self.dt:g} Hz')
+        if int(self.filter_order) != self.filter_order or not 1 <= self.filter_order <= 8:
+            raise ValueError(f'filter_order must be an integer 1..8, got {self.filter_order!r}')
+        if self.non_finite not in ('drop', 'reject'):
+            raise ValueError(f"non_finite must be 'drop' or 'reject', got {self.non_finite!r}")
+        if not (self.max_backward_s >= 0.0):
+            raise ValueError(f'max_backward_s must be >= 0, got {self.max_backward_s!r}')
+        if int(self.min_samples) != self.min_samples or self.min_samples < 3:
+            raise ValueError(f'min_samples must be an integer >= 3, got {self.min_samples!r}')
+
+
+@dataclass(frozen=True)
+class CleaningReport:
+    """What `clean` did to a stream (counts are of input samples)."""
+
+    n_input: int
+    n_non_finite: int
+    n_out_of_order: int
+    n_duplicates: int
+    n_output: int
+    max_gap_s: float
+    dt: float
+    cutoff_hz: Optional[float]
+
+    def summary(self) -> str:
+        """One line for logs and service replies."""
+        cutoff = 'off' if self.cutoff_hz is None else f'{self.cutoff_hz:g} Hz'
+        return (f'{self.n_input} samples in, {self.n_non_finite} non-finite and '
+                f'{self.n_duplicates} duplicate stamps dropped, {self.n_out_of_order} '
+                f'reordered, largest gap {self.max_gap_s:.3g} s; {self.n_output} out at '
+                f'dt={self.dt:g} s, low-pass {cutoff}')
+
+
+def quaternion_continuous(q: np.ndarray) -> np.ndarray:
+    """Flip signs along axis 0 so consecutive quaternions (N, 4) lie in one hemisphere.
+
+    q and -q are the same rotation; sensors and TF publishers switch between them, which
+    would look like a jump to a filter or a DMP. Returns a new array.
+    """
+    q = np.array(q, dtype=float)
+    if q.ndim != 2 or q.shape[1] != 4:
+        raise ValueError(f'quaternions must have shape (N, 4), got {q.shape}')
+    if q.shape[0] < 2:
+        return q
+    dots = np.einsum('ij,ij->i', q[1:], q[:-1])
+    # A flip at step i flips every later sample relative to the first: cumulative parity.
+    flips = np.concatenate([[False], np.cumsum(dots < 0.0) % 2 == 1])
+    q[flips] *= -1.0
+    return q
+
+
+def _interp_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """Linear interpolation of every column of values (N, K) at grid (M,) inside times."""
+    idx = np.clip(np.searchsorted(times, grid, side='right') - 1, 0, times.size - 2)
+    w = ((grid - times[idx]) / (times[idx + 1] - times[idx]))[:, None]
+    return values[idx] * (1.0 - w) + values[idx + 1] * w
+
+
+def _even_grid(t0: float, t1: float, dt: float) -> np.ndarray:
+    # Integer steps times dt, not float arange (which may overshoot t1 by rounding).
+    n = int(np.floor((t1 - t0) / dt + 1e-9)) + 1
+    return t0 + dt * np.arange(n)
+
+
+def _lowpass(values: np.ndarray, dt: float, cutoff_hz: float, order: int) -> np.ndarray:
+    sos = butter(order, cutoff_hz, fs=1.0 / dt, output='sos')
+    padlen = min(3 * (2 * len(sos) + 1), values.shape[0] - 1)
+    return sosfiltfilt(sos, values, axis=0, padlen=padlen)
+
+
+def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.ndarray] = None,
+          names: Sequence[str] = (), frame_id: str = '',
+          options: CleaningOptions = CleaningOptions()) -> Tuple[Trajectory, CleaningReport]:
+    """Turn a raw recorded stream into an evenly sampled, filtered `Trajectory`.
+
+    Parameters
+    ----------
+    times : (N,) s, in arrival order (may be unsorted, with duplicates).
+    positions : (N, D) m or rad.
+    orientations : (N, 4) quaternions x y z w, or None; resampled and filtered per
+        component after making them sign-continuous, then renormalized.
+    names, frame_id : passed to the `Trajectory`.
+    options : see `CleaningOptions`.
+
+    Raises
+    ------
+    ValueError
+        On mismatched shapes, non-finite samples with ``non_finite='reject'``, a backward
+        time jump beyond ``max_backward_s``, or fewer than ``min_samples`` usable samples.
+    """
+    times = np.asarray(times, dtype=float).ravel()
+    positions = np.asarray(positions, dtype=float)
+    if positions.ndim == 1:
+        positions = positions[:, None]
+    n_input = times.size
+    if positions.shape[0] != n_input:
+        raise ValueError(f'positions has {positions.shape[0]} rows for {n_input} times')
+    cols = [positions]
+    if orientations is not None:
+        orientations = np.asarray(orientations, dtype=float)
+        if orientations.shape != (n_input, 4):
+            raise ValueError(f'orientations must have shape ({n_input}, 4), '
+                             f'got {orientations.shape}')
+        cols.append(orientations)
+    data = np.hstack(cols)
+
+    finite = np.isfinite(times) & np.all(np.isfinite(data), axis=1)
+    n_non_finite = int(n_input - finite.sum())
+    if n_non_finite and options.non_finite == 'reject':
+        first = int(np.argmin(finite))
+        raise ValueError(f'{n_non_finite} of {n_input} samples contain NaN or inf '
+                         f'(first at sample {first})')
+    times, data = times[finite], data[finite]
+
+    if times.size >= 2:
+        behind = np.maximum.accumulate(times) - times
+        worst = int(np.argmax(behind))
+        if behind[worst] > options.max_backward_s:
+            raise ValueError(
+                f'time goes backwards by {behind[worst]:.6g} s at sample {worst} '
+                f'(t={times[worst]:.9g} s after t={times[worst] + behind[worst]:.9g} s); '
+                f'more than max_backward_s={options.max_backward_s:g} s')
+        n_out_of_order = int(np.sum(np.diff(times) < 0.0))
+    else:
+        n_out_of_order = 0
+    order = np.argsort(times, kind='stable')
+    times, data = times[order], data[order]
+    keep = np.concatenate([[True], np.diff(times) > 0.0])
+    n_duplicates = int(times.size - keep.sum())
+    times, data = times[keep], data[keep]
+    if times.size < options.min_samples:
+        raise ValueError(f'too few samples: {times.size} usable of {n_input} '
+                         f'(need at least {options.min_samples})')
+
+    d = positions.shape[1]
+    if orientations is not None:
+        data[:, d:] = quaternion_continuous(data[:, d:]
+                                            / np.linalg.norm(data[:, d:], axis=1)[:, None])
+    steps = np.diff(times)
+    # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
+    # after the low-pass and does not alias sensor noise into the band we keep.
+    fine_dt = min(options.dt, float(np.median(steps)))
+    grid = _even_grid(times[0], times[-1], fine_dt)
+    values = _interp_rows(times, data, grid)
+    if options.cutoff_hz is not None:
+        if options.cutoff_hz >= 0.5 / fine_dt:
+            raise ValueError(f'cutoff_hz={options.cutoff_hz:g} must be below the Nyquist '
+                             f'frequency of the data, {0.5 / fine_dt:g} Hz')
+        values = _lowpass(values, fine_dt, options.cutoff_hz, options.filter_order)
+    if not np.isclose(fine_dt, options.dt, rtol=1e-9, atol=0.0):
+        out_grid = _even_grid(times[0], times[-1], options.dt)
+        values = _interp_rows(grid, values, out_grid)
+        grid = out_grid
+    if grid.size < options.min_samples:
+        raise ValueError(f'too few samples: the recording lasts {times[-1] - times[0]:.3g} s, '
+                         f'{grid.size} samples at dt={options.dt:g} s '
+                         f'(need at least {options.min_samples})')
+    quats = values[:, d:] if orientations is not None else None
+    trajectory = Trajectory.from_positions(grid, values[:, :d], quats, names, frame_id)
+    report = CleaningReport(n_input, n_non_finite, n_out_of_order, n_duplicates,
+                            trajectory.n_samples, float(steps.max()), options.dt,
+                            options.cutoff_hz)
+    return trajectory, report
+
+
+# ------------------------------------------------------------------------------ segmenting
+@dataclass(frozen=True)
+class SegmentationOptions:
+    """How `find_segments` splits a recording into demonstrations.
+
+    Attributes
+    ----------
+    rest_speed : speed (norm of the velocity over all dimensions) below which the recording
+        is at rest, units/s; None uses ``rest_fraction`` times the peak speed.
+    rest_fraction : see ``rest_speed``.
+    min_rest : shortest rest period that separates two demonstrations, s.
+    min_duration : movements shorter than this are ignored (bumps, noise), s.
+    windows : explicit (start, end) time windows, s, in the trajectory's time base; when
+        given, rest detection only trims their ends.
+    trim : cut the rest at both ends of each demonstration; otherwise boundaries lie in
+        the middle of the rest periods and the first and last samples are kept.
+    """
+
+    rest_speed: Optional[float] = None
+    rest_fraction: float = 0.05
+    min_rest: float = 0.3
+    min_duration: float = 0.2
+    windows: Tuple[Tuple[float, float], ...] = ()
+    trim: bool = True
+
+    def __post_init__(self) -> None:
+        if self.rest_speed is not None:
+            _positive('rest_speed', self.rest_speed)
+        if not 0.0 < self.rest_fraction < 1.0:
+            raise ValueError(f'rest_fraction must be in (0, 1), got {self.rest_fraction!r}')
+        _positive('min_rest', self.min_rest)
+        if not (self.min_duration >= 0.0):
+            raise ValueError(f'min_duration must be >= 0, got {self.min_duration!r}')
+        windows = tuple((float(a), float(b)) for a, b in self.windows)
+        for i, (a, b) in enumerate(windows):
+            if not (np.isfinite(a) and np.isfinite(b) and b > a):
+                raise ValueError(f'window {i} ({a!r}, {b!r}) must have end > start')
+        object.__setattr__(self, 'windows', windows)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One demonstration inside a trajectory: samples ``start_index..end_index`` inclusive."""
+
+    start_index: int
+    end_index: int
+    start_time: float
+    end_time: float
+
+    @property
+    def duration(self) -> float:
+        return self.end_time - self.start_time
+
+
+def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
+    """(first, last) index of every run of True in a 1-D boolean array."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1))
+
+
+def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
+    """The speed below which `find_segments` considers ``trajectory`` at rest, units/s."""
+    if options.rest_speed is not None:
+        return float(options.rest_speed)
+    speed = np.linalg.norm(trajectory.velocities, axis=1)
+    return float(options.rest_fraction * speed.max())
+
+
+def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
+                  ) -> List[Segment]:
+    """Demonstrations found in ``trajectory`` (see `SegmentationOptions`).
+
+    Raises
+    ------
+    ValueError
+        If a window lies outside the trajectory or holds fewer than 2 samples.
+    """
+    t = trajectory.times
+    n = t.size
+    moving = np.linalg.norm(trajectory.velocities, axis=1) >= rest_threshold(trajectory,
+                                                                              options)
+    spans: List[Tuple[int, int]] = []
+    if options.windows:
+        for i, (a, b) in enumerate(options.windows):
+            inside = np.flatnonzero((t >= a) & (t <= b))
+            if inside.size < 2:
+                raise ValueError(f'window {i} ({a:g}, {b:g}) s holds {inside.size} samples; '
+                                 f'the recording spans {t[0]:g} to {t[-1]:g} s')
+            lo, hi = int(inside[0]), int(inside[-1])
+            active = np.flatnonzero(moving[lo:hi + 1])
+            if options.trim and active.size:
+                lo, hi = max(lo, lo + int(active[0]) - 1), min(hi, lo + int(active[-1]) + 1)
+            spans.append((lo, hi))
+    else:
+        # A short pause inside a movement does not split it.
+        rests = [(a, b) for a, b in _runs(~moving)
+                 if t[b] - t[a] >= options.min_rest or a == 0 or b == n - 1]
+        bounds = [(-1, -1)] + rests + [(n, n)]
+        for (_, prev_end), (next_start, _) in zip(bounds[:-1], bounds[1:]):
+            if next_start - prev_end < 2:
+                continue
+            lo, hi = max(prev_end, 0), min(next_start, n - 1)
+            spans.append((lo, hi))
+        spans = [(a, b) for a, b in spans if t[b] - t[a] >= options.min_duration]
+        if not options.trim and spans:
+            # Cut in the middle of each rest instead, keeping the recording's ends.
+            cuts = [0] + [(b + a) // 2 for (_, b), (a, _) in zip(spans[:-1], spans[1:])]
+            ends = cuts[1:] + [n - 1]
+            spans = list(zip(cuts, ends))
+    return [Segment(int(a), int(b), float(t[a]), float(t[b])) for a, b in spans]
+
+
+def split(trajectory: Trajectory, segments: Sequence[Segment]) -> List[Trajectory]:
+    """The sub-trajectories of ``segments``, keeping the derivatives computed on the whole."""
+    out = []
+    for s in segments:
+        part = slice(s.start_index, s.end_index + 1)
+        quats = None if trajectory.orientations is None else trajectory.orientations[part]
+        out.append(Trajectory(trajectory.times[part], trajectory.positions[part],
+                              trajectory.velocities[part], trajectory.accelerations[part],
+                              quats, trajectory.names, trajectory.frame_id))
+    return out
+
+
+# ------------------------------------------------------------------------------ alignment
+def dtw_path(a: np.ndarray, b: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Dynamic-time-warping path between sequences a (N, D) and b (M, D).
+
+    Returns index arrays (i, j) of equal length, from (0, 0) to (N-1, M-1), monotone, with
+    minimal summed Euclidean distance. O(N M) time and memory.
+    """
+    a = np.asarray(a, dtype=float).reshape(len(a), -1)
+    b = np.asarray(b, dtype=float).reshape(len(b), -1)
+    sq = (a * a).sum(1)[:, None] + (b * b).sum(1)[None, :] - 2.0 * a @ b.T
+    cost = np.sqrt(np.maximum(sq, 0.0))
+    n, m = cost.shape
+    acc = np.empty((n, m))
+    acc[0] = np.cumsum(cost[0])
+    for i in range(1, n):
+        # D[i,j] = c[i,j] + min(D[i-1,j-1], D[i-1,j], D[i,j-1]) unrolled along the row:
+        # D[i,j] = S_j + min_{k<=j}(m_k - S_{k-1}) with S the row's cumulative cost.
+        above = np.minimum(acc[i - 1], np.concatenate([[np.inf], acc[i - 1, :-1]]))
+        s = np.cumsum(cost[i])
+        acc[i] = s + np.minimum.accumulate(above - np.concatenate([[0.0], s[:-1]]))
+    i, j = n - 1, m - 1
+    path = [(i, j)]
+    while i > 0 or j > 0:
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            step = int(np.argmin((acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])))
+            i, j = (i - 1, j - 1) if step == 0 else (i - 1, j) if step == 1 else (i, j - 1)
+        path.append((i, j))
+    idx = np.array(path[::-1])
+    return idx[:, 0], idx[:, 1]
+
+
+def _standardize(x: np.ndarray) -> np.ndarray:
+    std = x.std(axis=0)
+    return (x - x.mean(axis=0)) / np.where(std > 1e-12, std, 1.0)
+
+
+def align(trajectories: Sequence[Trajectory], reference: int = 0) -> List[Trajectory]:
+    """Warp every demonstration onto the time base of ``trajectories[reference]`` by DTW.
+
+    Each dimension is standardized per demonstration before matching, so demonstrations
+    with different start and goal (parametric DMPs) still match by shape. Positions are
+    then re-sampled at the matched instants and differentiated on the reference's times.
+
+    Raises
+    ------
+    ValueError
+        If the list is empty, ``reference`` is out of range or dimensions differ.
+    """
+    if not trajectories:
+        raise ValueError('align needs at least one trajectory')
+    if not 0 <= reference < len(trajectories):
+        raise ValueError(f'reference={reference} out of range for {len(trajectories)} '
+                         'trajectories')
+    ref = trajectories[reference]
+    out = []
+    for k, traj in enumerate(trajectories):
+        if traj.n_dims != ref.n_dims:
+            raise ValueError(f'trajectory {k} has {traj.n_dims} dimensions, reference has '
+                             f'{ref.n_dims}')
+        if k == reference:
+            out.append(traj)
+            continue
+        i, j = dtw_path(_standardize(ref.positions), _standardize(traj.positions))
+        # Mean matched sample of traj for every reference sample, as a fractional index.
+        where = np.bincount(i, weights=j, minlength=ref.n_samples) / np.bincount(
+            i, minlength=ref.n_samples)
+        index = np.arange(traj.n_samples, dtype=float)
+        positions = _interp_rows(index, traj.positions, where)
+        quats = None
+        if traj.orientations is not None:
+            quats = _interp_rows(index, quaternion_continuous(traj.orientations), where)
+        out.append(Trajectory.from_positions(ref.times, positions, quats, traj.names,
+                                             traj.frame_id))
+    return out

@@ -1,0 +1,125 @@
+"""``geometry_msgs/PoseStamped`` (and ``Pose``, ``Transform``) <-> numpy, quaternion helpers.
+
+Quaternions are (x, y, z, w) arrays, the ROS field order. The helpers are vectorized over a
+leading axis so the bag reader and the nodes share them.
+"""
+from __future__ import annotations
+
+from typing import Any, Tuple
+
+import numpy as np
+
+# Re-exported: the core needs it for cleaning and may not import this package.
+from dmp_glde_ros.core.preprocessing import quaternion_continuous  # noqa: F401
+
+
+def quaternion_normalize(q: np.ndarray) -> np.ndarray:
+    """Unit quaternions of the same shape (..., 4).
+
+    Raises
+    ------
+    ValueError
+        If a quaternion has (near) zero norm or is not finite.
+    """
+    q = np.asarray(q, dtype=float)
+    if q.shape[-1] != 4:
+        raise ValueError(f'quaternions must have 4 components (x, y, z, w), got {q.shape}')
+    norms = np.linalg.norm(q, axis=-1, keepdims=True)
+    if not np.all(np.isfinite(norms)) or np.any(norms < 1e-9):
+        raise ValueError('quaternion with zero norm or non-finite components')
+    return q / norms
+
+
+def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product a * b of (..., 4) quaternions (x, y, z, w), broadcasting."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    ax, ay, az, aw = np.moveaxis(a, -1, 0)
+    bx, by, bz, bw = np.moveaxis(b, -1, 0)
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw,
+                     aw * bw - ax * bx - ay * by - az * bz], axis=-1)
+
+
+def quaternion_conjugate(q: np.ndarray) -> np.ndarray:
+    """Conjugate (the inverse for unit quaternions), (..., 4)."""
+    q = np.array(q, dtype=float)
+    q[..., :3] *= -1.0
+    return q
+
+
+def quaternion_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate vectors v (..., 3) by unit quaternions q (..., 4)."""
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    u = q[..., :3]
+    w = q[..., 3:4]
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+def compose(p_ab: np.ndarray, q_ab: np.ndarray, p_bc: np.ndarray, q_bc: np.ndarray
+            ) -> Tuple[np.ndarray, np.ndarray]:
+    """Pose of c in a from the pose of b in a and of c in b (positions m, unit quaternions)."""
+    return p_ab + quaternion_rotate(q_ab, p_bc), quaternion_multiply(q_ab, q_bc)
+
+
+def invert(p_ab: np.ndarray, q_ab: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Pose of a in b from the pose of b in a."""
+    q_ba = quaternion_conjugate(q_ab)
+    return -quaternion_rotate(q_ba, p_ab), q_ba
+
+
+def pose_to_arrays(pose: Any) -> Tuple[np.ndarray, np.ndarray]:
+    """Position (3,) m and quaternion (4,) x y z w of a ``Pose``-like object.
+
+    Accepts ``Pose`` (``position``/``orientation``) and ``Transform``
+    (``translation``/``rotation``) field names. The quaternion is returned as stored, not
+    normalized.
+    """
+    if hasattr(pose, 'position'):
+        p, q = pose.position, pose.orientation
+    else:
+        p, q = pose.translation, pose.rotation
+    return (np.array([p.x, p.y, p.z], dtype=float),
+            np.array([q.x, q.y, q.z, q.w], dtype=float))
+
+
+def pose_stamped_to_arrays(msg: Any) -> Tuple[np.ndarray, np.ndarray, str]:
+    """Position (3,), quaternion (4,) and ``header.frame_id`` of a ``PoseStamped``-like."""
+    position, quaternion = pose_to_arrays(msg.pose)
+    return position, quaternion, str(msg.header.frame_id)
+
+
+def build_pose_stamped(position: np.ndarray, quaternion: np.ndarray, frame_id: str,
+                       stamp_ns: int = 0) -> Any:
+    """An rclpy ``geometry_msgs.msg.PoseStamped``.
+
+    Parameters
+    ----------
+    position : (3,) m.
+    quaternion : (4,) x y z w; normalized here.
+    frame_id : frame the pose is expressed in.
+    stamp_ns : header stamp, ns.
+
+    Raises
+    ------
+    ValueError
+        If the shapes are wrong or the quaternion has zero norm.
+    """
+    from geometry_msgs.msg import PoseStamped
+
+    from msg_adapters.stamps import build_time
+
+    position = np.asarray(position, dtype=float).ravel()
+    if position.size != 3:
+        raise ValueError(f'position must have 3 components, got {position.size}')
+    qx, qy, qz, qw = quaternion_normalize(np.asarray(quaternion, dtype=float).ravel())
+    msg = PoseStamped()
+    msg.header.stamp = build_time(stamp_ns)
+    msg.header.frame_id = str(frame_id)
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, position)
+    o = msg.pose.orientation
+    o.x, o.y, o.z, o.w = float(qx), float(qy), float(qz), float(qw)
+    return msg
