@@ -1,0 +1,171 @@
+"""One declarative parameter schema per node, in the spirit of generate_parameter_library.
+
+A node lists its parameters once as ``ParamSpec``s; ``declare(node, schema)`` declares them
+with descriptions and ranges, ``read(node, schema)`` returns validated values as a dict, and
+``install_validation(node, schema)`` rejects invalid runtime changes (``ros2 param set``) with a
+reason instead of letting a bad value reach the node's logic.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import enum
+import math
+from typing import Any, Dict, Iterable, Optional, Sequence, Tuple
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.exceptions import ParameterUninitializedException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+
+class Kind(enum.Enum):
+    """Parameter types we use, mapped to rclpy's."""
+
+    BOOL = Parameter.Type.BOOL
+    INTEGER = Parameter.Type.INTEGER
+    DOUBLE = Parameter.Type.DOUBLE
+    STRING = Parameter.Type.STRING
+    STRING_ARRAY = Parameter.Type.STRING_ARRAY
+    INTEGER_ARRAY = Parameter.Type.INTEGER_ARRAY
+    DOUBLE_ARRAY = Parameter.Type.DOUBLE_ARRAY
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One parameter: name, type, default, description and constraints.
+
+    ``minimum``/``maximum`` bound numbers (and every element of numeric arrays);
+    ``choices`` restricts strings; ``read_only`` parameters can only be set at start-up.
+    """
+
+    name: str
+    kind: Kind
+    default: Any
+    description: str
+    minimum: Optional[float] = None
+    maximum: Optional[float] = None
+    choices: Tuple[str, ...] = ()
+    read_only: bool = False
+
+    def descriptor(self) -> ParameterDescriptor:
+        text = self.description
+        if self.choices:
+            text += f" (one of: {', '.join(self.choices)})"
+        desc = ParameterDescriptor(description=text, read_only=self.read_only)
+        if self.kind is Kind.DOUBLE and (self.minimum is not None or self.maximum is not None):
+            desc.floating_point_range = [FloatingPointRange(
+                from_value=float(-1e308 if self.minimum is None else self.minimum),
+                to_value=float(1e308 if self.maximum is None else self.maximum), step=0.0)]
+        if self.kind is Kind.INTEGER and (self.minimum is not None or self.maximum is not None):
+            desc.integer_range = [IntegerRange(
+                from_value=int(-2 ** 62 if self.minimum is None else self.minimum),
+                to_value=int(2 ** 62 if self.maximum is None else self.maximum), step=1)]
+        return desc
+
+    def check(self, value: Any) -> Any:
+        """Return ``value`` converted to this parameter's Python type.
+
+        Raises
+        ------
+        ValueError
+            Naming the parameter and the bad value.
+        """
+        name = self.name
+        kind = self.kind
+        if kind is Kind.BOOL:
+            if not isinstance(value, bool):
+                raise ValueError(f'parameter {name!r} must be a bool, got {value!r}')
+            return value
+        if kind in (Kind.INTEGER, Kind.DOUBLE):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f'parameter {name!r} must be a number, got {value!r}')
+            value = int(value) if kind is Kind.INTEGER else float(value)
+            self._check_number(value)
+            return value
+        if kind is Kind.STRING:
+            if not isinstance(value, str):
+                raise ValueError(f'parameter {name!r} must be a string, got {value!r}')
+            if self.choices and value not in self.choices:
+                raise ValueError(f'parameter {name!r} must be one of {list(self.choices)}, '
+                                 f'got {value!r}')
+            return value
+        items = list(value) if isinstance(value, (list, tuple)) or hasattr(value, 'tolist') \
+            else None
+        if items is None:
+            raise ValueError(f'parameter {name!r} must be a list, got {value!r}')
+        if kind is Kind.STRING_ARRAY:
+            if not all(isinstance(x, str) for x in items):
+                raise ValueError(f'parameter {name!r} must be a list of strings, got {items!r}')
+            return items
+        out = []
+        for x in items:
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise ValueError(f'parameter {name!r} must be a list of numbers, got {items!r}')
+            x = int(x) if kind is Kind.INTEGER_ARRAY else float(x)
+            self._check_number(x)
+            out.append(x)
+        return out
+
+    def _check_number(self, value: float) -> None:
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f'parameter {self.name!r} must be finite, got {value!r}')
+        if self.minimum is not None and value < self.minimum:
+            raise ValueError(f'parameter {self.name!r} must be >= {self.minimum}, got {value!r}')
+        if self.maximum is not None and value > self.maximum:
+            raise ValueError(f'parameter {self.name!r} must be <= {self.maximum}, got {value!r}')
+
+
+def declare(node: Node, schema: Sequence[ParamSpec]) -> None:
+    """Declare every parameter of ``schema`` on ``node`` (overrides from --params-file apply)."""
+    for spec in schema:
+        empty_array = isinstance(spec.default, (list, tuple)) and len(spec.default) == 0
+        # An empty list has no type of its own in rclpy: declare the type, default in read().
+        value = spec.kind.value if empty_array else spec.default
+        node.declare_parameter(spec.name, value, spec.descriptor())
+
+
+def read(node: Node, schema: Iterable[ParamSpec]) -> Dict[str, Any]:
+    """Current values of ``schema``'s parameters, validated.
+
+    Raises
+    ------
+    ValueError
+        Naming the first invalid parameter.
+    """
+    values = {}
+    for spec in schema:
+        try:
+            value = node.get_parameter(spec.name).value
+        except ParameterUninitializedException:
+            value = list(spec.default)
+        values[spec.name] = spec.check(value)
+    return values
+
+
+def install_validation(node: Node, schema: Sequence[ParamSpec]) -> None:
+    """Reject runtime parameter changes that do not pass their spec, with the reason."""
+    by_name = {spec.name: spec for spec in schema}
+
+    def on_set(params) -> SetParametersResult:
+        for param in params:
+            spec = by_name.get(param.name)
+            if spec is None:
+                continue
+            try:
+                spec.check(param.value)
+            except ValueError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(on_set)
+
+
+def schema_table(schema: Sequence[ParamSpec]) -> str:
+    """The schema as a markdown table (for the README)."""
+    lines = ['| parameter | type | default | description |', '|---|---|---|---|']
+    for spec in schema:
+        default = spec.default if spec.default != '' else "''"
+        lines.append(f'| `{spec.name}` | {spec.kind.name.lower()} | `{default}` | '
+                     f'{spec.descriptor().description} |')
+    return '\n'.join(lines)
