@@ -299,8 +299,22 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
     """
     t = trajectory.times
     n = t.size
-    moving = np.linalg.norm(trajectory.velocities, axis=1) >= rest_threshold(trajectory,
-                                                                              options)
+    speed = np.linalg.norm(trajectory.velocities, axis=1)
+    threshold = rest_threshold(trajectory, options)
+    moving = speed >= threshold
+    # Hysteresis: once a movement is detected, its ends extend out to where the speed falls
+    # to a quarter of the threshold, so trimming keeps the slow start and end of a reach.
+    slow = speed < 0.25 * threshold
+    grow_left = np.flatnonzero(moving[1:] & ~moving[:-1]) + 1
+    grow_right = np.flatnonzero(moving[:-1] & ~moving[1:])
+    for i in grow_left:
+        while i > 0 and not slow[i - 1]:
+            i -= 1
+            moving[i] = True
+    for i in grow_right:
+        while i < n - 1 and not slow[i + 1]:
+            i += 1
+            moving[i] = True
     spans: List[Tuple[int, int]] = []
     if options.windows:
         for i, (a, b) in enumerate(options.windows):
