@@ -1,0 +1,53 @@
+"""``dmp-glde segments BAG --topic T [...]``: list the demonstrations found in a bag."""
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any, Dict, List
+
+from dmp_glde_ros.io.demos import BagDemonstrations, add_demo_arguments, read_bag_demonstrations
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        'segments', help='list the demonstrations found in a bag',
+        description='Read a demonstration topic from a rosbag2 bag, clean it, split it at '
+                    'rest periods (or --windows) and list the demonstrations found. Times '
+                    'are seconds from the first sample of the topic.')
+    parser.add_argument('bag', help='bag directory, .db3 or .mcap file')
+    parser.add_argument('--json', action='store_true', help='print JSON instead of a table')
+    add_demo_arguments(parser)
+    parser.set_defaults(run=run)
+
+
+def describe(demos: BagDemonstrations) -> List[Dict[str, Any]]:
+    """One dict per demonstration: start_time, end_time, duration (s), n_samples, start, goal."""
+    out = []
+    for seg, k in zip(demos.segments, demos.owners):
+        positions = demos.recordings[k].positions
+        out.append({'start_time': round(seg.start_time, 6), 'end_time': round(seg.end_time, 6),
+                    'duration': round(seg.duration, 6),
+                    'n_samples': seg.end_index - seg.start_index + 1,
+                    'start': [round(float(x), 6) for x in positions[seg.start_index]],
+                    'goal': [round(float(x), 6) for x in positions[seg.end_index]]})
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    demos = read_bag_demonstrations(args.bag, args)
+    rows = describe(demos)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    names = demos.recordings[0].names
+    print(f'{demos.topic} ({demos.msgtype}), time base {demos.time_base}, '
+          f'dimensions {", ".join(names)}')
+    for report in demos.reports:
+        print(f'  cleaning: {report.summary()}')
+    print(f'{"#":>3} {"start s":>9} {"end s":>9} {"dur s":>7} {"samples":>8}  start -> goal')
+    for i, r in enumerate(rows):
+        start = ' '.join(f'{x:.3f}' for x in r['start'])
+        goal = ' '.join(f'{x:.3f}' for x in r['goal'])
+        print(f'{i:>3} {r["start_time"]:>9.3f} {r["end_time"]:>9.3f} {r["duration"]:>7.3f} '
+              f'{r["n_samples"]:>8}  [{start}] -> [{goal}]')
+    return 0
