@@ -1,0 +1,405 @@
+"""Parametric DMPs (paper section V-B): task parameter -> DMP, by Gaussian-process regression.
+
+Several demonstrations of one task for different task parameters q (e.g. where along a rail
+a coat hanger is hung) share one set of LDS parameters (optimized once on the sum of the
+per-demonstration costs); each demonstration gets its own forcing term, and a Gaussian
+process maps q to the forcing-term weights. Start, goal and duration are either the means over
+the demonstrations (what the authors' evaluation does) or regressed on q as well.
+
+The GP has an RBF kernel k(q, q') = c exp(-0.5 |q - q'|^2 / l^2) (c: maximum covariance,
+l: length scale in the task parameter's units, 0.07 m in the paper) and optional noise;
+without noise it reproduces the training outputs exactly at the training parameters.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import enum
+import re
+from typing import Any, Dict, Optional, Sequence
+
+import numpy as np
+
+from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.fitting import check_demonstration, default_basis, forcing_targets
+from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
+from dmp_glde_ros.core.forcing import RbfBasis, fit_weights, fit_weights_on_quotient
+from dmp_glde_ros.core.trajectory import Trajectory
+
+DEFAULT_MAX_COVARIANCE = 1.0
+DEFAULT_LENGTH_SCALE = 0.07
+KIND = 'gp_parametric_dmp'
+# Relative slack on the demonstrated range, so a parameter computed from a training
+# demonstration by a different code path (float rounding) is not refused.
+RANGE_TOLERANCE = 1e-9
+
+
+class ForcingFit(enum.Enum):
+    """How each demonstration's forcing term is fitted (see core.forcing)."""
+
+    GATED = 'gated'          # least squares on v Psi w = F (the project's default)
+    QUOTIENT = 'quotient'    # least squares on Psi w = F / v (the authors' evaluation)
+
+
+class Endpoints(enum.Enum):
+    """Where the generated DMP's start, goal and tau come from."""
+
+    MEAN = 'mean'            # means over the demonstrations (the authors' DmpContextualTwoStep)
+    REGRESSED = 'regressed'  # GP on the task parameter, around the mean (prior mean = mean)
+
+
+def as_task_parameters(values, n_params: Optional[int] = None, name: str = 'task parameter'
+                       ) -> np.ndarray:
+    """Task parameters as a float array (M, P) (a scalar or (P,) becomes one row).
+
+    Raises
+    ------
+    ValueError
+        If a value is not a number, is NaN/inf, or the row size is not ``n_params``.
+    """
+    try:
+        arr = np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be numbers, got {values!r:.80}') from None
+    if arr.ndim == 0:
+        arr = arr.reshape(1, 1)
+    elif arr.ndim == 1:
+        arr = arr.reshape(1, -1) if n_params is None or arr.size == n_params else arr[:, None]
+    if arr.ndim != 2 or arr.size == 0:
+        raise ValueError(f'{name} must be a number, a vector or a list of vectors, got shape '
+                         f'{arr.shape}')
+    if n_params is not None and arr.shape[1] != n_params:
+        raise ValueError(f'{name} must have {n_params} value(s), got {arr.shape[1]}')
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f'{name} contains NaN or inf: {arr.tolist()}')
+    return arr
+
+
+@dataclass(frozen=True)
+class GaussianProcess:
+    """GP regression q (P,) -> y (Q,) with an RBF kernel; exact inverse of the Gram matrix.
+
+    Attributes
+    ----------
+    inputs : (M, P) training task parameters
+    outputs : (M, Q) training outputs
+    max_covariance : c of the kernel (> 0)
+    length_scale : l of the kernel, task-parameter units (> 0)
+    noise : variance added to the Gram matrix's diagonal (0: interpolate exactly)
+    prior_mean : (Q,) prior mean (zeros in the authors' GPR)
+    """
+
+    inputs: np.ndarray
+    outputs: np.ndarray
+    max_covariance: float = DEFAULT_MAX_COVARIANCE
+    length_scale: float = DEFAULT_LENGTH_SCALE
+    noise: float = 0.0
+    prior_mean: Optional[np.ndarray] = None
+
+    def __post_init__(self) -> None:
+        x = as_task_parameters(self.inputs, name='GP inputs')
+        y = np.array(self.outputs, dtype=float)
+        y = y.reshape(len(y), -1) if y.ndim != 2 else y
+        if y.shape[0] != x.shape[0] or not np.all(np.isfinite(y)):
+            raise ValueError(f'GP outputs must be finite with {x.shape[0]} rows, got {y.shape}')
+        for name in ('max_covariance', 'length_scale'):
+            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0):
+                raise ValueError(f'GP {name} must be positive, got {getattr(self, name)!r}')
+        if not (np.isfinite(self.noise) and self.noise >= 0):
+            raise ValueError(f'GP noise must be >= 0, got {self.noise!r}')
+        mean = np.zeros(y.shape[1]) if self.prior_mean is None else np.array(
+            self.prior_mean, dtype=float).reshape(-1)
+        if mean.shape != (y.shape[1],):
+            raise ValueError(f'GP prior_mean must have {y.shape[1]} entries')
+        gram = self.kernel(x, x) + self.noise * np.eye(len(x))
+        if self.noise == 0.0 and np.linalg.cond(gram) > 1e12:
+            raise ValueError('the task parameters are (nearly) identical for two '
+                             'demonstrations; give distinct parameters or a GP noise > 0')
+        alpha = np.linalg.solve(gram, y - mean)
+        for name, value in (('inputs', x), ('outputs', y), ('prior_mean', mean),
+                            ('_alpha', alpha)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    def kernel(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """k(a_i, b_j) for (M, P) and (K, P) -> (M, K)."""
+        sq = np.sum((a[:, None, :] - b[None, :, :]) ** 2, axis=-1)
+        return self.max_covariance * np.exp(-0.5 * sq / self.length_scale ** 2)
+
+    def predict(self, query) -> np.ndarray:
+        """Posterior mean at task parameters (K, P) or (P,) -> (K, Q) or (Q,)."""
+        q = np.asarray(query, dtype=float)
+        rows = as_task_parameters(q, self.inputs.shape[1])
+        out = self.prior_mean + self.kernel(rows, self.inputs) @ self._alpha
+        return out[0] if q.ndim <= 1 and rows.shape[0] == 1 else out
+
+
+# ------------------------------------------------------------------ task-parameter rules
+
+_AXES = {'x': 0, 'y': 1, 'z': 2}
+_RULE = re.compile(r'^(?:(?P<a>[xyz]|\d+)_at_(?P<ext>max|min)_(?P<b>[xyz]|\d+)'
+                   r'|(?P<end>start|goal)_(?P<c>[xyz]|\d+))$')
+RULE_HELP = ("'<a>_at_<max|min>_<b>' (a's value at the step where b is largest/smallest, "
+             "e.g. x_at_max_z) or 'start_<a>' / 'goal_<a>'; axes x, y, z or a dimension index")
+
+
+def task_parameter_from_rule(rule: str, demo: Trajectory) -> np.ndarray:
+    """The task parameter (1,) of ``demo`` computed by a named rule such as 'x_at_max_z'.
+
+    Raises
+    ------
+    ValueError
+        If the rule is unknown or names a dimension the demonstration does not have.
+    """
+    match = _RULE.match(str(rule).strip().lower())
+    if match is None:
+        raise ValueError(f'unknown task-parameter rule {rule!r}; use {RULE_HELP}')
+
+    def dim(token: str) -> int:
+        index = _AXES[token] if token in _AXES else int(token)
+        if index >= demo.n_dims:
+            raise ValueError(f'task-parameter rule {rule!r} needs dimension {index}, the '
+                             f'demonstration has {demo.n_dims}')
+        return index
+
+    y = demo.positions
+    if match.group('end'):
+        row = 0 if match.group('end') == 'start' else -1
+        return np.array([y[row, dim(match.group('c'))]])
+    b = y[:, dim(match.group('b'))]
+    step = int(np.argmax(b) if match.group('ext') == 'max' else np.argmin(b))
+    return np.array([y[step, dim(match.group('a'))]])
+
+
+# ------------------------------------------------------------------ the parametric DMP
+
+
+@dataclass(frozen=True)
+class ParametricDmp:
+    """Demonstrations' DMPs sharing LDS parameters, with GPs from task parameter to DMP.
+
+    Attributes
+    ----------
+    formulation : Formulation
+    lds : shared LdsParameters, (D,)
+    basis : RbfBasis shared by all forcing terms (B functions)
+    task_parameters : (M, P) one row per demonstration
+    weights : (M, D, B) forcing-term weights of each demonstration
+    starts, goals : (M, D) each demonstration's start and goal
+    taus : (M,) each demonstration's duration, s
+    endpoints : Endpoints, how start/goal/tau of a generated DMP are chosen
+    max_covariance, length_scale, noise : GP settings (length in task-parameter units)
+    """
+
+    formulation: Formulation
+    lds: LdsParameters
+    basis: RbfBasis
+    task_parameters: np.ndarray
+    weights: np.ndarray
+    starts: np.ndarray
+    goals: np.ndarray
+    taus: np.ndarray
+    endpoints: Endpoints = Endpoints.MEAN
+    max_covariance: float = DEFAULT_MAX_COVARIANCE
+    length_scale: float = DEFAULT_LENGTH_SCALE
+    noise: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'formulation', Formulation.parse(self.formulation))
+        object.__setattr__(self, 'endpoints', Endpoints(self.endpoints))
+        q = as_task_parameters(self.task_parameters, name='task_parameters')
+        m, d, b = len(q), self.lds.n_dims, self.basis.n_basis
+        if m < 1:
+            raise ValueError('a parametric DMP needs at least one demonstration')
+        arrays = {'task_parameters': q}
+        for name, shape in (('weights', (m, d, b)), ('starts', (m, d)), ('goals', (m, d)),
+                            ('taus', (m,))):
+            arr = np.array(getattr(self, name), dtype=float)
+            if arr.shape != shape or not np.all(np.isfinite(arr)):
+                raise ValueError(f'parametric {name} must be finite with shape {shape}, got '
+                                 f'{arr.shape}')
+            arrays[name] = arr
+        if np.any(arrays['taus'] <= 0):
+            raise ValueError('parametric taus must be positive')
+        for name, arr in arrays.items():
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        # The authors' GPR has a zero prior mean for the weights; start, goal and tau are
+        # regressed around their mean so that a GP far from the data falls back to the mean.
+        gp = dict(max_covariance=self.max_covariance, length_scale=self.length_scale,
+                  noise=self.noise)
+        object.__setattr__(self, '_weights_gp',
+                           GaussianProcess(q, self.weights.reshape(m, -1), **gp))
+        ends = np.concatenate([self.starts, self.goals, self.taus[:, None]], axis=1)
+        object.__setattr__(self, '_ends_gp',
+                           GaussianProcess(q, ends, prior_mean=ends.mean(axis=0), **gp))
+
+    @property
+    def n_dims(self) -> int:
+        return self.lds.n_dims
+
+    @property
+    def n_params(self) -> int:
+        return int(self.task_parameters.shape[1])
+
+    @property
+    def parameter_range(self):
+        """(low (P,), high (P,)): the box of demonstrated task parameters."""
+        return self.task_parameters.min(axis=0), self.task_parameters.max(axis=0)
+
+    def check_task_parameter(self, task_parameter, allow_extrapolation: bool = False
+                             ) -> np.ndarray:
+        """The task parameter as a (P,) array, or ValueError saying what is wrong with it."""
+        arr = np.array(task_parameter, dtype=float, ndmin=1) if _is_numeric(task_parameter) \
+            else None
+        if arr is None or arr.ndim != 1:
+            raise ValueError(f'task parameter must be a number or a list of {self.n_params} '
+                             f'numbers, got {task_parameter!r:.80}')
+        if arr.size != self.n_params:
+            raise ValueError(f'task parameter has {arr.size} value(s); this model takes '
+                             f'{self.n_params}')
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f'task parameter contains NaN or inf: {arr.tolist()}')
+        low, high = self.parameter_range
+        slack = RANGE_TOLERANCE * np.maximum(1.0, np.maximum(np.abs(low), np.abs(high)))
+        outside = (arr < low - slack) | (arr > high + slack)
+        if np.any(outside) and not allow_extrapolation:
+            i = int(np.flatnonzero(outside)[0])
+            raise ValueError(f'task parameter {arr.tolist()} is outside the demonstrated range '
+                             f'(entry {i}: {arr[i]:.6g} not in [{low[i]:.6g}, {high[i]:.6g}]); '
+                             'allow extrapolation to use it anyway')
+        return arr
+
+    def dmp_for(self, task_parameter, allow_extrapolation: bool = False) -> Dmp:
+        """The DMP for ``task_parameter`` (P,): GP weights; mean or regressed start/goal/tau.
+
+        Raises
+        ------
+        ValueError
+            If the parameter has the wrong size, is NaN/inf, or lies outside the demonstrated
+            range and ``allow_extrapolation`` is False.
+        """
+        q = self.check_task_parameter(task_parameter, allow_extrapolation)
+        weights = self._weights_gp.predict(q).reshape(self.n_dims, self.basis.n_basis)
+        d = self.n_dims
+        if self.endpoints is Endpoints.MEAN:
+            start, goal, tau = self.starts.mean(0), self.goals.mean(0), self.taus.mean()
+        else:
+            ends = self._ends_gp.predict(q)
+            start, goal = ends[:d], ends[d:2 * d]
+            tau = max(float(ends[-1]), 1e-3 * float(self.taus.min()))
+        return Dmp(self.formulation, float(tau), start, goal, self.lds,
+                   ForcingTerm(self.basis, weights))
+
+    # -------------------------------------------------------------- serialization
+    def to_dict(self) -> Dict[str, Any]:
+        """JSON-able dict (what Model.parametric holds); exact float round trip."""
+        return {'kind': KIND, 'formulation': self.formulation.value,
+                'lds': self.lds.as_dict(),
+                'basis': {'centers': self.basis.centers.tolist(),
+                          'widths': self.basis.widths.tolist()},
+                'task_parameters': self.task_parameters.tolist(),
+                'weights': self.weights.tolist(), 'starts': self.starts.tolist(),
+                'goals': self.goals.tolist(), 'taus': self.taus.tolist(),
+                'endpoints': self.endpoints.value,
+                'gp': {'max_covariance': self.max_covariance,
+                       'length_scale': self.length_scale, 'noise': self.noise}}
+
+    @classmethod
+    def from_dict(cls, data: Any) -> 'ParametricDmp':
+        """Validate and build from ``to_dict`` output; ValueError names the bad field."""
+        if not isinstance(data, dict) or data.get('kind') != KIND:
+            raise ValueError(f"parametric model must be an object with kind {KIND!r}")
+        try:
+            lds = LdsParameters(**{k: np.array(v, dtype=float)
+                                   for k, v in _get(data, 'lds').items()})
+            basis = RbfBasis(_get(data, 'basis')['centers'], _get(data, 'basis')['widths'])
+            gp = _get(data, 'gp')
+            return cls(Formulation.parse(_get(data, 'formulation')), lds, basis,
+                       _get(data, 'task_parameters'), _get(data, 'weights'),
+                       _get(data, 'starts'), _get(data, 'goals'), _get(data, 'taus'),
+                       Endpoints(data.get('endpoints', 'mean')), float(gp['max_covariance']),
+                       float(gp['length_scale']), float(gp.get('noise', 0.0)))
+        except (KeyError, TypeError, AttributeError) as exc:
+            raise ValueError(f'parametric model is malformed: missing or bad {exc}') from None
+        except ValueError as exc:
+            raise ValueError(f'parametric model: {exc}') from None
+
+
+def _get(data: dict, key: str):
+    if key not in data:
+        raise ValueError(f'parametric model field {key!r} is missing')
+    return data[key]
+
+
+def _is_numeric(value) -> bool:
+    try:
+        np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def fit_parametric(formulation: Formulation, demos: Sequence[Trajectory], task_parameters,
+                   lds: Optional[LdsParameters] = None, n_basis: int = DEFAULT_N_BASIS,
+                   intersection_height: float = DEFAULT_INTERSECTION,
+                   forcing_fit: ForcingFit = ForcingFit.GATED,
+                   endpoints: Endpoints = Endpoints.MEAN,
+                   max_covariance: float = DEFAULT_MAX_COVARIANCE,
+                   length_scale: float = DEFAULT_LENGTH_SCALE, noise: float = 0.0
+                   ) -> ParametricDmp:
+    """One forcing term per demonstration with shared LDS parameters, then the GPs.
+
+    Parameters
+    ----------
+    demos : M demonstrations with the same dimensions
+    task_parameters : (M, P) or (M,) task parameters, one per demonstration
+    lds : shared LDS parameters (D,) (default: the formulation's; optimize them first with
+        ``core.training.optimize_lds(formulation, demos, settings)`` on all demonstrations)
+    """
+    formulation = Formulation.parse(formulation)
+    if not demos:
+        raise ValueError('no demonstrations to fit')
+    n_dims = demos[0].n_dims
+    q = np.array(task_parameters, dtype=float)
+    q = as_task_parameters(q[:, None] if q.ndim == 1 else q, name='task parameters')
+    if len(q) != len(demos):
+        raise ValueError(f'{len(demos)} demonstrations but {len(q)} task parameters')
+    lds = LdsParameters.defaults(formulation, n_dims) if lds is None else lds
+    basis = default_basis(formulation, n_basis, intersection_height)
+    weights = []
+    for i, demo in enumerate(demos):
+        try:
+            check_demonstration(demo, n_dims)
+        except ValueError as exc:
+            raise ValueError(f'demonstration {i}: {exc}') from None
+        targets, s, v = forcing_targets(formulation, lds, demo)
+        if ForcingFit(forcing_fit) is ForcingFit.QUOTIENT:
+            weights.append(fit_weights_on_quotient(basis, s, targets / v[:, None]))
+        else:
+            weights.append(fit_weights(basis, s, v, targets))
+    return ParametricDmp(formulation, lds, basis, q, np.stack(weights),
+                         np.stack([d.start for d in demos]), np.stack([d.goal for d in demos]),
+                         np.array([d.duration for d in demos]), endpoints, max_covariance,
+                         length_scale, noise)
+
+
+def central_task_parameter(pdmp: ParametricDmp) -> np.ndarray:
+    """The middle of the demonstrated range (P,): the model's default DMP is generated here."""
+    low, high = pdmp.parameter_range
+    return 0.5 * (low + high)
+
+
+def to_model(pdmp: ParametricDmp, training: Optional[Dict[str, Any]] = None, **model_fields):
+    """A Model whose ``dmp`` is the DMP at the central task parameter and whose
+    ``parametric`` holds ``pdmp`` (other Model fields, e.g. space and names, as keywords)."""
+    from dmp_glde_ros.core.model_io import Model
+    return Model(pdmp.dmp_for(central_task_parameter(pdmp)), parametric=pdmp.to_dict(),
+                 training=dict(training or {}), **model_fields)
+
+
+def from_model(model) -> ParametricDmp:
+    """The ParametricDmp of a loaded Model; ValueError if it is not a parametric model."""
+    if model.parametric is None:
+        raise ValueError('the model is not parametric (no task parameters); fit it with '
+                         'dmp-glde fit-parametric')
+    return ParametricDmp.from_dict(model.parametric)
