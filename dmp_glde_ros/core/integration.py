@@ -190,4 +190,7 @@ def simulate(tau, spring_constant, damping, y0, z0, inputs, h, integrator: Integ
     u_first = u[..., :1]
     y = p00 * y0 + p01 * z0 + conv_y - c1y * u_first
     z = p10 * y0 + p11 * z0 + conv_z - c1z * u_first
+    # x[0] = x0 exactly (the formula above holds it only up to FFT rounding).
+    y[..., 0] = y0[..., 0]
+    z[..., 0] = z0[..., 0]
     return np.swapaxes(y, -1, -2), np.swapaxes(z, -1, -2)

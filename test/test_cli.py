@@ -1,0 +1,74 @@
+"""The dmp-glde command: fit, rollout, evaluate; errors as one line on stderr, exit code 2."""
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from dmp_glde_ros.cli import main
+from dmp_glde_ros.core.trajectory import Trajectory
+
+DATASETS = pathlib.Path(__file__).resolve().parents[2] / 'shared' / 'datasets'
+DEMO = DATASETS / 'stulp09compact' / 'traj003.txt'
+
+pytestmark = pytest.mark.skipif(not DEMO.is_file(), reason=f'{DEMO} not found')
+
+
+@pytest.mark.parametrize('formulation', ['ijs', 'kul', 'sct'])
+def test_fit_rollout_evaluate(tmp_path, capsys, formulation):
+    model = tmp_path / 'model.json'
+    assert main(['fit', str(DEMO), '--formulation', formulation, '--out', str(model)]) == 0
+    capsys.readouterr()
+    assert main(['evaluate', str(model), str(DEMO), '--json']) == 0
+    report = json.loads(capsys.readouterr().out)
+    for key in ('position_rmse', 'cost_acceleration', 'cost_goal', 'weights_mean',
+                'weights_std'):
+        assert isinstance(report[key], float), key
+    assert report['position_rmse'] < 0.01
+    out = tmp_path / 'rollout.txt'
+    demo = Trajectory.load_text(DEMO)
+    goal = demo.goal + np.array([0.05, -0.02, 0.01])
+    assert main(['rollout', str(model), '--goal', ','.join(map(str, goal)), '--dt', '0.005',
+                 '--duration-factor', '1.5', '--out', str(out)]) == 0
+    traj = Trajectory.load_text(out)
+    assert traj.n_dims == 3
+    np.testing.assert_allclose(traj.positions[0], demo.start, atol=1e-12)
+    np.testing.assert_allclose(traj.positions[-1], goal, atol=2e-3)
+    assert main(['evaluate', str(model), str(DEMO)]) == 0
+    assert 'position_rmse' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize('argv,message', [
+    (['fit', 'nonexistent.txt', '--out', 'm.json'], 'does not exist'),
+    (['rollout', 'missing-model.json', '--out', 'r.txt'], 'does not exist'),
+])
+def test_errors_are_one_sentence_with_exit_code_2(tmp_path, capsys, argv, message):
+    os.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+
+
+def test_wrong_goal_size_and_corrupt_model(tmp_path, capsys):
+    model = tmp_path / 'model.json'
+    assert main(['fit', str(DEMO), '--out', str(model)]) == 0
+    assert main(['rollout', str(model), '--goal', '1,2', '--out', str(tmp_path / 'r')]) == 2
+    assert 'has 2 values' in capsys.readouterr().err
+    model.write_text(model.read_text().replace('"tau"', '"tau_"'))
+    assert main(['evaluate', str(model), str(DEMO)]) == 2
+    assert "'tau' is missing" in capsys.readouterr().err
+
+
+def test_console_script_is_installed(tmp_path):
+    exe = shutil.which('dmp-glde', path=os.path.dirname(sys.executable))
+    assert exe, 'dmp-glde console script not installed next to the interpreter'
+    result = subprocess.run([exe, 'fit', str(DEMO), '--out', str(tmp_path / 'm.json')],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert 'position RMSE' in result.stdout

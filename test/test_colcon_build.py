@@ -1,0 +1,56 @@
+"""The package builds with colcon and resolves through the ament index, as ``ros2 run`` does."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
+
+
+def _with_prefix(install):
+    prefix = str(install / 'dmp_glde_ros')
+    old = os.environ.get('AMENT_PREFIX_PATH')
+    os.environ['AMENT_PREFIX_PATH'] = prefix
+    return prefix, old
+
+
+def test_package_and_executables_resolve_like_ros2_run(colcon_install):
+    prefix, old = _with_prefix(colcon_install)
+    try:
+        assert get_package_prefix('dmp_glde_ros') == prefix
+        share = get_package_share_directory('dmp_glde_ros')
+        assert os.path.isfile(os.path.join(share, 'package.xml'))
+        marker = os.path.join(prefix, 'share', 'ament_index', 'resource_index', 'packages',
+                              'dmp_glde_ros')
+        assert os.path.isfile(marker)
+        # ros2 run looks for executables in <prefix>/lib/<package>/.
+        lib = os.path.join(get_package_prefix('dmp_glde_ros'), 'lib', 'dmp_glde_ros')
+        for exe in ('trainer', 'executor', 'dmp-glde'):
+            path = os.path.join(lib, exe)
+            assert os.path.isfile(path) and os.access(path, os.X_OK), path
+        assert os.listdir(os.path.join(share, 'config')), 'config files are installed'
+    finally:
+        if old is None:
+            os.environ.pop('AMENT_PREFIX_PATH', None)
+        else:
+            os.environ['AMENT_PREFIX_PATH'] = old
+
+
+def test_installed_cli_runs_from_the_install_space(colcon_install, datasets_dir, tmp_path):
+    lib = colcon_install / 'dmp_glde_ros' / 'lib'
+    site = next(lib.glob('python3*/site-packages'))
+    env = dict(os.environ, PYTHONPATH=str(site), AMENT_PREFIX_PATH=str(colcon_install /
+                                                                       'dmp_glde_ros'))
+    exe = lib / 'dmp_glde_ros' / 'dmp-glde'
+    demo = datasets_dir / 'stulp09compact' / 'traj000.txt'
+    model = tmp_path / 'model.json'
+    # Run from an unrelated folder with the install space only, so the checkout is not used.
+    result = subprocess.run([sys.executable, str(exe), 'fit', str(demo), '--out', str(model)],
+                            cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    import_check = subprocess.run(
+        [sys.executable, '-c', 'import dmp_glde_ros, sys; print(dmp_glde_ros.__file__)'],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    assert import_check.stdout.strip().startswith(str(site)), import_check.stdout
+    assert model.is_file()
