@@ -301,7 +301,7 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
     n = t.size
     speed = np.linalg.norm(trajectory.velocities, axis=1)
     threshold = rest_threshold(trajectory, options)
-    moving = speed >= threshold
+    moving = speed > threshold
     # Hysteresis: once a movement is detected, its ends extend out to where the speed falls
     # to a quarter of the threshold, so trimming keeps the slow start and end of a reach.
     slow = speed < 0.25 * threshold
