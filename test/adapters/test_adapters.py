@@ -1,0 +1,137 @@
+"""msg_adapters on rosbags messages and on real rclpy messages (same field names)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from dmp_glde_ros.io.bag_writer import jazzy_typestore, to_rosbags
+from msg_adapters.joint_state import JointStateSelector, build_joint_state, joint_positions
+from msg_adapters.joint_trajectory import build_joint_trajectory, joint_trajectory_to_arrays
+from msg_adapters.pose import (build_pose_stamped, compose, invert, pose_stamped_to_arrays,
+                               quaternion_continuous, quaternion_multiply, quaternion_rotate)
+from msg_adapters.stamps import ns_to_sec_nanosec, stamp_to_ns
+from msg_adapters.tf import TfChainSampler, TransformTree
+
+RNG = np.random.default_rng(7)
+
+
+def test_joint_state_rclpy_and_rosbags_agree():
+    msg = build_joint_state(['a', 'b', 'c'], [1.0, 2.0, 3.0], [0.1, 0.2, 0.3],
+                            stamp_ns=1_500_000_001)
+    assert stamp_to_ns(msg.header.stamp) == 1_500_000_001
+    for m in (msg, to_rosbags(msg)):
+        np.testing.assert_array_equal(joint_positions(m, ['c', 'a']), [3.0, 1.0])
+        np.testing.assert_array_equal(JointStateSelector().select(m, 'velocity'),
+                                      [0.1, 0.2, 0.3])
+
+
+def test_joint_state_selector_follows_name_order_changes():
+    sel = JointStateSelector(['a', 'b'])
+    first = build_joint_state(['a', 'b'], [1.0, 2.0])
+    swapped = build_joint_state(['b', 'x', 'a'], [2.0, 7.0, 1.0])
+    for m in (first, swapped, first):
+        np.testing.assert_array_equal(sel.select(m), [1.0, 2.0])
+    assert sel.select(build_joint_state(['gripper'], [0.04])) is None
+    with pytest.raises(ValueError, match=r"missing joint\(s\) \['b'\]"):
+        sel.select(build_joint_state(['a'], [1.0]))
+    with pytest.raises(ValueError, match='duplicates'):
+        JointStateSelector(['a', 'a'])
+    with pytest.raises(ValueError, match='2 values for 3 names'):
+        build_joint_state(['a', 'b', 'c'], [1.0, 2.0])
+
+
+def test_quaternion_helpers_match_scipy():
+    r1, r2 = Rotation.random(2, random_state=3)
+    q1, q2 = r1.as_quat(), r2.as_quat()  # scipy uses x y z w too
+    np.testing.assert_allclose(quaternion_multiply(q1, q2), (r1 * r2).as_quat()
+                               * np.sign((r1 * r2).as_quat() @ quaternion_multiply(q1, q2)),
+                               atol=1e-12)
+    v = RNG.normal(size=(5, 3))
+    np.testing.assert_allclose(quaternion_rotate(q1, v), r1.apply(v), atol=1e-12)
+    p, q = compose(*invert(np.array([1.0, 2.0, 3.0]), q1), np.array([1.0, 2.0, 3.0]), q1)
+    np.testing.assert_allclose(p, 0.0, atol=1e-12)
+    assert abs(abs(q[3]) - 1.0) < 1e-12
+
+
+def test_quaternion_continuity():
+    q = Rotation.from_euler('z', np.linspace(0, 1, 20)[:, None]).as_quat()
+    flipped = q.copy()
+    flipped[5:12] *= -1
+    flipped[15:] *= -1
+    np.testing.assert_allclose(quaternion_continuous(flipped), q)
+
+
+def test_pose_stamped_roundtrip():
+    msg = build_pose_stamped([0.1, 0.2, 0.3], [0.0, 0.0, 0.0, 2.0], 'base_link', 42)
+    for m in (msg, to_rosbags(msg)):
+        p, q, frame = pose_stamped_to_arrays(m)
+        np.testing.assert_allclose(p, [0.1, 0.2, 0.3])
+        np.testing.assert_allclose(q, [0, 0, 0, 1])
+        assert frame == 'base_link'
+    with pytest.raises(ValueError, match='zero norm'):
+        build_pose_stamped([0, 0, 0], [0, 0, 0, 0], 'x')
+
+
+def _tf_msg(edges, ns):
+    T = jazzy_typestore().types
+    out = []
+    for parent, child, p, q in edges:
+        out.append(T['geometry_msgs/msg/TransformStamped'](
+            header=T['std_msgs/msg/Header'](stamp=T['builtin_interfaces/msg/Time'](
+                sec=ns // 10**9, nanosec=ns % 10**9), frame_id=parent), child_frame_id=child,
+            transform=T['geometry_msgs/msg/Transform'](
+                translation=T['geometry_msgs/msg/Vector3'](x=p[0], y=p[1], z=p[2]),
+                rotation=T['geometry_msgs/msg/Quaternion'](x=q[0], y=q[1], z=q[2], w=q[3]))))
+    return T['tf2_msgs/msg/TFMessage'](transforms=out)
+
+
+def test_tf_chain_through_common_ancestor():
+    rots = Rotation.random(3, random_state=5)
+    trans = RNG.normal(size=(3, 3))
+    tree = TransformTree()
+    # world -> base -> tool and world -> camera: tool in camera goes up and down the tree.
+    tree.update(_tf_msg([('world', 'base', trans[0], rots[0].as_quat()),
+                         ('/base', 'tool', trans[1], rots[1].as_quat()),
+                         ('world', 'camera', trans[2], rots[2].as_quat())], 1))
+    p, q = tree.lookup('camera', 'tool')
+    world_tool_r = rots[0] * rots[1]
+    world_tool_p = trans[0] + rots[0].apply(trans[1])
+    want_r = rots[2].inv() * world_tool_r
+    want_p = rots[2].inv().apply(world_tool_p - trans[2])
+    np.testing.assert_allclose(p, want_p, atol=1e-12)
+    assert abs(np.dot(q, want_r.as_quat())) == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(ValueError, match="frame 'nowhere' is not in the TF data"):
+        tree.lookup('world', 'nowhere')
+
+
+def test_tf_sampler_emits_on_dynamic_chain_updates():
+    sampler = TfChainSampler('base', 'tool')
+    ident = [0.0, 0.0, 0.0, 1.0]
+    assert sampler.feed(_tf_msg([('flange', 'tool', [0, 0, 0.1], ident)], 0), static=True) \
+        is None
+    assert sampler.feed(_tf_msg([('other', 'thing', [0, 0, 0], ident)], 5)) is None
+    stamp, p, _ = sampler.feed(_tf_msg([('base', 'flange', [1, 0, 0], ident)], 7))
+    assert stamp == 7
+    np.testing.assert_allclose(p, [1, 0, 0.1])
+
+
+def test_joint_trajectory_roundtrip_rclpy_and_rosbags():
+    times = np.array([0.0, 0.1, 0.25])
+    positions = RNG.normal(size=(3, 2))
+    msg = build_joint_trajectory(['a', 'b'], times, positions, velocities=np.zeros((3, 2)))
+    for m in (msg, to_rosbags(msg)):
+        t, p, names = joint_trajectory_to_arrays(m, ['b', 'a'])
+        np.testing.assert_allclose(t, times)
+        np.testing.assert_allclose(p, positions[:, ::-1])
+        assert names == ('b', 'a')
+    with pytest.raises(ValueError, match=r"missing joint\(s\) \['c'\]"):
+        joint_trajectory_to_arrays(msg, ['c'])
+    with pytest.raises(ValueError, match='increasing'):
+        build_joint_trajectory(['a'], [0.2, 0.1], [[0.0], [1.0]])
+
+
+def test_stamps():
+    assert ns_to_sec_nanosec(3_000_000_007) == (3, 7)
+    with pytest.raises(ValueError, match='non-negative'):
+        ns_to_sec_nanosec(-1)
