@@ -1,0 +1,68 @@
+"""Acceleration jump at a mid-movement goal switch, per formulation (issue 2).
+
+A 2-D movement from (0, 0.5) to (1, -0.3) with tau = 1 s and default LDS parameters; at
+t = 0.4 s the goal moves to (-0.5, 1.5) (below the start) or (4, -4) (far past the goal).
+The jump is the largest change of acceleration (m/s^2) over the step at the switch, next to
+the largest change over any step without a switch, at the step dt.
+
+    python bench/bench_goal_switch.py [--dt 0.01] [--json bench/results/goal_switch.json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+
+import numpy as np
+
+from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+
+START = np.array([0.0, 0.5])
+GOAL = np.array([1.0, -0.3])
+SWITCHES = {'below-start': np.array([-0.5, 1.5]), 'far-past-goal': np.array([4.0, -4.0])}
+
+
+def measure(formulation: Formulation, new_goal: np.ndarray, dt: float, switch_time=0.4):
+    dmp = Dmp(formulation, 1.0, START, GOAL, LdsParameters.defaults(formulation, 2))
+    state = dmp.initial_state()
+    jumps_without, jump_at_switch = [], None
+    positions = [state.position]
+    for _ in range(int(round(3.0 / dt))):
+        switching = jump_at_switch is None and state.time >= switch_time - 1e-12
+        goal = new_goal if (switching or jump_at_switch is not None) else GOAL
+        before = state.acceleration
+        state = dmp.step(state, dt, goal)
+        change = float(np.abs(state.acceleration - before).max())
+        if switching:
+            jump_at_switch = change
+        else:
+            jumps_without.append(change)
+        positions.append(state.position)
+    final_error = float(np.abs(positions[-1] - new_goal).max())
+    return jump_at_switch, max(jumps_without), final_error
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--dt', type=float, default=0.01)
+    parser.add_argument('--json', default=os.path.join(os.path.dirname(__file__), 'results',
+                                                       'goal_switch.json'))
+    args = parser.parse_args()
+    rows = []
+    print(f'dt = {args.dt} s; acceleration change per step, m/s^2')
+    print(f'{"formulation":<12}{"switch":<15}{"at switch":>12}{"largest other":>15}'
+          f'{"final error":>13}')
+    for formulation in Formulation:
+        for name, new_goal in SWITCHES.items():
+            jump, other, final = measure(formulation, new_goal, args.dt)
+            rows.append({'formulation': formulation.value, 'switch': name, 'dt': args.dt,
+                         'jump_at_switch': jump, 'largest_other_change': other,
+                         'final_error': final})
+            print(f'{formulation.value:<12}{name:<15}{jump:>12.2f}{other:>15.2f}{final:>13.2e}')
+    os.makedirs(os.path.dirname(args.json), exist_ok=True)
+    with open(args.json, 'w', encoding='utf-8') as f:
+        json.dump(rows, f, indent=1)
+
+
+if __name__ == '__main__':
+    main()
