@@ -393,15 +393,17 @@ def dtw_path(a: np.ndarray, b: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
     return idx[:, 0], idx[:, 1]
 
 
-def _standardize(x: np.ndarray) -> np.ndarray:
-    std = x.std(axis=0)
-    return (x - x.mean(axis=0)) / np.where(std > 1e-12, std, 1.0)
+def _normalize_range(x: np.ndarray) -> np.ndarray:
+    # Min-max rather than mean/std: the mean of a demonstration depends on its timing (how
+    # long it lingers near the start), which is exactly what DTW is to find out.
+    lo, hi = x.min(axis=0), x.max(axis=0)
+    return (x - lo) / np.where(hi - lo > 1e-12, hi - lo, 1.0)
 
 
 def align(trajectories: Sequence[Trajectory], reference: int = 0) -> List[Trajectory]:
     """Warp every demonstration onto the time base of ``trajectories[reference]`` by DTW.
 
-    Each dimension is standardized per demonstration before matching, so demonstrations
+    Each dimension is scaled to [0, 1] per demonstration before matching, so demonstrations
     with different start and goal (parametric DMPs) still match by shape. Positions are
     then re-sampled at the matched instants and differentiated on the reference's times.
 
@@ -424,7 +426,8 @@ def align(trajectories: Sequence[Trajectory], reference: int = 0) -> List[Trajec
         if k == reference:
             out.append(traj)
             continue
-        i, j = dtw_path(_standardize(ref.positions), _standardize(traj.positions))
+        i, j = dtw_path(_normalize_range(ref.positions),
+                        _normalize_range(traj.positions))
         # Mean matched sample of traj for every reference sample, as a fractional index.
         where = np.bincount(i, weights=j, minlength=ref.n_samples) / np.bincount(
             i, minlength=ref.n_samples)

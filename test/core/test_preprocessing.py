@@ -1,0 +1,153 @@
+"""Cleaning, segmentation and alignment on synthetic data with known answers (no ROS)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dmp_glde_ros.core.preprocessing import (CleaningOptions, SegmentationOptions, align,
+                                             clean, dtw_path, find_segments, split)
+from dmp_glde_ros.core.trajectory import Trajectory
+
+RNG = np.random.default_rng(11)
+
+
+def min_jerk(t, t0, duration, a, b):
+    s = np.clip((t - t0) / duration, 0.0, 1.0)
+    return a + (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None] * (np.asarray(b) - np.asarray(a))
+
+
+def test_clean_sorts_dedupes_drops_and_reports():
+    t = np.linspace(0.0, 2.0, 401)
+    y = np.column_stack([np.sin(t), np.cos(t)])
+    order = np.arange(t.size)
+    order[[100, 101]] = order[[101, 100]]  # delivered out of order
+    order = np.insert(order, [51, 61], [50, 60])  # two stamps delivered twice
+    times, values = t[order], y[order]
+    values[200, 0] = np.nan
+    traj, report = clean(times, values, options=CleaningOptions(dt=0.01, cutoff_hz=None))
+    assert (report.n_input, report.n_non_finite, report.n_duplicates) == (403, 1, 2)
+    assert report.n_out_of_order == 1 and report.n_output == traj.n_samples == 201
+    np.testing.assert_allclose(np.diff(traj.times), 0.01, atol=1e-12)
+    np.testing.assert_allclose(traj.positions, np.column_stack([np.sin(traj.times),
+                                                                np.cos(traj.times)]), atol=1e-4)
+    np.testing.assert_allclose(traj.velocities[5:-5, 0], np.cos(traj.times[5:-5]), atol=1e-3)
+    # Linear interpolation across the dropped NaN sample leaves a small kink, unfiltered.
+    np.testing.assert_allclose(traj.accelerations[5:-5, 0], -np.sin(traj.times[5:-5]),
+                               atol=0.1)
+    assert 'non-finite' in report.summary()
+
+
+def test_clean_rejects_what_it_must():
+    t = np.linspace(0.0, 1.0, 101)
+    y = t[:, None].copy()
+    y[3] = np.inf
+    with pytest.raises(ValueError, match='1 of 101 samples contain NaN or inf'):
+        clean(t, y, options=CleaningOptions(non_finite='reject'))
+    back = t.copy()
+    back[50:] -= 0.3
+    with pytest.raises(ValueError, match='time goes backwards'):
+        clean(back, t[:, None])
+    with pytest.raises(ValueError, match=r'too few samples: 9 usable of 10'):
+        clean(t[:10], y[:10])
+    with pytest.raises(ValueError, match='positions has 5 rows for 101 times'):
+        clean(t, y[:5])
+
+
+@pytest.mark.parametrize('kwargs,match', [
+    (dict(dt=0.0), 'dt must be a positive'),
+    (dict(dt=0.01, cutoff_hz=60.0), 'Nyquist'),
+    (dict(non_finite='keep'), "non_finite must be 'drop' or 'reject'"),
+    (dict(filter_order=2.5), 'filter_order'),
+    (dict(min_samples=1), 'min_samples'),
+])
+def test_cleaning_options_validation(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        CleaningOptions(**kwargs)
+
+
+def test_lowpass_keeps_motion_and_removes_noise():
+    t = np.arange(2000) / 500.0  # 500 Hz raw, resampled to 100 Hz after filtering
+    slow = np.sin(2 * np.pi * 0.5 * t)
+    noisy = slow + 0.05 * np.sin(2 * np.pi * 60.0 * t) + RNG.normal(0, 1e-3, t.size)
+    traj, _ = clean(t, noisy, options=CleaningOptions(dt=0.01, cutoff_hz=5.0))
+    inner = slice(20, -20)
+    np.testing.assert_allclose(traj.positions[inner, 0],
+                               np.sin(2 * np.pi * 0.5 * traj.times[inner]), atol=3e-3)
+
+
+def test_orientations_are_made_continuous_and_unit():
+    t = np.linspace(0, 1, 200)
+    q = np.column_stack([np.zeros_like(t), np.zeros_like(t), np.sin(t / 2), np.cos(t / 2)])
+    q[100:] *= -2.0
+    traj, _ = clean(t, np.zeros((200, 3)), orientations=q)
+    np.testing.assert_allclose(np.linalg.norm(traj.orientations, axis=1), 1.0)
+    assert np.all(np.einsum('ij,ij->i', traj.orientations[1:], traj.orientations[:-1]) > 0.99)
+
+
+def _recording(noise=2e-4):
+    """Three reaches of known timing separated by rest, sampled at 200 Hz with noise."""
+    t = np.arange(int(9.0 * 200)) / 200.0
+    plan = [(1.0, 1.2, [0, 0], [1.0, -0.5]), (3.5, 1.5, [1.0, -0.5], [0.2, 0.4]),
+            (6.0, 1.8, [0.2, 0.4], [-0.6, 0.1])]
+    y = np.zeros((t.size, 2))
+    for t0, d, a, b in plan:
+        y = np.where((t >= t0)[:, None], min_jerk(t, t0, d, a, b), y)
+    return t, y + RNG.normal(0, noise, y.shape), plan
+
+
+def test_segments_match_the_plan():
+    t, y, plan = _recording()
+    traj, _ = clean(t, y)
+    segments = find_segments(traj)
+    assert len(segments) == 3
+    for seg, part, (t0, d, a, b) in zip(segments, split(traj, segments), plan):
+        assert t0 - 0.05 <= seg.start_time < t0 + 0.1
+        assert t0 + d - 0.1 < seg.end_time <= t0 + d + 0.05
+        assert 0.9 * d < seg.duration <= d + 0.1
+        np.testing.assert_allclose(part.start, a, atol=5e-3)
+        np.testing.assert_allclose(part.goal, b, atol=5e-3)
+        assert part.n_samples == seg.end_index - seg.start_index + 1
+
+
+def test_short_pause_does_not_split_and_min_duration_drops_bumps():
+    t, y, _ = _recording()
+    traj, _ = clean(t, y)
+    assert len(find_segments(traj, SegmentationOptions(min_rest=1.2))) == 2
+    assert len(find_segments(traj, SegmentationOptions(min_duration=1.3))) == 2
+
+
+def test_untrimmed_segments_cover_the_recording():
+    t, y, _ = _recording()
+    traj, _ = clean(t, y)
+    segments = find_segments(traj, SegmentationOptions(trim=False))
+    assert len(segments) == 3
+    assert segments[0].start_index == 0 and segments[-1].end_index == traj.n_samples - 1
+    assert 2.2 < segments[0].end_time < 3.5  # cut inside the rest
+
+
+def test_explicit_windows():
+    t, y, plan = _recording()
+    traj, _ = clean(t, y)
+    segments = find_segments(traj, SegmentationOptions(windows=((0.5, 3.0), (5.5, 8.5))))
+    assert len(segments) == 2
+    assert abs(segments[1].start_time - 6.0) < 0.1  # trimmed to the movement
+    with pytest.raises(ValueError, match='window 0 .* holds 0 samples'):
+        find_segments(traj, SegmentationOptions(windows=((20.0, 30.0),)))
+    with pytest.raises(ValueError, match='end > start'):
+        SegmentationOptions(windows=((2.0, 1.0),))
+
+
+def test_dtw_recovers_a_known_warp():
+    t = np.linspace(0, 1, 120)
+    ref = Trajectory.from_positions(t, min_jerk(t, 0.0, 1.0, [0.0], [1.0]))
+    warped_t = t**1.5  # same movement, different timing
+    other = Trajectory.from_positions(t * 1.3, min_jerk(warped_t, 0.0, 1.0, [0.2], [1.4]))
+    i, j = dtw_path(ref.positions, ref.positions)
+    np.testing.assert_array_equal(i, j)
+    aligned = align([ref, other])
+    np.testing.assert_array_equal(aligned[1].times, ref.times)
+    # After alignment the shapes agree up to the offset and scale of the second demo.
+    shape = (aligned[1].positions - 0.2) / 1.2
+    assert np.max(np.abs(shape - ref.positions)) < 0.03
+    with pytest.raises(ValueError, match='out of range'):
+        align([ref], reference=3)
