@@ -147,6 +147,152 @@ def is_even_grid(times: np.ndarray, rtol: float = 1e-6) -> bool:
     return bool(np.all(np.abs(steps - steps.mean()) <= rtol * steps.mean()))
 
 
+def transition_sequence(trace, det, count: int, axis_last: bool = True) -> np.ndarray:
+    """U_m, m = 0..count-1, of 2x2 matrices with given trace and determinant.
+
+    By Cayley-Hamilton every power of such a matrix P is P^m = U_m P - det U_{m-1} I with
+    U_m = (l1^m - l2^m) / (l1 - l2) over its eigenvalues l1, l2 (U_0 = 0, U_1 = 1): one
+    sequence per matrix gives all four entries of all powers. Closed forms per case:
+    complex pair rho^m sin(m theta) / omega, distinct real roots the difference quotient,
+    (near-)repeated roots m sigma^(m-1) (1 + (m-1)(m-2) eps^2 / 6) with eps^2 = q / sigma^2.
+
+    Shapes: trace, det (..., D) -> (..., count, D) (``axis_last``) or (..., D, count).
+    """
+    trace = np.asarray(trace, dtype=float)
+    det = np.asarray(det, dtype=float)
+    sigma = 0.5 * trace
+    q = sigma * sigma - det
+    if axis_last:
+        m = np.arange(count, dtype=float)[:, None]
+        sigma, q, det = sigma[..., None, :], q[..., None, :], det[..., None, :]
+    else:
+        m = np.arange(count, dtype=float)
+        sigma, q, det = sigma[..., None], q[..., None], det[..., None]
+    eps2 = q / np.where(sigma == 0.0, 1.0, sigma * sigma)
+    near = np.abs(eps2) < 1e-8
+    if np.all(near):
+        return m * np.power(sigma, m - 1.0) * (1.0 + (m - 1.0) * (m - 2.0) * eps2 / 6.0)
+    under = (q < 0.0) & ~near
+    if np.all(under):
+        omega = np.sqrt(-q)
+        theta = np.arctan2(omega, sigma)
+        return np.exp(0.5 * m * np.log(det)) * np.sin(m * theta) / omega
+    # Mixed cases: every formula on safe arguments, then pick per matrix.
+    root = np.sqrt(np.abs(q))
+    safe_root = np.where(near, 1.0, root)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        near_value = m * np.power(sigma, m - 1.0) * (1.0 + (m - 1.0) * (m - 2.0) * eps2 / 6.0)
+        theta = np.arctan2(root, sigma)
+        under_value = (np.exp(0.5 * m * np.log(np.where(det > 0.0, det, 1.0)))
+                       * np.sin(m * theta) / safe_root)
+        over_value = (np.power(sigma + root, m) - np.power(sigma - root, m)) / (2.0 * safe_root)
+    return np.where(near, near_value, np.where(under, under_value, over_value))
+
+
+def _powers_from_sequence(phi, u_m, u_prev, axis: int):
+    """Entries p00, p01, p10, p11 of phi^m from U_m and U_{m-1} (phi entries broadcast)."""
+    det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
+    e = [np.expand_dims(phi[..., i, j], axis) for i, j in ((0, 0), (0, 1), (1, 0), (1, 1))]
+    det = np.expand_dims(det, axis)
+    return (u_m * e[0] - det * u_prev, u_m * e[1], u_m * e[2], u_m * e[3] - det * u_prev)
+
+
+def _causal_convolution(kernels, signal, n: int, axis: int):
+    """First n samples of the causal convolutions of each kernel with ``signal`` along axis."""
+    size = sp_fft.next_fast_len(2 * n - 1, real=True)
+    u_hat = np.fft.rfft(signal, size, axis=axis)
+    out = []
+    for kernel in kernels:
+        full = np.fft.irfft(np.fft.rfft(kernel, size, axis=axis) * u_hat, size, axis=axis)
+        out.append(np.take(full, np.arange(n), axis=axis) if axis != -1 else full[..., :n])
+    return out
+
+
+class SpringDamperGrid:
+    """Fast repeated integration of the spring-damper from rest at 0 on one fixed grid.
+
+    For the optimizer: the grid (tau, step, length) and the integrator are fixed, the
+    parameters and inputs change per call. Batches (M, D) of parameters with inputs
+    (M, N, D); the time axis stays in the middle, so no transposes are needed.
+
+    Parameters
+    ----------
+    tau : s
+    h : grid step, s
+    n : number of grid points
+    integrator : Integrator
+    """
+
+    def __init__(self, tau: float, h: float, n: int, integrator: Integrator) -> None:
+        if not h > 0.0:
+            raise ValueError(f'step h must be positive, got {h!r}')
+        if int(n) != n or n < 2:
+            raise ValueError(f'the grid needs at least 2 points, got {n!r}')
+        self.tau = float(tau)
+        self.h = float(h)
+        self.n = int(n)
+        self.integrator = Integrator(integrator)
+        self._size = sp_fft.next_fast_len(2 * self.n + 1, real=True)
+
+    def simulate(self, spring_constant, damping, inputs, velocities: bool = True):
+        """y and z (z = tau dy/dt) from y = z = 0, each (M, N, D); z is None if not asked.
+
+        inputs : (M, N, D), u = k g_hat + v f in tau dz/dt = u - k y - d z.
+        """
+        k = np.asarray(spring_constant, dtype=float)
+        d = np.asarray(damping, dtype=float)
+        n, size, r = self.n, self._size, self.h / self.tau
+        if self.integrator is Integrator.EULER:
+            # Phi = I + h A; y[j+1] = sum_{i<=j} (Phi^(j-i))_01 h/tau u[i], (Phi^m)_01 = U_m h/tau.
+            seq = transition_sequence(2.0 - r * d, 1.0 - r * d + r * r * k, n)
+            full = np.fft.irfft(np.fft.rfft(seq, size, axis=1) * np.fft.rfft(inputs, size, axis=1),
+                                size, axis=1)
+            y = np.empty(inputs.shape[:1] + (n + 1,) + inputs.shape[2:])
+            y[:, 1:] = (r * r) * full[:, :n]
+            y[:, :2] = 0.0        # exact values at rest (the FFT leaves rounding noise)
+            if not velocities:
+                return y[:, :n], None
+            return y[:, :n], (y[:, 1:] - y[:, :n]) / r
+        disc = discretize(self.tau, k, d, self.h, Integrator.EXACT)
+        phi = disc.phi
+        trace = phi[..., 0, 0] + phi[..., 1, 1]
+        det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
+        seq = transition_sequence(trace, det, n + 1)
+        u_m = seq[:, 1:]
+        u_prev = seq[:, :-1]
+        u_prev = np.concatenate([(-1.0 / det)[:, None, :], u_prev[:, 1:]], axis=1)
+        p00, p01, p10, p11 = _powers_from_sequence(phi, u_m[:, :n], u_prev[:, :n], 1)
+        y, z = _fir_response(p00, p01, p10, p11, disc.g0, disc.g1, inputs, n, size, 1,
+                             velocities)
+        return y, z
+
+
+def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=True):
+    """x[n] = (K * u)[n] - c1[n] u[0], K[m] = c1[m] + c0[m-1], c_i[m] = P^m g_i (FOH)."""
+    g0 = [np.expand_dims(g0[..., i], axis) for i in (0, 1)]
+    g1 = [np.expand_dims(g1[..., i], axis) for i in (0, 1)]
+    rows = ((p00, p01),) + (((p10, p11),) if velocities else ())
+    u_hat = np.fft.rfft(inputs, size, axis=axis)
+    u_first = np.take(inputs, [0], axis=axis)
+    out = []
+    for pa, pb in rows:
+        c1 = pa * g1[0] + pb * g1[1]
+        kernel = np.array(c1)
+        c0 = pa * g0[0] + pb * g0[1]
+        _shifted_add(kernel, c0, axis)
+        full = np.fft.irfft(np.fft.rfft(kernel, size, axis=axis) * u_hat, size, axis=axis)
+        response = np.moveaxis(full, axis, 0)[:n] - np.moveaxis(c1 * u_first, axis, 0)
+        response[0] = 0.0     # x[0] = 0 exactly (the FFT leaves rounding noise)
+        out.append(np.moveaxis(response, 0, axis))
+    return out[0], (out[1] if velocities else None)
+
+
+def _shifted_add(kernel, c0, axis):
+    """kernel[m] += c0[m-1] along ``axis`` (in place)."""
+    dst = np.moveaxis(kernel, axis, 0)
+    dst[1:] += np.moveaxis(c0, axis, 0)[:-1]
+
+
 def simulate(tau, spring_constant, damping, y0, z0, inputs, h, integrator: Integrator):
     """Positions and scaled velocities of the spring-damper on an even grid.
 
@@ -167,30 +313,18 @@ def simulate(tau, spring_constant, damping, y0, z0, inputs, h, integrator: Integ
     n = inputs.shape[-2]
     k = np.asarray(spring_constant, dtype=float)
     d = np.asarray(damping, dtype=float)
-    disc = discretize(tau, k, d, h, integrator)
-    lead = np.broadcast_shapes(disc.phi.shape[:-2], inputs.shape[:-2] + inputs.shape[-1:])
-    u = np.swapaxes(np.broadcast_to(inputs, lead[:-1] + (n, lead[-1])), -1, -2)  # (..., D, n)
-    p00, p01, p10, p11 = matrix_powers(np.broadcast_to(disc.phi, lead + (2, 2)), n)
-    g0 = np.broadcast_to(disc.g0, lead + (2,))[..., None, :]
-    g1 = np.broadcast_to(disc.g1, lead + (2,))[..., None, :]
-    y0 = np.broadcast_to(np.asarray(y0, dtype=float), lead)[..., None]
-    z0 = np.broadcast_to(np.asarray(z0, dtype=float), lead)[..., None]
-    # x[n] = P[n] x0 + sum_{j<n} P[n-1-j] (g0 u[j] + g1 u[j+1]) = P[n] x0 + (K * u)[n] - c1[n] u[0]
-    # with c0[m] = P[m] g0, c1[m] = P[m] g1 and K[m] = c0[m-1] + c1[m]: one causal convolution.
-    c1y = p00 * g1[..., 0] + p01 * g1[..., 1]
-    c1z = p10 * g1[..., 0] + p11 * g1[..., 1]
-    ky = c1y.copy()
-    kz = c1z.copy()
-    ky[..., 1:] += p00[..., :-1] * g0[..., 0] + p01[..., :-1] * g0[..., 1]
-    kz[..., 1:] += p10[..., :-1] * g0[..., 0] + p11[..., :-1] * g0[..., 1]
+    lead = np.broadcast_shapes(k.shape, d.shape, inputs.shape[:-2] + inputs.shape[-1:])
+    disc = discretize(tau, np.broadcast_to(k, lead), np.broadcast_to(d, lead), h, integrator)
+    phi = disc.phi
+    u = np.broadcast_to(inputs, lead[:-1] + (n, lead[-1]))
+    trace = phi[..., 0, 0] + phi[..., 1, 1]
+    det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
+    seq = transition_sequence(trace, det, n + 1)            # (..., n + 1, D)
+    u_m = seq[..., :n, :]
+    u_prev = np.concatenate([(-1.0 / det)[..., None, :], seq[..., :n - 1, :]], axis=-2)
+    p00, p01, p10, p11 = _powers_from_sequence(phi, u_m, u_prev, -2)
     size = sp_fft.next_fast_len(2 * n - 1, real=True)
-    u_hat = sp_fft.rfft(u, size, axis=-1)
-    conv_y = sp_fft.irfft(sp_fft.rfft(ky, size, axis=-1) * u_hat, size, axis=-1)[..., :n]
-    conv_z = sp_fft.irfft(sp_fft.rfft(kz, size, axis=-1) * u_hat, size, axis=-1)[..., :n]
-    u_first = u[..., :1]
-    y = p00 * y0 + p01 * z0 + conv_y - c1y * u_first
-    z = p10 * y0 + p11 * z0 + conv_z - c1z * u_first
-    # x[0] = x0 exactly (the formula above holds it only up to FFT rounding).
-    y[..., 0] = y0[..., 0]
-    z[..., 0] = z0[..., 0]
-    return np.swapaxes(y, -1, -2), np.swapaxes(z, -1, -2)
+    y, z = _fir_response(p00, p01, p10, p11, disc.g0, disc.g1, u, n, size, -2)
+    y0 = np.broadcast_to(np.asarray(y0, dtype=float), lead)[..., None, :]
+    z0 = np.broadcast_to(np.asarray(z0, dtype=float), lead)[..., None, :]
+    return p00 * y0 + p01 * z0 + y, p10 * y0 + p11 * z0 + z

@@ -1,0 +1,127 @@
+"""Costs of LDS parameters on a demonstration, vectorized over a batch of parameter sets.
+
+A ``DemoCost`` is built once per demonstration and precomputes everything that does not
+depend on the LDS parameters (time grid, phase, gating, the demonstration divided by the
+gating); ``costs(...)`` then evaluates M parameter sets (M, D) in one pass: the delayed goal in
+closed form, the spring-damper driven by it on the extended grid (one batched convolution),
+and the cost. Both costs use a rollout without forcing term on the demonstration's grid
+continued at the same dt up to 1.25 tau:
+
+- ``Cost.ACCELERATION`` (paper eqs. 12-13):
+  mean_{t<=tau, dims} |ydd_demo - ydd_repro| + u mean_{t>tau, dims} |g - y_repro|;
+- ``Cost.FORCING_TARGETS`` (the authors' evaluation code):
+  mean_{t<=tau, dims} |F / v| + u max(0, mean_{t>tau, dims} |g - y_repro| - 0.001),
+  F = tau^2 ydd_demo + k (y_demo - g_hat) + d tau yd_demo, g_hat and v of the rollout.
+
+tau is the demonstration's duration, y0 its first and g its last position; the
+demonstration's stored velocities and accelerations are used as they are.
+"""
+from __future__ import annotations
+
+import enum
+
+import numpy as np
+
+from dmp_glde_ros.core import systems
+from dmp_glde_ros.core.dmp import Formulation, gating
+from dmp_glde_ros.core.fitting import extended_grid
+from dmp_glde_ros.core.integration import Integrator, SpringDamperGrid
+from dmp_glde_ros.core.trajectory import Trajectory
+
+# Dead zone of the authors' goal term (m): goal errors below it cost nothing.
+GOAL_DEAD_ZONE = 0.001
+
+
+class Cost(enum.Enum):
+    """Which cost the LDS optimization minimizes."""
+
+    ACCELERATION = 'acceleration'
+    FORCING_TARGETS = 'forcing_targets'
+
+
+def default_goal_weight(cost: Cost) -> float:
+    """u: 1e4 for the paper's acceleration cost, 1000 as in the authors' Fig. 3 script."""
+    return 1e4 if Cost(cost) is Cost.ACCELERATION else 1000.0
+
+
+class DemoCost:
+    """Cost of LDS parameter batches on one demonstration (precomputed, reusable).
+
+    Parameters
+    ----------
+    formulation : Formulation
+    demo : evenly sampled demonstration (times from 0)
+    cost : Cost
+    goal_weight : u
+    integrator : how the spring-damper is integrated on the grid
+    """
+
+    def __init__(self, formulation: Formulation, demo: Trajectory, cost: Cost,
+                 goal_weight: float, integrator: Integrator = Integrator.EXACT) -> None:
+        self.formulation = Formulation.parse(formulation)
+        self.cost = Cost(cost)
+        self.goal_weight = float(goal_weight)
+        self.integrator = Integrator(integrator)
+        tau = float(demo.duration)
+        self.tau = tau
+        self.times = extended_grid(demo)
+        self.n_demo = demo.n_samples
+        self.n_dims = demo.n_dims
+        self.start = np.array(demo.start)
+        self.goal = np.array(demo.goal)
+        self.delta = self.goal - self.start
+        h = float(self.times[1] - self.times[0])
+        self.grid = SpringDamperGrid(tau, h, self.times.size, self.integrator)
+        # t / tau on the grid, for the delayed goal's closed forms, (L, 1).
+        self._t_over_tau = (self.times / tau)[:, None]
+        v = gating(self.formulation, tau, self.times[:self.n_demo])[:, None]
+        inv_v = 1.0 / v
+        # F / v = A + k (Y - p E) + d C with everything but k, d and p precomputed.
+        self._a = tau * tau * demo.accelerations * inv_v
+        self._y = (demo.positions - self.start) * inv_v
+        self._e = self.delta * inv_v
+        self._c = tau * demo.velocities * inv_v
+        self._ydd_demo = np.array(demo.accelerations)
+
+    # -------------------------------------------------------------- pieces
+    def progress(self, goal_rate, inflection_ratio, goal_shape) -> np.ndarray:
+        """Delayed-goal progress p on the extended grid, (M, L, D)."""
+        m = np.shape(goal_rate)[0]
+        if self.formulation is Formulation.IJS:
+            return np.ones((m, self.times.size, self.n_dims))
+        rate = np.asarray(goal_rate, dtype=float)[:, None, :]
+        if self.formulation is Formulation.KUL:
+            return -np.expm1(-rate * self._t_over_tau)
+        return systems.richards_solution(self.times, self.tau, goal_rate, goal_shape,
+                                         inflection_ratio)
+
+    def rollout(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape,
+                velocities: bool = True):
+        """Positions y - y0, scaled velocities z (None unless asked) and progress p, (M, L, D)."""
+        k = np.asarray(spring_constant, dtype=float)
+        d = np.asarray(damping, dtype=float)
+        p = self.progress(goal_rate, inflection_ratio, goal_shape)
+        inputs = (k * self.delta)[:, None, :] * p
+        e, z = self.grid.simulate(k, d, inputs, velocities)
+        return e, z, p
+
+    # -------------------------------------------------------------- cost
+    def costs(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape
+              ) -> np.ndarray:
+        """Costs of M parameter sets, each argument (M, D); returns (M,)."""
+        k = np.asarray(spring_constant, dtype=float)
+        d = np.asarray(damping, dtype=float)
+        e, z, p = self.rollout(k, d, goal_rate, inflection_ratio, goal_shape,
+                               self.cost is Cost.ACCELERATION)
+        n = self.n_demo
+        goal_err = np.abs(self.delta - e[:, n:, :]).mean(axis=(1, 2)) if e.shape[1] > n else \
+            np.zeros(e.shape[0])
+        k3 = k[:, None, :]
+        d3 = d[:, None, :]
+        if self.cost is Cost.ACCELERATION:
+            ydd = (k3 * (self.delta * p[:, :n] - e[:, :n]) - d3 * z[:, :n]) / (self.tau ** 2)
+            fit = np.abs(self._ydd_demo - ydd).mean(axis=(1, 2))
+            return fit + self.goal_weight * goal_err
+        quotient = self._a + k3 * (self._y - p[:, :n] * self._e) + d3 * self._c
+        fit = np.abs(quotient).mean(axis=(1, 2))
+        return fit + self.goal_weight * np.maximum(goal_err - GOAL_DEAD_ZONE, 0.0)

@@ -1,0 +1,181 @@
+"""PI^BB, black-box policy improvement, as an ask/tell optimizer with explicit state.
+
+One update (Stulp and Sigaud 2012; DESIGN.md section 4):
+
+1. ``ask``: draw K samples from N(mean, C) and clip each one to the bounds;
+2. evaluate their costs c_k (the caller does this, all K at once if it can);
+3. ``tell``: weights w_k = exp(-h (c_k - c_min) / (c_max - c_min)), normalized; the new mean
+   is the weighted average of the samples and the covariance shrinks, C <- decay^2 C
+   (``decay`` scales the standard deviations, as dmpbbo's ``covar_decay_factor`` does).
+
+The state is a frozen dataclass passed in and returned; randomness comes only from the
+``numpy.random.Generator`` the caller passes, so the same seed gives the same result.
+``minimize`` runs the loop and records the learning curve (the cost of the mean at the
+start of every update, plus the final mean).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Callable, List, Optional
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PiBBState:
+    """The search distribution of PI^BB.
+
+    Attributes
+    ----------
+    mean : (P,) array
+    covariance : (P, P) symmetric positive definite array
+    lower, upper : (P,) bounds every sample is clipped to (-inf/inf for none)
+    n_updates : number of ``tell`` calls so far
+    """
+
+    mean: np.ndarray
+    covariance: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    n_updates: int = 0
+
+    def __post_init__(self) -> None:
+        mean = np.array(self.mean, dtype=float, ndmin=1)
+        p = mean.size
+        if mean.shape != (p,) or p == 0:
+            raise ValueError(f'mean must be a non-empty 1-D array, got shape {mean.shape}')
+        cov = np.array(self.covariance, dtype=float)
+        if cov.shape != (p, p):
+            raise ValueError(f'covariance must have shape ({p}, {p}), got {cov.shape}')
+        lower = np.broadcast_to(np.array(self.lower, dtype=float), (p,)).copy()
+        upper = np.broadcast_to(np.array(self.upper, dtype=float), (p,)).copy()
+        if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(cov))):
+            raise ValueError('mean and covariance must be finite')
+        if np.any(lower > upper):
+            raise ValueError('every lower bound must be <= its upper bound')
+        for name, arr in (('mean', mean), ('covariance', cov), ('lower', lower),
+                          ('upper', upper)):
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def n_params(self) -> int:
+        return int(self.mean.size)
+
+
+def initial_state(mean, std, lower=-np.inf, upper=np.inf) -> PiBBState:
+    """A state with a diagonal covariance diag(std^2).
+
+    Raises
+    ------
+    ValueError
+        If a standard deviation is not positive and finite.
+    """
+    std = np.broadcast_to(np.asarray(std, dtype=float), np.shape(mean))
+    if not np.all(np.isfinite(std) & (std > 0.0)):
+        raise ValueError(f'initial standard deviations must be positive, got {std.tolist()}')
+    return PiBBState(np.asarray(mean, dtype=float), np.diag(std * std), lower, upper)
+
+
+def ask(state: PiBBState, rng: np.random.Generator, n_samples: int) -> np.ndarray:
+    """``n_samples`` samples from N(mean, C), each clipped to the bounds, shape (K, P)."""
+    if int(n_samples) != n_samples or n_samples < 1:
+        raise ValueError(f'n_samples must be a positive integer, got {n_samples!r}')
+    cov = state.covariance
+    if np.count_nonzero(cov - np.diag(np.diagonal(cov))) == 0:
+        factor = np.sqrt(np.diagonal(cov))
+        noise = rng.standard_normal((int(n_samples), state.n_params)) * factor
+    else:
+        noise = rng.standard_normal((int(n_samples), state.n_params)) @ np.linalg.cholesky(cov).T
+    return np.clip(state.mean + noise, state.lower, state.upper)
+
+
+def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
+    """Normalized PI^BB weights exp(-h (c - c_min) / (c_max - c_min)); equal if all costs tie.
+
+    Raises
+    ------
+    ValueError
+        If a cost is NaN (infinite costs get weight 0 unless all are infinite).
+    """
+    costs = np.asarray(costs, dtype=float)
+    if np.any(np.isnan(costs)):
+        raise ValueError('a cost is NaN')
+    finite = np.isfinite(costs)
+    if not np.any(finite):
+        return np.full(costs.shape, 1.0 / costs.size)
+    c_min = costs[finite].min()
+    c_max = costs[finite].max()
+    if c_max == c_min:
+        weights = finite.astype(float)
+    else:
+        weights = np.where(finite, np.exp(-eliteness * (np.where(finite, costs, c_max) - c_min)
+                                          / (c_max - c_min)), 0.0)
+    return weights / weights.sum()
+
+
+def tell(state: PiBBState, samples: np.ndarray, costs: np.ndarray, eliteness: float = 10.0,
+         covariance_decay: float = 0.9) -> PiBBState:
+    """The state after one update from ``samples`` (K, P) and their ``costs`` (K,)."""
+    samples = np.asarray(samples, dtype=float)
+    costs = np.asarray(costs, dtype=float)
+    if samples.ndim != 2 or samples.shape[1] != state.n_params:
+        raise ValueError(f'samples must have shape (K, {state.n_params}), got {samples.shape}')
+    if costs.shape != (samples.shape[0],):
+        raise ValueError(f'costs must have shape ({samples.shape[0]},), got {costs.shape}')
+    if not 0.0 < covariance_decay <= 1.0:
+        raise ValueError(f'covariance_decay must be in (0, 1], got {covariance_decay!r}')
+    weights = pibb_weights(costs, eliteness)
+    return replace(state, mean=weights @ samples,
+                   covariance=state.covariance * (covariance_decay * covariance_decay),
+                   n_updates=state.n_updates + 1)
+
+
+@dataclass(frozen=True)
+class OptimizationResult:
+    """Outcome of ``minimize``.
+
+    Attributes
+    ----------
+    state : the final search distribution (its mean is the result)
+    learning_curve : (n_updates + 1,) cost of the mean before update 0..n-1 and after the last
+    means : (n_updates + 1, P) the mean at those same points
+    """
+
+    state: PiBBState
+    learning_curve: np.ndarray
+    means: np.ndarray
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self.state.mean
+
+
+def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
+             rng: np.random.Generator, n_updates: int = 25, n_samples: int = 10,
+             eliteness: float = 10.0, covariance_decay: float = 0.9,
+             progress: Optional[Callable[[int, float], None]] = None) -> OptimizationResult:
+    """Run ``n_updates`` PI^BB updates.
+
+    ``costs_of`` maps parameter vectors (M, P) to costs (M,). Each update evaluates the mean
+    and the K samples in one call (M = K + 1), so a vectorized cost does all of them at once.
+    ``progress(update, cost_of_mean)`` is called after every evaluation of the mean.
+    """
+    if int(n_updates) != n_updates or n_updates < 0:
+        raise ValueError(f'n_updates must be a non-negative integer, got {n_updates!r}')
+    curve: List[float] = []
+    means: List[np.ndarray] = []
+    for update in range(int(n_updates)):
+        samples = ask(state, rng, n_samples)
+        costs = np.asarray(costs_of(np.vstack([state.mean[None, :], samples])), dtype=float)
+        curve.append(float(costs[0]))
+        means.append(state.mean)
+        if progress is not None:
+            progress(update, curve[-1])
+        state = tell(state, samples, costs[1:], eliteness, covariance_decay)
+    final = float(np.asarray(costs_of(state.mean[None, :]), dtype=float)[0])
+    curve.append(final)
+    means.append(state.mean)
+    if progress is not None:
+        progress(int(n_updates), final)
+    return OptimizationResult(state, np.array(curve), np.array(means))

@@ -1,0 +1,280 @@
+"""Two-phase training: optimize the LDS parameters with PI^BB, then fit the forcing term.
+
+Search space per formulation (DESIGN.md section 4; dmpbbo-glde-evaluation):
+
+====  ==========================  =====================================================
+IJS   k                           d = 2 sqrt(k) (critical damping)
+KUL   k, alpha_g                  d = 2 sqrt(k)
+SCT   k, d, alpha_g, t*/tau, nu   k and d independent
+====  ==========================  =====================================================
+
+Coupled: one value per parameter shared by all dimensions; decoupled: one per dimension
+(parameter-major layout: k_1..k_D, d_1..d_D, ...). Initial mean k = 100, d = 20, KUL
+alpha_g = 15, SCT alpha_g = 10, t*/tau = 0.3, nu = 1; initial std a quarter of each value
+(t*/tau: 0.25); bounds 0.1x to 2x the initial value, nu in [1, 8], t*/tau in [0, 0.9].
+
+Both costs roll the DMP out without forcing term on the demonstration's grid continued at
+the same dt up to 1.25 tau (``fitting.extended_grid``):
+
+- ``Cost.ACCELERATION`` (paper eqs. 12-13): mean |ydd_demo - ydd_repro| over the
+  demonstration + u mean |g - y_repro| over the extension (u = 1e4 by default);
+- ``Cost.FORCING_TARGETS`` (what the authors' evaluation minimizes for Fig. 3): mean over the
+  demonstration's steps and dimensions of |F / v|, F = tau^2 ydd + k (y - g_hat) + d tau yd
+  from the demonstration, + u max(0, mean |g - y_repro| - 0.001) over the extension
+  (u = 1000 by default).
+
+The evaluation of all samples of an update is one vectorized computation (``costs.py``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Dict, Optional, Sequence, Tuple
+
+import numpy as np
+
+from dmp_glde_ros.core import optimize
+from dmp_glde_ros.core.costs import Cost, DemoCost, default_goal_weight
+from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.fitting import check_demonstration, fit_forcing_term
+from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS
+from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.trajectory import Trajectory
+
+__all__ = ['Cost', 'OptimizationSettings', 'LdsFit', 'SearchSpace', 'optimize_lds', 'train',
+           'lds_cost']
+
+# Search space: parameter names in vector order, per formulation.
+_PARAMS = {
+    Formulation.IJS: ('spring_constant',),
+    Formulation.KUL: ('spring_constant', 'goal_rate'),
+    Formulation.SCT: ('spring_constant', 'damping', 'goal_rate', 'inflection_ratio',
+                      'goal_shape'),
+}
+_INITIAL = {'spring_constant': 100.0, 'damping': 20.0, 'inflection_ratio': 0.3,
+            'goal_shape': 1.0}
+_INITIAL_GOAL_RATE = {Formulation.IJS: 0.0, Formulation.KUL: 15.0, Formulation.SCT: 10.0}
+# (lower, upper) bounds that are not 0.1x..2x the initial value, and absolute initial stds.
+_BOUNDS = {'inflection_ratio': (0.0, 0.9), 'goal_shape': (1.0, 8.0)}
+_STD = {'inflection_ratio': 0.25}
+
+
+@dataclass(frozen=True)
+class OptimizationSettings:
+    """How to optimize the LDS parameters.
+
+    Attributes
+    ----------
+    cost : which cost to minimize
+    goal_weight : u of the goal term; None: 1e4 for ACCELERATION, 1000 for FORCING_TARGETS
+    n_updates, n_samples : PI^BB updates and samples per update
+    covariance_decay : factor on the standard deviations per update (covariance x decay^2)
+    eliteness : h of the PI^BB weights
+    seed : seed of the numpy Generator (same seed, same result)
+    decoupled : one parameter set per dimension (else one shared set)
+    integrator : how the rollouts integrate the spring-damper
+    """
+
+    cost: Cost = Cost.FORCING_TARGETS
+    goal_weight: Optional[float] = None
+    n_updates: int = 25
+    n_samples: int = 10
+    covariance_decay: float = 0.9
+    eliteness: float = 10.0
+    seed: int = 0
+    decoupled: bool = True
+    integrator: Integrator = Integrator.EXACT
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'cost', Cost(self.cost))
+        object.__setattr__(self, 'integrator', Integrator(self.integrator))
+        if self.goal_weight is not None and not (np.isfinite(self.goal_weight)
+                                                 and self.goal_weight >= 0.0):
+            raise ValueError(f'goal_weight must be >= 0, got {self.goal_weight!r}')
+        if int(self.n_updates) != self.n_updates or self.n_updates < 0:
+            raise ValueError(f'n_updates must be a non-negative integer, got {self.n_updates!r}')
+        if int(self.n_samples) != self.n_samples or self.n_samples < 2:
+            raise ValueError(f'n_samples must be an integer >= 2, got {self.n_samples!r}')
+        if not 0.0 < self.covariance_decay <= 1.0:
+            raise ValueError(f'covariance_decay must be in (0, 1], got {self.covariance_decay!r}')
+        if not (np.isfinite(self.eliteness) and self.eliteness > 0.0):
+            raise ValueError(f'eliteness must be positive, got {self.eliteness!r}')
+
+    @property
+    def effective_goal_weight(self) -> float:
+        return default_goal_weight(self.cost) if self.goal_weight is None else float(
+            self.goal_weight)
+
+    def as_dict(self) -> Dict[str, object]:
+        return {'cost': self.cost.value, 'goal_weight': self.effective_goal_weight,
+                'n_updates': int(self.n_updates), 'n_samples': int(self.n_samples),
+                'covariance_decay': float(self.covariance_decay),
+                'eliteness': float(self.eliteness), 'seed': int(self.seed),
+                'decoupled': bool(self.decoupled), 'integrator': self.integrator.value}
+
+
+@dataclass(frozen=True)
+class LdsFit:
+    """Result of ``optimize_lds``.
+
+    Attributes
+    ----------
+    lds : optimized parameters, shape (D,) (the final mean of the search distribution)
+    cost_before : cost of the initial parameters (the defaults)
+    cost_after : cost of ``lds``
+    learning_curve : cost of the mean before every update, then of the final mean
+        (n_updates + 1 values; the last one is ``cost_after``)
+    settings : the settings used
+    means : (n_updates + 1, P) the search-space mean at the points of the learning curve
+    """
+
+    lds: LdsParameters
+    cost_before: float
+    cost_after: float
+    learning_curve: list
+    settings: OptimizationSettings
+    means: np.ndarray = field(default=None, repr=False, compare=False)
+
+    def as_record(self) -> dict:
+        """JSON-able record (Model.training['optimization'])."""
+        return {'cost_before': float(self.cost_before), 'cost_after': float(self.cost_after),
+                'learning_curve': [float(c) for c in self.learning_curve],
+                'settings': self.settings.as_dict(), 'lds': self.lds.as_dict()}
+
+
+@dataclass(frozen=True)
+class SearchSpace:
+    """The vector the optimizer moves, and how it maps to LDS parameters.
+
+    Attributes
+    ----------
+    formulation : Formulation
+    n_dims : D
+    decoupled : one value per dimension for every parameter
+    """
+
+    formulation: Formulation
+    n_dims: int
+    decoupled: bool
+
+    @property
+    def names(self) -> Tuple[str, ...]:
+        return _PARAMS[self.formulation]
+
+    @property
+    def width(self) -> int:
+        """Entries per parameter: D when decoupled, else 1."""
+        return self.n_dims if self.decoupled else 1
+
+    @property
+    def n_params(self) -> int:
+        return len(self.names) * self.width
+
+    def _per_param(self, values: Dict[str, float]) -> np.ndarray:
+        return np.repeat([values[n] for n in self.names], self.width)
+
+    def initial_mean(self) -> np.ndarray:
+        values = dict(_INITIAL, goal_rate=_INITIAL_GOAL_RATE[self.formulation])
+        return self._per_param(values)
+
+    def initial_std(self) -> np.ndarray:
+        mean = dict(zip(self.names, self.initial_mean()[::self.width]))
+        return self._per_param({n: _STD.get(n, 0.25 * mean[n]) for n in self.names})
+
+    def bounds(self) -> Tuple[np.ndarray, np.ndarray]:
+        mean = dict(zip(self.names, self.initial_mean()[::self.width]))
+        lower = {n: _BOUNDS.get(n, (0.1 * mean[n], 0.0))[0] for n in self.names}
+        upper = {n: _BOUNDS.get(n, (0.0, 2.0 * mean[n]))[1] for n in self.names}
+        return self._per_param(lower), self._per_param(upper)
+
+    def arrays(self, vectors: np.ndarray) -> Dict[str, np.ndarray]:
+        """Vectors (M, P) -> dict of the five LDS parameters, each (M, D)."""
+        vectors = np.asarray(vectors, dtype=float)
+        m = vectors.shape[0]
+        blocks = vectors.reshape(m, len(self.names), self.width)
+        out = {n: np.broadcast_to(blocks[:, i, :], (m, self.n_dims))
+               for i, n in enumerate(self.names)}
+        full = (m, self.n_dims)
+        if 'damping' not in out:
+            out['damping'] = 2.0 * np.sqrt(out['spring_constant'])
+        if 'goal_rate' not in out:
+            out['goal_rate'] = np.full(full, _INITIAL_GOAL_RATE[self.formulation])
+        for name in ('inflection_ratio', 'goal_shape'):
+            if name not in out:
+                out[name] = np.full(full, _INITIAL[name])
+        return out
+
+    def lds(self, vector: np.ndarray) -> LdsParameters:
+        """One vector (P,) -> LdsParameters of shape (D,)."""
+        arrays = self.arrays(np.asarray(vector, dtype=float)[None, :])
+        return LdsParameters(**{n: a[0] for n, a in arrays.items()})
+
+
+def _demo_costs(formulation: Formulation, demos: Sequence[Trajectory],
+                settings: OptimizationSettings) -> list:
+    if not demos:
+        raise ValueError('no demonstrations to optimize on')
+    n_dims = demos[0].n_dims
+    for demo in demos:
+        check_demonstration(demo, n_dims)
+    return [DemoCost(formulation, demo, settings.cost, settings.effective_goal_weight,
+                     settings.integrator) for demo in demos]
+
+
+def lds_cost(formulation, demos: Sequence[Trajectory], lds: LdsParameters,
+             settings: OptimizationSettings = OptimizationSettings()) -> float:
+    """The cost of ``settings.cost`` of LDS parameters (D,), summed over the demonstrations."""
+    formulation = Formulation.parse(formulation)
+    evaluators = _demo_costs(formulation, demos, settings)
+    arrays = {n: getattr(lds, n)[None, :] for n in ('spring_constant', 'damping', 'goal_rate',
+                                                    'inflection_ratio', 'goal_shape')}
+    return float(sum(e.costs(**arrays)[0] for e in evaluators))
+
+
+def optimize_lds(formulation, demos: Sequence[Trajectory], settings: OptimizationSettings,
+                 progress: Optional[Callable[[int, float], None]] = None) -> LdsFit:
+    """Optimize the LDS parameters on ``demos`` (the sum of the per-demonstration costs).
+
+    All demonstrations must have the same number of dimensions; each keeps its own tau,
+    start and goal. ``progress(update, cost_of_mean)`` is called once per update.
+
+    Raises
+    ------
+    ValueError
+        If there is no demonstration, one cannot be fitted, or their dimensions differ.
+    """
+    formulation = Formulation.parse(formulation)
+    evaluators = _demo_costs(formulation, demos, settings)
+    space = SearchSpace(formulation, demos[0].n_dims, bool(settings.decoupled))
+
+    def costs_of(vectors: np.ndarray) -> np.ndarray:
+        arrays = space.arrays(vectors)
+        total = evaluators[0].costs(**arrays)
+        for evaluator in evaluators[1:]:
+            total = total + evaluator.costs(**arrays)
+        return total
+
+    lower, upper = space.bounds()
+    state = optimize.initial_state(space.initial_mean(), space.initial_std(), lower, upper)
+    rng = np.random.default_rng(settings.seed)
+    result = optimize.minimize(costs_of, state, rng, settings.n_updates, settings.n_samples,
+                               settings.eliteness, settings.covariance_decay, progress)
+    curve = [float(c) for c in result.learning_curve]
+    return LdsFit(space.lds(result.mean), curve[0], curve[-1], curve, settings, result.means)
+
+
+def train(formulation, demos: Sequence[Trajectory], settings: OptimizationSettings,
+          n_basis: int = DEFAULT_N_BASIS, intersection_height: float = DEFAULT_INTERSECTION,
+          progress: Optional[Callable[[int, float], None]] = None) -> Tuple[Dmp, LdsFit]:
+    """Two-phase training: optimize the LDS on ``demos``, then fit the forcing term with it.
+
+    The returned Dmp takes tau, start and goal from the first demonstration; its forcing
+    term is fitted on all demonstrations (none when ``n_basis`` is 0).
+    """
+    formulation = Formulation.parse(formulation)
+    fit = optimize_lds(formulation, demos, settings, progress)
+    first = demos[0]
+    dmp = Dmp(formulation, first.duration, first.start, first.goal, fit.lds)
+    if n_basis:
+        dmp = dmp.with_forcing(fit_forcing_term(formulation, fit.lds, demos, n_basis,
+                                                intersection_height))
+    return dmp, fit
