@@ -185,7 +185,8 @@ def run_table2(datasets: str, settings: Table2Settings = Table2Settings()) -> Li
     for formulation in (Formulation.IJS, Formulation.KUL):
         runs = [[batch_errors(formulation, demos, LdsParameters.defaults(
             formulation, demos[0].n_dims), settings) for demos in batches]]
-        rows.append(_row(formulation.value, runs, lds='defaults, coupled'))
+        rows.append(_row(formulation.value, runs, lds='defaults, coupled',
+                         integrator=settings.integrator.value))
     variants = {'authors': [True], 'own': [False], 'both': [True, False]}[settings.sct_endpoints]
     for shared in variants:
         runs = []
@@ -197,9 +198,13 @@ def run_table2(datasets: str, settings: Table2Settings = Table2Settings()) -> Li
                 run.append(batch_errors(Formulation.SCT, demos, lds, settings))
             runs.append(run)
         name = 'sct' if shared or settings.sct_endpoints == 'own' else 'sct_own_endpoints'
+        per_seed = [_row(name, [run], seed=seed) for seed, run in zip(settings.seeds, runs)]
         rows.append(_row(name, runs, lds='optimized, decoupled',
+                         integrator=settings.integrator.value,
                          optimization_endpoints='context 04 for all (authors)' if shared
-                         else 'each demonstration its own', seeds=list(settings.seeds)))
+                         else 'each demonstration its own', seeds=list(settings.seeds),
+                         per_seed=[{k: v for k, v in r.items() if k != 'formulation'}
+                                   for r in per_seed]))
     return rows
 
 
