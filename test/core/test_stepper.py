@@ -1,0 +1,215 @@
+"""The online stepper against the core's offline rollout and its exact ``Dmp.step``."""
+import numpy as np
+import pytest
+
+from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.fitting import fit_dmp
+from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower, slerp
+from dmp_glde_ros.core.trajectory import Trajectory
+
+FORMULATIONS = list(Formulation)
+
+
+def _demo(n_dims=7):
+    t = np.linspace(0.0, 1.2, 121)
+    s = t / t[-1]
+    profile = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+    start = np.linspace(-0.5, 0.4, n_dims)
+    goal = start + np.linspace(0.8, -0.6, n_dims)
+    wiggle = 0.05 * np.sin(2 * np.pi * s)[:, None]
+    return Trajectory.from_positions(t, start + profile[:, None] * (goal - start) + wiggle)
+
+
+@pytest.fixture(scope='module')
+def dmps():
+    demo = _demo()
+    return {f: fit_dmp(f, demo) for f in FORMULATIONS}
+
+
+def _run(stepper, n_steps, goal_changes=None):
+    goal_changes = goal_changes or {}
+    rows = [(stepper.position.copy(), stepper.velocity.copy(), stepper.acceleration.copy())]
+    for i in range(1, n_steps):
+        if i in goal_changes:
+            stepper.set_goal(goal_changes[i])
+        stepper.step()
+        rows.append((stepper.position.copy(), stepper.velocity.copy(),
+                     stepper.acceleration.copy()))
+    return [np.array(x) for x in zip(*rows)]
+
+
+@pytest.mark.parametrize('formulation', FORMULATIONS)
+def test_tick_sequence_equals_offline_rollout(dmps, formulation):
+    dmp = dmps[formulation]
+    dt = 0.01
+    times = dmp.time_grid(dt, 1.5)
+    ref = dmp.rollout(times)
+    stepper = OnlineStepper(dmp, dt)
+    stepper.reset(dmp.start, dmp.goal)
+    y, yd, ydd = _run(stepper, times.size)
+    # The accelerations subtract terms of size k |g| from each other: relative tolerance.
+    np.testing.assert_allclose(y, ref.positions, rtol=0, atol=2e-12)
+    np.testing.assert_allclose(yd, ref.velocities, rtol=0, atol=2e-12)
+    np.testing.assert_allclose(ydd, ref.accelerations, rtol=0,
+                               atol=1e-11 * np.abs(ref.accelerations).max())
+    assert stepper.time == pytest.approx(times[-1], abs=1e-12)
+
+
+@pytest.mark.parametrize('formulation', FORMULATIONS)
+@pytest.mark.parametrize('dt', [0.01, 0.002, 0.001])
+def test_tick_sequence_equals_exact_step(dmps, formulation, dt):
+    """At 500 Hz and 1 kHz the reference is Dmp.step: over 900+ samples the rollout's FFT
+    convolution itself drifts from the exact step by ~1e-8 (reported to the core's owner)."""
+    dmp = dmps[formulation]
+    n = dmp.time_grid(dt, 1.5).size
+    stepper = OnlineStepper(dmp, dt)
+    stepper.reset(dmp.start, dmp.goal)
+    y, yd, ydd = _run(stepper, n)
+    state = dmp.initial_state()
+    ref = [(state.position, dmp.velocity(state), state.acceleration)]
+    for _ in range(n - 1):
+        state = dmp.step(state, dt, dmp.goal)
+        ref.append((state.position, dmp.velocity(state), state.acceleration))
+    ref_y, ref_yd, ref_ydd = (np.array(x) for x in zip(*ref))
+    scale = np.abs(ref_ydd).max()
+    np.testing.assert_allclose(y, ref_y, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(yd, ref_yd, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ydd, ref_ydd, rtol=0, atol=1e-10 * scale)
+
+
+@pytest.mark.parametrize('formulation', FORMULATIONS)
+def test_goal_change_equals_exact_step(dmps, formulation):
+    """Unfiltered, a goal change is exactly Dmp.step with the new goal from that step on."""
+    dmp = dmps[formulation]
+    dt = 0.01
+    new_goal = dmp.goal + 0.3
+    n, switch = 150, 60
+    stepper = OnlineStepper(dmp, dt)
+    stepper.reset(dmp.start, dmp.goal)
+    y, _, ydd = _run(stepper, n, {switch: new_goal})
+    state = dmp.initial_state()
+    ref_y, ref_a = [state.position], [state.acceleration]
+    for i in range(1, n):
+        state = dmp.step(state, dt, new_goal if i >= switch else dmp.goal)
+        ref_y.append(state.position)
+        ref_a.append(state.acceleration)
+    np.testing.assert_allclose(y, np.array(ref_y), rtol=0, atol=1e-11)
+    np.testing.assert_allclose(ydd, np.array(ref_a), rtol=0, atol=1e-9)
+
+
+def _switch_jump(dmp, dt, time_constant, switch=50, n=120):
+    stepper = OnlineStepper(dmp, dt, time_constant)
+    stepper.reset(dmp.start, dmp.goal)
+    y, _, ydd = _run(stepper, n, {switch: dmp.goal + 0.5})
+    jumps = np.abs(np.diff(ydd, axis=0)).max(axis=1)
+    return jumps[switch - 1], np.median(jumps[switch - 10:switch - 1]), y, stepper
+
+
+@pytest.mark.parametrize('formulation', [Formulation.SCT, Formulation.IJS])
+def test_goal_filter_bounds_the_acceleration_jump(dmps, formulation):
+    dmp = dmps[formulation]
+    raw, before, _, _ = _switch_jump(dmp, 0.01, 0.0)
+    filtered, _, y, stepper = _switch_jump(dmp, 0.01, 0.05)
+    # Without the filter the switch tick jumps far more than the ticks before it do.
+    assert raw > 20 * before
+    assert filtered < 0.05 * raw
+    assert np.abs(np.diff(y, axis=0)).max() < 0.05
+    for _ in range(1000):
+        stepper.step()
+    assert not stepper.filter_active
+    np.testing.assert_allclose(stepper.filtered_goal, dmp.goal + 0.5, atol=0)
+    np.testing.assert_allclose(stepper.position, dmp.goal + 0.5, atol=1e-6)
+
+
+def test_kul_is_never_filtered(dmps):
+    dmp = dmps[Formulation.KUL]
+    raw, _, y_raw, _ = _switch_jump(dmp, 0.01, 0.0)
+    filtered, _, y_f, _ = _switch_jump(dmp, 0.01, 0.05)
+    assert filtered == raw
+    np.testing.assert_array_equal(y_raw, y_f)
+
+
+def test_runs_past_its_tables_and_converges(dmps):
+    dmp = dmps[Formulation.SCT]
+    stepper = OnlineStepper(dmp, 0.01)
+    stepper.reset(dmp.start, dmp.goal)
+    for _ in range(int(5 * dmp.tau / 0.01)):
+        stepper.step()
+    np.testing.assert_allclose(stepper.position, dmp.goal, atol=1e-6)
+    assert np.all(np.isfinite(stepper.acceleration))
+
+
+def test_plan_does_not_move_the_stepper(dmps):
+    dmp = dmps[Formulation.SCT]
+    stepper = OnlineStepper(dmp, 0.01, 0.05)
+    stepper.reset(dmp.start, dmp.goal)
+    for _ in range(30):
+        stepper.step()
+    before = stepper.position.copy()
+    times, y, _, _, prog = stepper.plan(40)
+    np.testing.assert_array_equal(stepper.position, before)
+    for i in range(40):
+        stepper.step()
+        np.testing.assert_array_equal(stepper.position, y[i])
+    assert times[0] == pytest.approx(0.31)
+    assert np.all(np.diff(prog) >= 0)
+
+
+def test_restart_with_velocity():
+    lds = LdsParameters.defaults(Formulation.SCT, 2)
+    dmp = Dmp(Formulation.SCT, 1.0, np.zeros(2), np.ones(2), lds)
+    stepper = OnlineStepper(dmp, 0.01)
+    stepper.reset([0.2, 0.1], [1.0, 1.0], velocity=[0.5, -0.5])
+    np.testing.assert_array_equal(stepper.velocity, [0.5, -0.5])
+    stepper.step()
+    assert stepper.position[0] > 0.2 and stepper.position[1] < 0.1
+
+
+@pytest.mark.parametrize('bad', [[1.0], [np.nan, 0.0], [np.inf, 1.0]])
+def test_bad_goal_is_refused(bad):
+    lds = LdsParameters.defaults(Formulation.SCT, 2)
+    stepper = OnlineStepper(Dmp(Formulation.SCT, 1.0, np.zeros(2), np.ones(2), lds), 0.01)
+    stepper.reset(np.zeros(2), np.ones(2))
+    with pytest.raises(ValueError, match='goal'):
+        stepper.set_goal(bad)
+    np.testing.assert_array_equal(stepper.goal, [1.0, 1.0])
+
+
+def test_bad_construction():
+    lds = LdsParameters.defaults(Formulation.SCT, 2)
+    dmp = Dmp(Formulation.SCT, 1.0, np.zeros(2), np.ones(2), lds)
+    with pytest.raises(ValueError, match='dt'):
+        OnlineStepper(dmp, 0.0)
+    with pytest.raises(ValueError, match='goal_filter_time_constant'):
+        OnlineStepper(dmp, 0.01, -1.0)
+    with pytest.raises(ValueError, match='reset'):
+        OnlineStepper(dmp, 0.01).step()
+
+
+def test_slerp_is_normalized_and_hits_its_ends():
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q0, q1 = (q / np.linalg.norm(q) for q in rng.normal(size=(2, 4)))
+        for f in np.linspace(0, 1, 7):
+            assert np.linalg.norm(slerp(q0, q1, f)) == pytest.approx(1.0, abs=1e-12)
+        sign = 1.0 if np.dot(q0, q1) >= 0 else -1.0
+        np.testing.assert_allclose(slerp(q0, q1, 0.0), q0, atol=1e-12)
+        np.testing.assert_allclose(slerp(q0, q1, 1.0), sign * q1, atol=1e-12)
+    half = slerp([0, 0, 0, 1], [0, 0, 1, 0], 0.5)  # half of 180 deg about z
+    np.testing.assert_allclose(half, [0, 0, np.sqrt(0.5), np.sqrt(0.5)], atol=1e-12)
+
+
+def test_orientation_follows_goal_changes_continuously():
+    follower = OrientationFollower([0, 0, 0, 1], [0, 0, np.sin(0.25), np.cos(0.25)], 0.2)
+    previous = np.array(follower.at(0.5))
+    follower.set_goal([0, 0, np.sin(0.75), np.cos(0.75)])
+    steps = []
+    for _ in range(200):
+        follower.step()
+        q = np.array(follower.at(0.5))
+        steps.append(np.linalg.norm(q - previous))
+        previous = q
+    assert max(steps) < 0.05
+    np.testing.assert_allclose(previous, [0, 0, np.sin(0.375), np.cos(0.375)], atol=1e-9)
+    with pytest.raises(ValueError, match='goal orientation'):
+        follower.set_goal([0, 0, 0, 0])
