@@ -10,9 +10,13 @@ only when a message's name list differs from the previous one.
 """
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence
+import struct
+from typing import Any, Optional, Sequence, Tuple
 
 import numpy as np
+
+_U32 = struct.Struct('<I')
+_STAMP = struct.Struct('<iI')
 
 
 class JointStateSelector:
@@ -60,6 +64,13 @@ class JointStateSelector:
                 f'JointState is missing joint(s) {missing}; it has {list(msg_names)}')
         return np.array([where[n] for n in self._names], dtype=np.intp)
 
+    def index_for(self, names: Sequence[str]) -> Optional[np.ndarray]:
+        """Indices (D,) of the selected joints in ``names``, or None if none is present."""
+        if names != self._last_msg_names:
+            self._index = self._update_index(names)
+            self._last_msg_names = list(names)
+        return self._index
+
     def select(self, msg: Any, field: str = 'position') -> Optional[np.ndarray]:
         """Values of ``field`` for the selected joints, shape (D,), or ``None``.
 
@@ -81,16 +92,85 @@ class JointStateSelector:
         """
         names = msg.name
         # List equality on a handful of short strings is far cheaper than rebuilding the map.
-        if names != self._last_msg_names:
-            self._index = self._update_index(names)
-            self._last_msg_names = list(names)
-        if self._index is None:
+        index = self.index_for(names)
+        if index is None:
             return None
         values = np.asarray(getattr(msg, field), dtype=float)
         if values.shape[0] != len(names):
             raise ValueError(
                 f'JointState.{field} has {values.shape[0]} values for {len(names)} names')
-        return values[self._index]
+        return values[index]
+
+
+class JointStateCdrDecoder:
+    """Stamp and selected positions straight from the CDR bytes of a JointState.
+
+    A bag reader only needs ``header.stamp`` and ``position``; decoding those two fields
+    from the serialized bytes skips building the whole message object (names, velocity,
+    effort), which is most of the cost of reading a large bag. The name list is parsed only
+    when its bytes differ from the previous message's.
+
+    Parameters
+    ----------
+    joint_names : as for `JointStateSelector`.
+    """
+
+    def __init__(self, joint_names: Optional[Sequence[str]] = None) -> None:
+        self.selector = JointStateSelector(joint_names)
+        self._names_bytes: Optional[bytes] = None
+        self._n_names = 0
+        self._index: Optional[np.ndarray] = None
+
+    @property
+    def joint_names(self) -> tuple:
+        return self.selector.joint_names
+
+    def decode(self, raw: bytes | memoryview) -> Optional[Tuple[int, Optional[np.ndarray]]]:
+        """``(stamp_ns, positions (D,) or None)`` of one serialized JointState.
+
+        Returns None (the caller then deserializes the message the ordinary way) for
+        big-endian data. Positions are None when the message has none of the selected
+        joints.
+
+        Raises
+        ------
+        ValueError
+            If the message has only some of the joints or fewer positions than names.
+        struct.error, UnicodeDecodeError
+            If the bytes are not a JointState (truncated or corrupted data).
+        """
+        if raw[1] != 1:
+            return None
+        # Offsets are relative to the CDR payload, which starts after a 4-byte header.
+        sec, nanosec = _STAMP.unpack_from(raw, 4)
+        pos = 12 + _U32.unpack_from(raw, 12)[0]     # past frame_id (length incl. NUL)
+        pos = (pos + 3) & ~3
+        start = pos
+        cached = self._names_bytes
+        if cached is not None and raw[start + 4:start + 4 + len(cached)] == cached:
+            pos += len(cached)
+        else:
+            count = _U32.unpack_from(raw, 4 + pos)[0]
+            pos += 4
+            names = []
+            for _ in range(count):
+                pos = (pos + 3) & ~3
+                length = _U32.unpack_from(raw, 4 + pos)[0]
+                names.append(bytes(raw[8 + pos:8 + pos + length - 1]).decode())
+                pos += 4 + length
+            self._names_bytes = bytes(raw[start + 4:pos + 4])
+            self._n_names = count
+            self._index = self.selector.index_for(names)
+        index = self._index
+        if index is None:
+            return sec * 1_000_000_000 + nanosec, None
+        pos = (pos + 3) & ~3
+        n = _U32.unpack_from(raw, 4 + pos)[0]
+        if n != self._n_names:
+            raise ValueError(f'JointState.position has {n} values for {self._n_names} names')
+        pos = (pos + 4 + 7) & ~7
+        values = np.frombuffer(raw, dtype='<f8', count=n, offset=4 + pos)
+        return sec * 1_000_000_000 + nanosec, values[index]
 
 
 def joint_positions(msg: Any, joint_names: Optional[Sequence[str]] = None) -> np.ndarray:

@@ -19,7 +19,7 @@ from typing import Dict, Iterator, List, Optional, Sequence
 import numpy as np
 
 from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore  # noqa: F401 (API)
-from msg_adapters.joint_state import JointStateSelector
+from msg_adapters.joint_state import JointStateCdrDecoder
 from msg_adapters.joint_trajectory import joint_trajectory_to_arrays
 from msg_adapters.pose import pose_to_arrays
 from msg_adapters.tf import TfChainSampler
@@ -212,18 +212,24 @@ def _empty(path, topic) -> ValueError:
 def _read_joint_states(reader, conns, count, path, topic, joint_names, time_base
                        ) -> RecordedStream:
     deserialize = jazzy_typestore().deserialize_cdr
-    selector = JointStateSelector(joint_names)
+    decoder = JointStateCdrDecoder(joint_names)
+    decode = decoder.decode
     capacity = max(count, 16)
     header_ns = np.empty(capacity, dtype=np.int64)
     receive_ns = np.empty(capacity, dtype=np.int64)
     positions = None
     k = skipped = 0
     for i, (_, stamp_ns, raw) in enumerate(_messages(reader, conns, path)):
-        msg = deserialize(raw, JOINT_STATE)
         try:
-            row = selector.select(msg)
+            decoded = decode(raw)
+            if decoded is None:  # big-endian CDR: take the general path
+                msg = deserialize(raw, JOINT_STATE)
+                stamp = msg.header.stamp
+                decoded = (stamp.sec * 1_000_000_000 + stamp.nanosec,
+                           decoder.selector.select(msg))
         except ValueError as exc:
             raise ValueError(f'{topic} message {i}: {exc}') from None
+        row = decoded[1]
         if row is None:
             skipped += 1
             continue
@@ -234,18 +240,17 @@ def _read_joint_states(reader, conns, count, path, topic, joint_names, time_base
             header_ns = np.concatenate([header_ns, np.empty_like(header_ns)])
             receive_ns = np.concatenate([receive_ns, np.empty_like(receive_ns)])
         positions[k] = row
-        stamp = msg.header.stamp
-        header_ns[k] = stamp.sec * 1_000_000_000 + stamp.nanosec
+        header_ns[k] = decoded[0]
         receive_ns[k] = stamp_ns
         k += 1
     if positions is None:
         if skipped:
             raise ValueError(f'no message on {topic!r} has any of the joints '
-                             f'{list(selector.joint_names)}')
+                             f'{list(decoder.joint_names)}')
         raise _empty(path, topic)
     times, base, origin = _choose_times(header_ns[:k], receive_ns[:k], time_base)
     return RecordedStream(topic, JOINT_STATE, times, positions[:k].copy(), None,
-                          selector.joint_names, '', base, origin, skipped)
+                          decoder.joint_names, '', base, origin, skipped)
 
 
 def _read_poses(reader, conns, count, path, topic, time_base) -> RecordedStream:

@@ -135,3 +135,29 @@ def test_stamps():
     assert ns_to_sec_nanosec(3_000_000_007) == (3, 7)
     with pytest.raises(ValueError, match='non-negative'):
         ns_to_sec_nanosec(-1)
+
+
+def test_cdr_decoder_agrees_with_full_deserialization():
+    from msg_adapters.joint_state import JointStateCdrDecoder
+
+    store = jazzy_typestore()
+    decoder = JointStateCdrDecoder(['b', 'a'])
+    reference = JointStateSelector(['b', 'a'])
+    cases = [(['a', 'b'], 'base'), (['a', 'b'], ''), (['b', 'a', 'joint_long_name'], 'xy'),
+             (['b', 'a', 'joint_long_name'], 'xy'), (['a', 'b'], 'frame_1234567')]
+    for k, (names, frame) in enumerate(cases):
+        msg = to_rosbags(build_joint_state(names, RNG.normal(size=len(names)),
+                                           RNG.normal(size=len(names)),
+                                           stamp_ns=10**9 * k + 123, frame_id=frame))
+        raw = store.serialize_cdr(msg, 'sensor_msgs/msg/JointState')
+        stamp, values = decoder.decode(raw)
+        assert stamp == 10**9 * k + 123
+        np.testing.assert_array_equal(values, reference.select(msg))
+    gripper = to_rosbags(build_joint_state(['g'], [0.1]))
+    assert decoder.decode(store.serialize_cdr(gripper, 'sensor_msgs/msg/JointState'))[1] is None
+    big = store.serialize_cdr(msg, 'sensor_msgs/msg/JointState', little_endian=False)
+    assert decoder.decode(big) is None  # the caller falls back to deserialize_cdr
+    short = to_rosbags(build_joint_state(['a', 'b'], [1.0, 2.0]))
+    short.position = np.array([1.0])
+    with pytest.raises(ValueError, match='1 values for 2 names'):
+        decoder.decode(store.serialize_cdr(short, 'sensor_msgs/msg/JointState'))
