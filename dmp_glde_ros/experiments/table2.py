@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
+import enum
 import json
 import os
 from typing import Dict, List, Sequence
@@ -45,6 +46,14 @@ RULE = 'x_at_max_z'
 GOAL_DEAD_ZONE = 0.001
 
 
+class OptimizationEndpoints(enum.Enum):
+    """Start and goal of the rollouts in SCT's joint LDS optimization."""
+
+    AUTHORS = 'authors'  # context 04's for every demonstration (the authors' code)
+    OWN = 'own'          # each demonstration its own (core.training.optimize_lds)
+    BOTH = 'both'        # one row each
+
+
 @dataclass(frozen=True)
 class Table2Settings:
     """Settings of the experiment (defaults: the authors')."""
@@ -52,7 +61,7 @@ class Table2Settings:
     integrator: Integrator = Integrator.EULER
     seeds: tuple = (0, 1, 2)
     batches: tuple = (0, 1, 2, 3)
-    sct_endpoints: str = 'both'          # 'authors', 'own' or 'both'
+    sct_endpoints: OptimizationEndpoints = OptimizationEndpoints.BOTH
     n_updates: int = 50
     n_samples: int = 10
     covariance_decay: float = 0.95
@@ -187,7 +196,8 @@ def run_table2(datasets: str, settings: Table2Settings = Table2Settings()) -> Li
             formulation, demos[0].n_dims), settings) for demos in batches]]
         rows.append(_row(formulation.value, runs, lds='defaults, coupled',
                          integrator=settings.integrator.value))
-    variants = {'authors': [True], 'own': [False], 'both': [True, False]}[settings.sct_endpoints]
+    variants = {OptimizationEndpoints.AUTHORS: [True], OptimizationEndpoints.OWN: [False],
+                OptimizationEndpoints.BOTH: [True, False]}[settings.sct_endpoints]
     for shared in variants:
         runs = []
         for seed in settings.seeds:
@@ -197,7 +207,8 @@ def run_table2(datasets: str, settings: Table2Settings = Table2Settings()) -> Li
                 lds = optimize_sct(train, settings, seed, shared)
                 run.append(batch_errors(Formulation.SCT, demos, lds, settings))
             runs.append(run)
-        name = 'sct' if shared or settings.sct_endpoints == 'own' else 'sct_own_endpoints'
+        name = 'sct' if shared or settings.sct_endpoints is OptimizationEndpoints.OWN \
+            else 'sct_own_endpoints'
         per_seed = [_row(name, [run], seed=seed) for seed, run in zip(settings.seeds, runs)]
         rows.append(_row(name, runs, lds='optimized, decoupled',
                          integrator=settings.integrator.value,
@@ -224,7 +235,8 @@ def run(args: argparse.Namespace) -> int:
     if args.n_updates < 1:
         raise ValueError(f'--n-updates must be >= 1, got {args.n_updates}')
     settings = Table2Settings(integrator=Integrator(args.integrator), seeds=args.seeds,
-                              batches=args.batches, sct_endpoints=args.sct_endpoints,
+                              batches=args.batches,
+                              sct_endpoints=OptimizationEndpoints(args.sct_endpoints),
                               n_updates=args.n_updates, forcing_fit=ForcingFit(args.forcing_fit),
                               endpoints=Endpoints(args.endpoints))
     rows = run_table2(args.datasets, settings)
@@ -252,7 +264,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument('--seeds', type=_ints, default=(0, 1, 2), metavar='S,S,..',
                    help='seeds of the SCT optimization; the row averages them (default 0,1,2)')
     p.add_argument('--batches', type=_ints, default=(0, 1, 2, 3), metavar='B,B,..')
-    p.add_argument('--sct-endpoints', choices=('authors', 'own', 'both'), default='both',
+    p.add_argument('--sct-endpoints', choices=[e.value for e in OptimizationEndpoints],
+                   default='both',
                    help="SCT optimization: every rollout from context 04's start to its goal "
                    "as in the authors' code, each demo its own, or both rows (default)")
     p.add_argument('--n-updates', type=int, default=50, help='PI^BB updates (default 50)')

@@ -1,0 +1,102 @@
+"""Gaussian-process regression with an RBF kernel, for task parameter -> DMP (parametric DMPs).
+
+k(q, q') = c exp(-0.5 |q - q'|^2 / l^2), c the maximum covariance, l the length scale in the
+task parameter's units; posterior mean k(q, Q) K^-1 (Y - m) + m with the exact inverse of the
+Gram matrix K (plus optional noise on its diagonal). Without noise the GP reproduces the
+training outputs at the training inputs, as the authors' FunctionApproximatorGPR does.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+DEFAULT_MAX_COVARIANCE = 1.0
+DEFAULT_LENGTH_SCALE = 0.07
+
+
+def as_task_parameters(values, n_params: Optional[int] = None, name: str = 'task parameter'
+                       ) -> np.ndarray:
+    """Task parameters as a float array (M, P) (a scalar or (P,) becomes one row).
+
+    Raises
+    ------
+    ValueError
+        If a value is not a number, is NaN/inf, or the row size is not ``n_params``.
+    """
+    try:
+        arr = np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be numbers, got {values!r:.80}') from None
+    if arr.ndim == 0:
+        arr = arr.reshape(1, 1)
+    elif arr.ndim == 1:
+        arr = arr.reshape(1, -1) if n_params is None or arr.size == n_params else arr[:, None]
+    if arr.ndim != 2 or arr.size == 0:
+        raise ValueError(f'{name} must be a number, a vector or a list of vectors, got shape '
+                         f'{arr.shape}')
+    if n_params is not None and arr.shape[1] != n_params:
+        raise ValueError(f'{name} must have {n_params} value(s), got {arr.shape[1]}')
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f'{name} contains NaN or inf: {arr.tolist()}')
+    return arr
+
+
+@dataclass(frozen=True)
+class GaussianProcess:
+    """GP regression q (P,) -> y (Q,) with an RBF kernel; exact inverse of the Gram matrix.
+
+    Attributes
+    ----------
+    inputs : (M, P) training task parameters
+    outputs : (M, Q) training outputs
+    max_covariance : c of the kernel (> 0)
+    length_scale : l of the kernel, task-parameter units (> 0)
+    noise : variance added to the Gram matrix's diagonal (0: interpolate exactly)
+    prior_mean : (Q,) prior mean (zeros in the authors' GPR)
+    """
+
+    inputs: np.ndarray
+    outputs: np.ndarray
+    max_covariance: float = DEFAULT_MAX_COVARIANCE
+    length_scale: float = DEFAULT_LENGTH_SCALE
+    noise: float = 0.0
+    prior_mean: Optional[np.ndarray] = None
+
+    def __post_init__(self) -> None:
+        x = as_task_parameters(self.inputs, name='GP inputs')
+        y = np.array(self.outputs, dtype=float)
+        y = y.reshape(len(y), -1) if y.ndim != 2 else y
+        if y.shape[0] != x.shape[0] or not np.all(np.isfinite(y)):
+            raise ValueError(f'GP outputs must be finite with {x.shape[0]} rows, got {y.shape}')
+        for name in ('max_covariance', 'length_scale'):
+            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0):
+                raise ValueError(f'GP {name} must be positive, got {getattr(self, name)!r}')
+        if not (np.isfinite(self.noise) and self.noise >= 0):
+            raise ValueError(f'GP noise must be >= 0, got {self.noise!r}')
+        mean = np.zeros(y.shape[1]) if self.prior_mean is None else np.array(
+            self.prior_mean, dtype=float).reshape(-1)
+        if mean.shape != (y.shape[1],):
+            raise ValueError(f'GP prior_mean must have {y.shape[1]} entries')
+        gram = self.kernel(x, x) + self.noise * np.eye(len(x))
+        if self.noise == 0.0 and np.linalg.cond(gram) > 1e12:
+            raise ValueError('the task parameters are (nearly) identical for two '
+                             'demonstrations; give distinct parameters or a GP noise > 0')
+        alpha = np.linalg.solve(gram, y - mean)
+        for name, value in (('inputs', x), ('outputs', y), ('prior_mean', mean),
+                            ('_alpha', alpha)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    def kernel(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """k(a_i, b_j) for (M, P) and (K, P) -> (M, K)."""
+        sq = np.sum((a[:, None, :] - b[None, :, :]) ** 2, axis=-1)
+        return self.max_covariance * np.exp(-0.5 * sq / self.length_scale ** 2)
+
+    def predict(self, query) -> np.ndarray:
+        """Posterior mean at task parameters (K, P) or (P,) -> (K, Q) or (Q,)."""
+        q = np.asarray(query, dtype=float)
+        rows = as_task_parameters(q, self.inputs.shape[1])
+        out = self.prior_mean + self.kernel(rows, self.inputs) @ self._alpha
+        return out[0] if q.ndim <= 1 and rows.shape[0] == 1 else out
