@@ -1,0 +1,102 @@
+"""Figures of trained models. matplotlib is optional: it is imported inside the functions, so
+the package (and the nodes) work without it; a missing matplotlib raises ImportError there.
+"""
+from __future__ import annotations
+
+import os
+from typing import Sequence
+
+import numpy as np
+
+from dmp_glde_ros.core.fitting import demo_grid
+from dmp_glde_ros.core.model_io import Model
+from dmp_glde_ros.core.trajectory import Trajectory
+
+
+def _reproduce(model: Model, demo: Trajectory) -> Trajectory:
+    """The model played from the demonstration's start to its goal over its duration."""
+    dmp = model.dmp.with_tau(demo.duration)
+    return dmp.rollout(demo_grid(demo), start=demo.start, goal=demo.goal)
+
+
+def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
+                    path: str | os.PathLike, title: str = '') -> str:
+    """Write a PNG comparing demonstrations with their reproductions, before and after LDS
+    optimization.
+
+    Rows: position, velocity, acceleration, forcing-term weights; one column per dimension.
+    Each demonstration is drawn in black, its reproduction by ``before`` (default LDS
+    parameters, own forcing term) dashed and by ``after`` (optimized LDS) solid. The weights
+    row shows each dimension's weights over the basis index for both models.
+
+    Parameters
+    ----------
+    demos : demonstrations of D dimensions (SI units)
+    before, after : models of D dimensions
+    path : PNG file to write (written to a temporary name, then renamed)
+
+    Returns
+    -------
+    The path written.
+
+    Raises
+    ------
+    ImportError
+        If matplotlib is not installed.
+    ValueError
+        If there is no demonstration or the dimensions disagree.
+    """
+    from matplotlib.figure import Figure  # no pyplot: safe off the main thread, no GUI
+
+    if not demos:
+        raise ValueError('no demonstrations to plot')
+    n_dims = demos[0].n_dims
+    if before.dmp.n_dims != n_dims or after.dmp.n_dims != n_dims:
+        raise ValueError(f'models and demonstrations disagree on dimensions ({n_dims})')
+    names = list(after.names) or [f'dim {i}' for i in range(n_dims)]
+    rmse_before = before.training.get('position_rmse', [])
+    rmse_after = after.training.get('position_rmse', [])
+    fig = Figure(figsize=(2.6 * n_dims + 1.0, 9.0))
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.06, top=0.92, wspace=0.35, hspace=0.3)
+    axes = fig.subplots(4, n_dims, squeeze=False)
+    rows = ('position', 'velocity', 'acceleration')
+    for demo in demos:
+        repro = {'before': _reproduce(before, demo), 'after': _reproduce(after, demo)}
+        for r, attr in enumerate(('positions', 'velocities', 'accelerations')):
+            for d in range(n_dims):
+                ax = axes[r, d]
+                ax.plot(demo.times - demo.times[0], getattr(demo, attr)[:, d], color='black',
+                        lw=1.0)
+                ax.plot(repro['before'].times, getattr(repro['before'], attr)[:, d],
+                        color='tab:blue', ls='--', lw=1.0)
+                ax.plot(repro['after'].times, getattr(repro['after'], attr)[:, d],
+                        color='tab:red', lw=1.0)
+    for d in range(n_dims):
+        axes[0, d].set_title(names[d])
+        axes[2, d].set_xlabel('t [s]')
+        for model, style, label in ((before, dict(color='tab:blue', ls='--'), 'default LDS'),
+                                    (after, dict(color='tab:red'), 'optimized LDS')):
+            if model.dmp.forcing is not None:
+                w = model.dmp.forcing.weights[d]
+                axes[3, d].plot(np.arange(w.size), w, marker='o', ms=3, label=label, **style)
+        axes[3, d].set_xlabel('basis function')
+    for r, name in enumerate(rows + ('weights',)):
+        axes[r, 0].set_ylabel(name)
+    axes[3, 0].legend(fontsize='small')
+
+    def mean(values):
+        return f'{np.mean(values):.3g}' if len(values) else 'n/a'
+
+    fig.suptitle(title or (f'{len(demos)} demonstration(s) (black); reproduction with\n'
+                           f'default LDS (blue dashed, position RMSE {mean(rmse_before)}) and '
+                           f'optimized LDS (red, {mean(rmse_after)})'))
+    path = os.fspath(path)
+    root, ext = os.path.splitext(path)
+    tmp = f'{root}.tmp{os.getpid()}{ext or ".png"}'
+    try:
+        fig.savefig(tmp, dpi=80, format='png')
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path

@@ -1,0 +1,331 @@
+"""The trainer node with real rclpy: ~/train, the latched model, bad input, refusal, recording.
+
+Each test owns a Context; the trainer and a client node spin in a MultiThreadedExecutor on a
+background thread, as in a running system.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+import shutil
+import threading
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
+from dmp_glde_ros.nodes import params
+from dmp_glde_ros.nodes.trainer import SCHEMA, TrainerNode
+
+REPO = Path(__file__).resolve().parents[2]
+JOINT_BAG = str(REPO / 'bags' / 'joint_demos')
+CART_BAG = str(REPO / 'bags' / 'cartesian_demos')
+JOINTS = [f'joint{i}' for i in range(1, 8)]
+# Few optimizer updates: the tests check the node, not the optimizer.
+FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
+
+
+KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
+
+
+def typed(name: str, value) -> Parameter:
+    """A parameter of the schema's type (rclpy cannot infer the type of an empty list)."""
+    return Parameter(name, KINDS[name], value)
+
+
+class Graph:
+    """A trainer and a client node spinning on a background MultiThreadedExecutor."""
+
+    def __init__(self, tmp_path: Path, **overrides) -> None:
+        self.ctx = Context()
+        rclpy.init(context=self.ctx)
+        values = dict(FAST, bag_paths=[JOINT_BAG], topic='/joint_states',
+                      model_path=str(tmp_path / 'model.json'))
+        values.update(overrides)
+        self.trainer = TrainerNode(context=self.ctx, parameter_overrides=[
+            typed(k, v) for k, v in values.items()])
+        self.client = rclpy.create_node('trainer_test_client', context=self.ctx)
+        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
+        self.executor.add_node(self.trainer)
+        self.executor.add_node(self.client)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+        self.clients = {name: self.client.create_client(Trigger, f'/trainer/{name}')
+                        for name in ('train', 'record_start', 'record_stop')}
+
+    def call_async(self, name: str):
+        client = self.clients[name]
+        assert client.wait_for_service(timeout_sec=10.0), f'/trainer/{name} not available'
+        return client.call_async(Trigger.Request())
+
+    def call(self, name: str, timeout: float = 60.0) -> Trigger.Response:
+        return wait(self.call_async(name), timeout)
+
+    def set(self, **values) -> None:
+        results = self.trainer.set_parameters([typed(k, v) for k, v in values.items()])
+        assert all(r.successful for r in results), [r.reason for r in results]
+
+    def latched_model(self, timeout: float = 10.0) -> str:
+        """The model text a subscriber created now receives on /trainer/model."""
+        got = []
+        sub = self.client.create_subscription(String, '/trainer/model',
+                                              lambda m: got.append(m.data), LATCHED)
+        deadline = time.monotonic() + timeout
+        while not got and time.monotonic() < deadline:
+            time.sleep(0.02)
+        self.client.destroy_subscription(sub)
+        assert got, 'no model received on the latched topic'
+        return got[-1]
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.thread.join(timeout=5.0)
+        self.trainer.destroy_node()
+        self.client.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+
+
+def wait(future, timeout: float = 60.0):
+    deadline = time.monotonic() + timeout
+    while not future.done():
+        assert time.monotonic() < deadline, 'service call timed out'
+        time.sleep(0.01)
+    return future.result()
+
+
+@pytest.fixture
+def graph(tmp_path):
+    g = Graph(tmp_path)
+    yield g
+    g.close()
+
+
+def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
+    graph.set(report=True)
+    reply = graph.call('train')
+    assert reply.success, reply.message
+    assert 'trained on 3 demonstration(s)' in reply.message
+    assert str(tmp_path / 'model.json') in reply.message
+    assert '\n' not in reply.message
+    text = (tmp_path / 'model.json').read_text()
+    assert graph.latched_model() == text  # a subscriber created after training gets it
+    model = model_io.loads(text)
+    assert model.space is model_io.Space.JOINT
+    assert list(model.names) == JOINTS
+    record = model.training
+    assert len(record['demonstrations']) == 3
+    assert all(d['bag'] == JOINT_BAG for d in record['demonstrations'])
+    assert record['segments'] == [0, 1, 2]
+    assert len(record['position_rmse']) == 3
+    # Three different reaches (up to 1.3 rad) share one forcing term: a compromise, but a
+    # broken pipeline (wrong tau, start or goal) is off by much more.
+    assert max(record['position_rmse']) < 0.6
+    assert record['optimization']['optimized'] is True
+    assert ' -> ' in reply.message
+    assert (tmp_path / 'model.report.png').stat().st_size > 10_000
+
+
+def test_cartesian_bag_and_segment_selection(graph, tmp_path):
+    graph.set(bag_paths=[CART_BAG], topic='/demo_pose', segments=[1], optimize_lds=False)
+    reply = graph.call('train')
+    assert reply.success, reply.message
+    assert 'trained on 1 demonstration(s)' in reply.message
+    model = model_io.load(tmp_path / 'model.json')
+    assert model.space is model_io.Space.CARTESIAN
+    assert model.frame_id == 'base_link'
+    assert model.start_orientation is not None and model.goal_orientation is not None
+    assert model.training['segments'] == [1]
+    assert model.training['optimization'] == {'optimized': False}
+
+
+def _short_bag(path: Path, n: int) -> str:
+    with BagRecorder(path) as bag:
+        bag.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        for i in range(n):
+            msg = JointState(name=['a'], position=[0.1 * i])
+            msg.header.stamp.sec = 1000
+            msg.header.stamp.nanosec = i * 10_000_000
+            bag.write('/joint_states', 1000 * 10**9 + i * 10_000_000, msg)
+    return str(path)
+
+
+def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp_path):
+    not_a_bag = tmp_path / 'notes.txt'
+    not_a_bag.write_text('hello\n')
+    empty_dir = tmp_path / 'empty'
+    empty_dir.mkdir()
+    corrupted = tmp_path / 'corrupted'
+    shutil.copytree(JOINT_BAG, corrupted)
+    db = corrupted / 'joint_demos.db3'
+    db.write_bytes(db.read_bytes()[:3000])
+    short = _short_bag(tmp_path / 'short', 5)
+    cases = [
+        (dict(bag_paths=[]), 'bag_paths is empty'),
+        (dict(bag_paths=[str(tmp_path / 'missing')]), 'does not exist'),
+        (dict(bag_paths=[str(not_a_bag)]), 'is not a bag'),
+        (dict(bag_paths=[str(empty_dir)]), 'not a bag'),
+        (dict(bag_paths=[str(corrupted)]), 'corrupted'),
+        (dict(topic='/absent'), "topic '/absent' is not in bag"),
+        (dict(topic='/chatter'), 'cannot be a demonstration'),
+        (dict(bag_paths=[short], joint_names=[]), 'samples'),
+        (dict(joint_names=['joint1', 'wrist_9']), 'wrist_9'),
+        (dict(bag_paths=[CART_BAG], topic='/tf', parent_frame='base_link',
+              child_frame='gripper_x'), 'gripper_x'),
+        (dict(segments=[7]), 'out of range'),
+        (dict(model_path=str(tmp_path / 'no' / 'model.json')), 'does not exist'),
+        (dict(parent_frame='base_link'), 'parent_frame and child_frame'),
+    ]
+    defaults = dict(bag_paths=[JOINT_BAG], topic='/joint_states', joint_names=JOINTS,
+                    parent_frame='', child_frame='', segments=[0],
+                    model_path=str(tmp_path / 'model.json'))
+    for values, expected in cases:
+        graph.set(**dict(defaults, **values))
+        reply = graph.call('train')
+        assert not reply.success, values
+        assert expected in reply.message, (values, reply.message)
+        assert 'Traceback' not in reply.message
+    assert not (tmp_path / 'model.json').exists()
+    # Invalid values never reach the node: the parameter change itself is refused.
+    for name, value in (('formulation', 'dmp2000'), ('n_basis', 0), ('cost', 'jerk')):
+        result = graph.trainer.set_parameters([Parameter(name, value=value)])[0]
+        assert not result.successful and name in result.reason
+    graph.set(**defaults)
+    reply = graph.call('train')
+    assert reply.success, reply.message
+    assert 'trained on 1 demonstration(s)' in reply.message
+
+
+def test_second_train_while_one_runs_is_refused(graph):
+    graph.set(n_updates=30, n_samples=10)
+    events = []
+    graph.client.create_subscription(String, '/trainer/progress',
+                                     lambda m: events.append(json.loads(m.data)), RELIABLE)
+    time.sleep(0.3)  # let the progress subscription match
+    first = graph.call_async('train')
+    deadline = time.monotonic() + 10.0
+    while not events and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert events and not first.done()
+    second = graph.call('train', timeout=10.0)  # answered while the first one runs
+    assert not second.success
+    assert 'still running' in second.message
+    assert not first.done()
+    reply = wait(first)
+    assert reply.success, reply.message
+    time.sleep(0.2)
+    stages = [e.get('stage') for e in events]
+    assert stages[0] == 'loading' and stages[-1] == 'done'
+    updates = [e for e in events if 'update' in e]
+    assert [e['update'] for e in updates] == list(range(31))  # 30 updates + final mean
+    assert all(np.isfinite(e['cost']) for e in updates)
+
+
+def _reach(t: np.ndarray) -> np.ndarray:
+    s = np.clip((t - 0.5) / 1.2, 0.0, 1.0)
+    shape = 10 * s**3 - 15 * s**4 + 6 * s**5
+    return np.outer(shape, [0.8, -0.4]) + [0.1, 0.2]
+
+
+def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
+    graph.set(bag_paths=[], topic='/demo_joints', joint_names=[])
+    assert not graph.call('record_stop').success  # not recording yet
+    publisher = graph.client.create_publisher(JointState, '/demo_joints', RELIABLE)
+    reply = graph.call('record_start')
+    assert reply.success, reply.message
+    refused = graph.call('record_start')
+    assert not refused.success and 'already recording' in refused.message
+    time.sleep(0.5)  # the recorder's subscription matches the publisher
+    times = np.arange(230) * 0.01
+    t0 = 2000 * 10**9
+    for t, p in zip(times, _reach(times)):
+        msg = JointState(name=['shoulder', 'elbow'], position=p.tolist())
+        stamp = t0 + int(round(t * 1e9))
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 10**9)
+        publisher.publish(msg)
+        time.sleep(0.002)
+    time.sleep(0.5)
+    reply = graph.call('record_stop')
+    assert reply.success, reply.message
+    assert '1 demonstration(s)' in reply.message
+    bags = [p for p in tmp_path.iterdir() if p.name.startswith('demo_')]
+    assert len(bags) == 1 and (bags[0] / 'metadata.yaml').exists()
+    reply = graph.call('train')
+    assert reply.success, reply.message
+    assert 'trained on 1 demonstration(s)' in reply.message
+    model = model_io.load(tmp_path / 'model.json')
+    assert list(model.names) == ['shoulder', 'elbow']
+    assert model.training['demonstrations'][0]['bag'] == str(bags[0])
+    np.testing.assert_allclose(model.dmp.goal, [0.9, -0.2], atol=0.02)
+
+
+def test_record_without_publisher_fails_clearly(graph):
+    graph.set(topic='/nobody_publishes_here')
+    reply = graph.call('record_start')
+    assert not reply.success and '/nobody_publishes_here' in reply.message
+
+
+def test_params_file_is_loaded(tmp_path):
+    ctx = Context()
+    rclpy.init(context=ctx, args=['--ros-args', '--params-file',
+                                  str(REPO / 'config' / 'trainer.yaml')])
+    try:
+        node = TrainerNode(context=ctx)
+        try:
+            assert node.get_parameter('bag_paths').value == ['bags/joint_demos']
+            assert node.get_parameter('formulation').value == 'sct'
+            assert node.get_parameter('n_basis').value == 10
+            values = params.read(node, SCHEMA)
+            assert values['joint_names'] == [] and values['segments'] == []
+            assert values['model_path'] == 'model.json'
+            descriptor = node.describe_parameter('n_updates')
+            assert descriptor.description and descriptor.integer_range[0].from_value == 1
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+@pytest.mark.parametrize('yaml_text, expected', [
+    ('trainer:\n  ros__parameters:\n    n_basis: [1, 2\n', 'params'),
+    ('trainer:\n  ros__parameters:\n    n_basis: 0\n', 'n_basis'),
+    ('trainer:\n  ros__parameters:\n    n_basis: ten\n', 'n_basis'),
+    ('trainer:\n  ros__parameters:\n    cost: jerk\n', 'cost'),
+])
+def test_broken_params_file_exits_with_a_clear_error(tmp_path, capfd, yaml_text, expected):
+    from dmp_glde_ros.nodes.trainer import main
+
+    path = tmp_path / 'broken.yaml'
+    path.write_text(yaml_text)
+    code = main(['trainer', '--ros-args', '--params-file', str(path)])
+    assert code != 0
+    err = capfd.readouterr().err
+    assert 'FATAL' in err and expected in err, err
+    assert 'Traceback' not in err
+    assert not rclpy.ok()
+
+
+def test_training_works_without_matplotlib(tmp_path, monkeypatch):
+    import sys
+
+    from dmp_glde_ros.io import training_job
+
+    for name in [m for m in sys.modules if m.split('.')[0] == 'matplotlib']:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, 'matplotlib', None)  # import matplotlib -> ImportError
+    config = training_job.TrainingConfig(bag_paths=(JOINT_BAG,), topic='/joint_states',
+                                         model_path=str(tmp_path / 'm.json'), segments=(0,),
+                                         optimize_lds=False, report=True)
+    result = training_job.run(config)
+    assert 'no report: matplotlib is not installed' in result.summary()
+    assert (tmp_path / 'm.json').exists() and not (tmp_path / 'm.report.png').exists()
