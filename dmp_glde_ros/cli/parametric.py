@@ -57,25 +57,22 @@ def run_fit(args: argparse.Namespace) -> int:
     else:
         q = parse_task_parameters(args.task_parameters, len(demos))
     formulation = Formulation.parse(args.formulation)
-    lds, training = None, {}
+    settings = None
     if args.optimize:
-        from dmp_glde_ros.core.training import Cost, OptimizationSettings, optimize_lds
+        from dmp_glde_ros.core.training import Cost, OptimizationSettings
         settings = OptimizationSettings(cost=Cost(args.cost), goal_weight=args.goal_weight,
                                         n_updates=args.n_updates, n_samples=args.n_samples,
                                         seed=args.seed, decoupled=args.decoupled)
-        fit = optimize_lds(formulation, demos, settings)
-        lds, training['optimization'] = fit.lds, fit.as_record()
-    pdmp = par.fit_parametric(formulation, demos, q, lds, args.n_basis, args.intersection,
-                              par.ForcingFit(args.forcing_fit), par.Endpoints(args.endpoints),
-                              args.max_covariance, args.length_scale, args.noise)
-    training.update({'demonstrations': [{'index': i, 'duration': d.duration,
-                                         'n_samples': d.n_samples} for i, d in
-                                        enumerate(demos)],
-                     'sources': list(args.demos), 'optimized': bool(args.optimize),
-                     'task_parameter_rule': args.task_parameter_rule})
+    training = {'demonstrations': [{'index': i, 'duration': d.duration,
+                                    'n_samples': d.n_samples} for i, d in enumerate(demos)],
+                'sources': list(args.demos), 'task_parameter_rule': args.task_parameter_rule}
     first = demos[0]
-    model = par.to_model(pdmp, training, space=_space_of(first), names=first.names,
-                         frame_id=first.frame_id)
+    model = par.train_parametric_model(
+        formulation, demos, q, settings, None, args.n_basis, args.intersection,
+        par.ForcingFit(args.forcing_fit), par.Endpoints(args.endpoints), args.max_covariance,
+        args.length_scale, args.noise, training, space=_space_of(first), names=first.names,
+        frame_id=first.frame_id)
+    pdmp = par.from_model(model)
     model_io.save(model, args.out)
     low, high = pdmp.parameter_range
     print(f'wrote {args.out}: parametric {formulation.value}, {len(demos)} demonstrations, '

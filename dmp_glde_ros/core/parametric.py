@@ -320,3 +320,59 @@ def from_model(model) -> ParametricDmp:
         raise ValueError('the model is not parametric (no task parameters); fit it with '
                          'dmp-glde fit-parametric')
     return ParametricDmp.from_dict(model.parametric)
+
+
+def resolve_task_parameters(demos: Sequence[Trajectory], values: Sequence[float] = (),
+                            rule: str = '', n_params: int = 1) -> np.ndarray:
+    """Task parameters (M, P) of ``demos``: from a flat list (P per demonstration, in order)
+    or computed by a named rule; exactly one of the two must be given.
+
+    Raises
+    ------
+    ValueError
+        If both or neither are given, the list's length is not M * P, or the rule is bad.
+    """
+    values = list(values)
+    if bool(values) == bool(rule):
+        raise ValueError('give exactly one of task_parameters (one per demonstration) and '
+                         f'task_parameter_rule ({RULE_HELP})')
+    if rule:
+        return np.stack([task_parameter_from_rule(rule, d) for d in demos])
+    if int(n_params) != n_params or n_params < 1:
+        raise ValueError(f'task_parameter_size must be >= 1, got {n_params!r}')
+    if len(values) != len(demos) * n_params:
+        raise ValueError(f'task_parameters has {len(values)} values; {len(demos)} '
+                         f'demonstrations x {n_params} value(s) each need '
+                         f'{len(demos) * n_params}')
+    return as_task_parameters(np.reshape(np.array(values, dtype=float), (len(demos), n_params)),
+                              name='task_parameters')
+
+
+def train_parametric_model(formulation, demos: Sequence[Trajectory], task_parameters,
+                           settings=None, progress=None, n_basis: int = DEFAULT_N_BASIS,
+                           intersection_height: float = 0.9,
+                           forcing_fit: ForcingFit = ForcingFit.GATED,
+                           endpoints: Endpoints = Endpoints.REGRESSED,
+                           max_covariance: float = DEFAULT_MAX_COVARIANCE,
+                           length_scale: float = DEFAULT_LENGTH_SCALE, noise: float = 0.0,
+                           training: Optional[Dict[str, Any]] = None, **model_fields):
+    """Two-phase training of a parametric model: the shared LDS parameters optimized on all
+    demonstrations (``settings``: core.training.OptimizationSettings, None: defaults), then
+    ``fit_parametric``; returns a Model (``to_model``) with the optimization record.
+
+    ``progress(update, cost)`` is passed to the optimizer.
+    """
+    formulation = Formulation.parse(formulation)
+    if len(demos) < 2:
+        raise ValueError(f'a parametric model needs at least 2 demonstrations, got {len(demos)}')
+    record: Dict[str, Any] = {'optimized': False}
+    lds = None
+    if settings is not None:
+        from dmp_glde_ros.core.training import optimize_lds
+        fit = optimize_lds(formulation, list(demos), settings, progress)
+        lds, record = fit.lds, dict(fit.as_record(), optimized=True)
+    pdmp = fit_parametric(formulation, demos, task_parameters, lds, n_basis, intersection_height,
+                          forcing_fit, endpoints, max_covariance, length_scale, noise)
+    info = dict(training or {}, optimization=record,
+                task_parameters=pdmp.task_parameters.tolist())
+    return to_model(pdmp, info, **model_fields)

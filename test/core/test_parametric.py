@@ -184,3 +184,31 @@ def test_cli_fit_and_evaluate_parametric(datasets_dir, tmp_path, capsys):
     assert main(['fit-parametric', *files, '--task-parameters', '1,2', '--out',
                  str(out)]) == 2
     assert '2 entries for 4 demonstrations' in capsys.readouterr().err
+
+
+def test_task_parameters_from_a_list_or_a_rule(demos):
+    q = par.resolve_task_parameters(demos, values=[1, 2, 3, 4, 5, 6, 7, 8], n_params=2)
+    np.testing.assert_array_equal(q, [[1, 2], [3, 4], [5, 6], [7, 8]])
+    by_rule = par.resolve_task_parameters(demos, rule='x_at_max_z')
+    assert by_rule.shape == (4, 1)
+    with pytest.raises(ValueError, match='exactly one'):
+        par.resolve_task_parameters(demos, values=[1, 2, 3, 4], rule='x_at_max_z')
+    with pytest.raises(ValueError, match='exactly one'):
+        par.resolve_task_parameters(demos)
+    with pytest.raises(ValueError, match='has 3 values'):
+        par.resolve_task_parameters(demos, values=[1, 2, 3])
+
+
+def test_train_parametric_model_optimizes_the_shared_lds(demos):
+    from dmp_glde_ros.core.training import OptimizationSettings
+
+    q = par.resolve_task_parameters(demos, rule='x_at_max_z')
+    updates = []
+    model = par.train_parametric_model(Formulation.SCT, demos, q,
+                                       OptimizationSettings(n_updates=4, seed=1),
+                                       progress=lambda i, c: updates.append(c))
+    record = model.training['optimization']
+    assert record['optimized'] and record['cost_after'] <= record['cost_before']
+    assert len(updates) == 5
+    loaded = par.from_model(model_io.loads(model_io.dumps(model)))
+    assert loaded.lds.as_dict() == record['lds']
