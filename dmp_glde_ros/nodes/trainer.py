@@ -98,6 +98,20 @@ SCHEMA = (
               "(empty: the model's folder)"),
     ParamSpec('record_storage', Kind.STRING, 'sqlite3', 'storage of recorded bags',
               choices=('sqlite3', 'mcap')),
+    ParamSpec('parametric', Kind.BOOL, False, 'train a parametric model: shared LDS, one '
+              'forcing term per demonstration, GP from task parameter to DMP'),
+    ParamSpec('task_parameters', Kind.DOUBLE_ARRAY, [], 'parametric: task_parameter_size '
+              'values per demonstration, in training order (or use task_parameter_rule)'),
+    ParamSpec('task_parameter_size', Kind.INTEGER, 1, 'parametric: values per task parameter',
+              minimum=1, maximum=64),
+    ParamSpec('task_parameter_rule', Kind.STRING, '', "parametric: compute each task parameter "
+              "from its demonstration, e.g. 'x_at_max_z', 'goal_y' (instead of the list)"),
+    ParamSpec('gp_length_scale', Kind.DOUBLE, 0.07, 'parametric: GP length scale, task '
+              'parameter units', minimum=1e-9),
+    ParamSpec('gp_max_covariance', Kind.DOUBLE, 1.0, 'parametric: GP maximum covariance',
+              minimum=1e-9),
+    ParamSpec('gp_noise', Kind.DOUBLE, 0.0, 'parametric: GP noise variance (0: interpolate)',
+              minimum=0.0),
 )
 
 
@@ -237,7 +251,10 @@ class TrainerNode(Node):
         self._training_since = time.monotonic()
         try:
             config = self._config_from_parameters()
-            result = training_job.run(config, self._publish_progress)
+            if self.get_parameter('parametric').value:
+                result = self._train_parametric(config)
+            else:
+                result = training_job.run(config, self._publish_progress)
             self._model_pub.publish(String(data=dumps(result.model)))
             response.success = True
             response.message = result.summary()
@@ -256,6 +273,33 @@ class TrainerNode(Node):
                     {'stage': 'failed', 'message': response.message})))
             self._train_lock.release()
         return response
+
+    def _train_parametric(self, config: training_job.TrainingConfig):
+        """Parametric mode of ~/train: the same bags, one task parameter per demonstration."""
+        from dmp_glde_ros.core import parametric
+        from dmp_glde_ros.core.model_io import save
+
+        values = params.read(self, SCHEMA)
+        loaded = training_job.load_demonstrations(config)
+        demos = list(loaded.trajectories)
+        q = parametric.resolve_task_parameters(demos, values['task_parameters'],
+                                               values['task_parameter_rule'],
+                                               values['task_parameter_size'])
+        n = config.n_updates
+        model = parametric.train_parametric_model(
+            config.formulation, demos, q, config.settings() if config.optimize_lds else None,
+            lambda i, c: self._publish_progress({'stage': 'optimizing', 'update': int(i),
+                                                 'n_updates': n, 'cost': float(c)}),
+            n_basis=config.n_basis, max_covariance=values['gp_max_covariance'],
+            length_scale=values['gp_length_scale'], noise=values['gp_noise'],
+            training={'demonstrations': list(loaded.sources),
+                      'task_parameter_rule': values['task_parameter_rule']},
+            space=loaded.space, names=demos[0].names, frame_id=demos[0].frame_id)
+        save(model, config.model_path)
+        low, high = parametric.from_model(model).parameter_range
+        return parametric.TrainedParametric(model, (
+            f'trained a parametric model on {len(demos)} demonstrations, task parameters '
+            f'{low.tolist()} .. {high.tolist()}, model {config.model_path}'))
 
     # -------------------------------------------------------------- recording
     def _topic_type(self, topic: str, wait_s: float = 2.0) -> str:
