@@ -376,3 +376,14 @@ def train_parametric_model(formulation, demos: Sequence[Trajectory], task_parame
     info = dict(training or {}, optimization=record,
                 task_parameters=pdmp.task_parameters.tolist())
     return to_model(pdmp, info, **model_fields)
+
+
+@dataclass(frozen=True)
+class TrainedParametric:
+    """What the trainer node publishes and replies after a parametric training."""
+
+    model: Any
+    message: str
+
+    def summary(self) -> str:
+        return self.message

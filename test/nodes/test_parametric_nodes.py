@@ -1,0 +1,110 @@
+"""Parametric mode of the trainer and task-parameter input of the executor, with real rclpy.
+
+Each test owns a Context; nodes spin on a MultiThreadedExecutor in a background thread.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+import threading
+import time
+
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.parameter import Parameter
+from std_srvs.srv import Trigger
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.nodes.trainer import SCHEMA as TRAINER_SCHEMA, TrainerNode
+
+REPO = Path(__file__).resolve().parents[2]
+JOINT_BAG = str(REPO / 'bags' / 'joint_demos')  # 3 reaches to 3 different goals
+FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
+
+
+def wait(future, timeout: float = 60.0):
+    deadline = time.monotonic() + timeout
+    while not future.done():
+        if time.monotonic() > deadline:
+            raise TimeoutError('no reply')
+        time.sleep(0.01)
+    return future.result()
+
+
+class Graph:
+    """Nodes plus a client node on a background executor, in a private Context."""
+
+    def __init__(self) -> None:
+        self.ctx = Context()
+        rclpy.init(context=self.ctx)
+        self.client = rclpy.create_node('parametric_test_client', context=self.ctx)
+        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
+        self.executor.add_node(self.client)
+        self.nodes = []
+        self.thread = None
+
+    def add(self, node):
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def start(self) -> None:
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def trigger(self, service: str, timeout: float = 60.0) -> Trigger.Response:
+        client = self.client.create_client(Trigger, service)
+        assert client.wait_for_service(timeout_sec=10.0), f'{service} not available'
+        return wait(client.call_async(Trigger.Request()), timeout)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        for node in self.nodes:
+            node.destroy_node()
+        self.client.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+        if self.thread is not None:
+            self.thread.join(timeout=5.0)
+
+
+@pytest.fixture()
+def graph():
+    g = Graph()
+    yield g
+    g.close()
+
+
+def trainer(graph: Graph, tmp_path: Path, **overrides) -> TrainerNode:
+    kinds = {spec.name: spec.kind.value for spec in TRAINER_SCHEMA}
+    values = dict(FAST, bag_paths=[JOINT_BAG], topic='/joint_states', parametric=True,
+                  model_path=str(tmp_path / 'parametric.json'))
+    values.update(overrides)
+    return graph.add(TrainerNode(context=graph.ctx, parameter_overrides=[
+        Parameter(k, kinds[k], v) for k, v in values.items()]))
+
+
+def test_trainer_parametric_mode_writes_a_parametric_model(graph, tmp_path):
+    trainer(graph, tmp_path, task_parameters=[0.0, 1.0, 2.0])
+    graph.start()
+    reply = graph.trigger('/trainer/train')
+    assert reply.success, reply.message
+    assert 'parametric model on 3 demonstrations' in reply.message
+    pdmp = par.from_model(model_io.load(tmp_path / 'parametric.json'))
+    assert pdmp.task_parameters.ravel().tolist() == [0.0, 1.0, 2.0]
+    assert pdmp.n_dims == 7
+
+
+def test_trainer_parametric_mode_refuses_bad_task_parameters(graph, tmp_path):
+    node = trainer(graph, tmp_path, task_parameters=[0.0, 1.0])
+    graph.start()
+    reply = graph.trigger('/trainer/train')
+    assert not reply.success and 'has 2 values' in reply.message
+    node.set_parameters([Parameter('task_parameters', Parameter.Type.DOUBLE_ARRAY, []),
+                         Parameter('task_parameter_rule', Parameter.Type.STRING, 'q_at_max_z')])
+    reply = graph.trigger('/trainer/train')
+    assert not reply.success and 'unknown task-parameter rule' in reply.message
+    node.set_parameters([Parameter('task_parameter_rule', Parameter.Type.STRING, 'goal_0')])
+    reply = graph.trigger('/trainer/train')
+    assert reply.success, reply.message
