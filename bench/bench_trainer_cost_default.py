@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Which LDS cost should the trainer use by default? Both, side by side, on the 36 dataset
+trajectories (stulp09compact, stulp13learning_meka, coathanger23 traj000..011).
+
+    python bench/bench_trainer_cost_default.py [--datasets ../shared/datasets]
+
+For each cost at its default goal weight (acceleration: u = 1e4, forcing_targets: u = 1000)
+and one decade either side,
+with the trainer's defaults (SCT, decoupled, 25 updates x 10 samples, seed 0, 10 basis
+functions), and the default LDS parameters as a reference:
+
+- fit: two-phase training on each trajectory alone; position RMSE on that trajectory and
+  the std of its forcing-term weights (the paper's regularization measure);
+- held-out: per dataset, two folds (even / odd file index); one multi-demonstration model
+  per fold (the trainer's pipeline, forcing-term scaling on), evaluated on each trajectory of
+  the other fold from its own start to its own goal over its own duration.
+
+Prints a table and writes bench/results/trainer_cost_default.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import sys
+import time
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from dmp_glde_ros.core.fitting import evaluate  # noqa: E402
+from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
+from dmp_glde_ros.io.training_job import TrainingConfig, train  # noqa: E402
+
+DATASETS = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
+# The cost's default goal weight first, then one decade either side.
+VARIANTS = (('default LDS', dict(optimize_lds=False)),
+            ('acceleration', dict(cost='acceleration')),
+            ('forcing_targets', dict(cost='forcing_targets')),
+            ('acceleration u=1e3', dict(cost='acceleration', goal_cost_weight=1e3)),
+            ('acceleration u=1e5', dict(cost='acceleration', goal_cost_weight=1e5)),
+            ('forcing_targets u=100', dict(cost='forcing_targets', goal_cost_weight=100.0)),
+            ('forcing_targets u=1e4', dict(cost='forcing_targets', goal_cost_weight=1e4)))
+
+
+def _config(**kw) -> TrainingConfig:
+    return TrainingConfig(bag_paths=(), model_path='unused.json', report=False, **kw)
+
+
+def run(datasets: Path) -> dict:
+    data = {name: [Trajectory.load_text(datasets / name / f'traj{i:03d}.txt')
+                   for i in range(12)] for name in DATASETS}
+    out = {}
+    for label, options in VARIANTS:
+        config = _config(**options)
+        row = {}
+        t0 = time.perf_counter()
+        for name, demos in data.items():
+            fit_rmse, fit_std, held = [], [], []
+            for demo in demos:
+                result = train(config, [demo])
+                fit_rmse.append(result.rmse[0])
+                fit_std.append(float(np.std(result.model.dmp.forcing.weights)))
+            for fold in (0, 1):
+                model = train(config, demos[fold::2]).model
+                held.extend(evaluate(model.dmp, d).position_rmse for d in demos[1 - fold::2])
+            row[name] = {'fit_rmse_mm': 1e3 * float(np.mean(fit_rmse)),
+                         'weights_std': float(np.mean(fit_std)),
+                         'held_out_rmse_mm': 1e3 * float(np.mean(held))}
+        row['all'] = {k: float(np.mean([row[n][k] for n in DATASETS]))
+                      for k in ('fit_rmse_mm', 'weights_std', 'held_out_rmse_mm')}
+        row['seconds'] = time.perf_counter() - t0
+        out[label] = row
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--datasets', type=Path, default=HERE.parent.parent / 'shared' /
+                        'datasets')
+    args = parser.parse_args()
+    results = run(args.datasets)
+    print(f'{"variant":22} {"dataset":22} {"fit RMSE mm":>12} {"weights std":>12} '
+          f'{"held-out RMSE mm":>17}')
+    for label, row in results.items():
+        for name in DATASETS + ('all',):
+            r = row[name]
+            print(f'{label:22} {name:22} {r["fit_rmse_mm"]:12.3f} {r["weights_std"]:12.3f} '
+                  f'{r["held_out_rmse_mm"]:17.2f}')
+    acc, ft = results['acceleration']['all'], results['forcing_targets']['all']
+    ratios = {k: acc[k] / ft[k] for k in acc}
+    print('ratio acceleration / forcing_targets (all datasets): ' +
+          ', '.join(f'{k} {v:.2f}' for k, v in ratios.items()))
+    out = HERE / 'results' / 'trainer_cost_default.json'
+    out.parent.mkdir(exist_ok=True)
+    out.write_text(json.dumps({'results': results, 'ratio_acceleration_to_forcing_targets':
+                               ratios}, indent=1))
+    print(f'wrote {out}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
