@@ -14,7 +14,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import enum
-import re
 from typing import Any, Dict, Optional, Sequence
 
 import numpy as np
@@ -25,10 +24,13 @@ from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, For
 from dmp_glde_ros.core.forcing import RbfBasis, fit_weights, fit_weights_on_quotient
 from dmp_glde_ros.core.gaussian_process import DEFAULT_LENGTH_SCALE, DEFAULT_MAX_COVARIANCE
 from dmp_glde_ros.core.gaussian_process import GaussianProcess, as_task_parameters
+from dmp_glde_ros.core.task_parameters import RULE_HELP, resolve_task_parameters
+from dmp_glde_ros.core.task_parameters import task_parameter_from_rule
 from dmp_glde_ros.core.trajectory import Trajectory
 
 __all__ = ['GaussianProcess', 'as_task_parameters', 'ForcingFit', 'Endpoints', 'ParametricDmp',
-           'fit_parametric', 'task_parameter_from_rule', 'to_model', 'from_model']
+           'fit_parametric', 'task_parameter_from_rule', 'resolve_task_parameters', 'RULE_HELP',
+           'to_model', 'from_model', 'dmp_for_model', 'train_parametric_model']
 
 KIND = 'gp_parametric_dmp'
 # Relative slack on the demonstrated range, so a parameter computed from a training
@@ -48,43 +50,6 @@ class Endpoints(enum.Enum):
 
     MEAN = 'mean'            # means over the demonstrations (the authors' DmpContextualTwoStep)
     REGRESSED = 'regressed'  # GP on the task parameter, around the mean (prior mean = mean)
-
-
-# ------------------------------------------------------------------ task-parameter rules
-
-_AXES = {'x': 0, 'y': 1, 'z': 2}
-_RULE = re.compile(r'^(?:(?P<a>[xyz]|\d+)_at_(?P<ext>max|min)_(?P<b>[xyz]|\d+)'
-                   r'|(?P<end>start|goal)_(?P<c>[xyz]|\d+))$')
-RULE_HELP = ("'<a>_at_<max|min>_<b>' (a's value at the step where b is largest/smallest, "
-             "e.g. x_at_max_z) or 'start_<a>' / 'goal_<a>'; axes x, y, z or a dimension index")
-
-
-def task_parameter_from_rule(rule: str, demo: Trajectory) -> np.ndarray:
-    """The task parameter (1,) of ``demo`` computed by a named rule such as 'x_at_max_z'.
-
-    Raises
-    ------
-    ValueError
-        If the rule is unknown or names a dimension the demonstration does not have.
-    """
-    match = _RULE.match(str(rule).strip().lower())
-    if match is None:
-        raise ValueError(f'unknown task-parameter rule {rule!r}; use {RULE_HELP}')
-
-    def dim(token: str) -> int:
-        index = _AXES[token] if token in _AXES else int(token)
-        if index >= demo.n_dims:
-            raise ValueError(f'task-parameter rule {rule!r} needs dimension {index}, the '
-                             f'demonstration has {demo.n_dims}')
-        return index
-
-    y = demo.positions
-    if match.group('end'):
-        row = 0 if match.group('end') == 'start' else -1
-        return np.array([y[row, dim(match.group('c'))]])
-    b = y[:, dim(match.group('b'))]
-    step = int(np.argmax(b) if match.group('ext') == 'max' else np.argmin(b))
-    return np.array([y[step, dim(match.group('a'))]])
 
 
 # ------------------------------------------------------------------ the parametric DMP
@@ -322,32 +287,6 @@ def from_model(model) -> ParametricDmp:
     return ParametricDmp.from_dict(model.parametric)
 
 
-def resolve_task_parameters(demos: Sequence[Trajectory], values: Sequence[float] = (),
-                            rule: str = '', n_params: int = 1) -> np.ndarray:
-    """Task parameters (M, P) of ``demos``: from a flat list (P per demonstration, in order)
-    or computed by a named rule; exactly one of the two must be given.
-
-    Raises
-    ------
-    ValueError
-        If both or neither are given, the list's length is not M * P, or the rule is bad.
-    """
-    values = list(values)
-    if bool(values) == bool(rule):
-        raise ValueError('give exactly one of task_parameters (one per demonstration) and '
-                         f'task_parameter_rule ({RULE_HELP})')
-    if rule:
-        return np.stack([task_parameter_from_rule(rule, d) for d in demos])
-    if int(n_params) != n_params or n_params < 1:
-        raise ValueError(f'task_parameter_size must be >= 1, got {n_params!r}')
-    if len(values) != len(demos) * n_params:
-        raise ValueError(f'task_parameters has {len(values)} values; {len(demos)} '
-                         f'demonstrations x {n_params} value(s) each need '
-                         f'{len(demos) * n_params}')
-    return as_task_parameters(np.reshape(np.array(values, dtype=float), (len(demos), n_params)),
-                              name='task_parameters')
-
-
 def train_parametric_model(formulation, demos: Sequence[Trajectory], task_parameters,
                            settings=None, progress=None, n_basis: int = DEFAULT_N_BASIS,
                            intersection_height: float = 0.9,
@@ -387,3 +326,22 @@ class TrainedParametric:
 
     def summary(self) -> str:
         return self.message
+
+
+def dmp_for_model(model, task_parameter=None, allow_extrapolation: bool = False) -> Dmp:
+    """The DMP a robot should play for ``model`` and an optional task parameter.
+
+    A parametric model without a task parameter plays its stored DMP (the central task
+    parameter's); with one, the DMP generated for it. A plain model refuses a task parameter.
+
+    Raises
+    ------
+    ValueError
+        If a task parameter is given for a plain model, or is refused by
+        ``ParametricDmp.check_task_parameter``.
+    """
+    if task_parameter is None or (np.size(task_parameter) == 0 and _is_numeric(task_parameter)):
+        return model.dmp
+    if model.parametric is None:
+        raise ValueError('a task parameter was given but the model is not parametric')
+    return from_model(model).dmp_for(task_parameter, allow_extrapolation)

@@ -10,7 +10,6 @@ from dmp_glde_ros.cli import main
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters
-from dmp_glde_ros.core.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.experiments import table2
 
@@ -212,3 +211,16 @@ def test_train_parametric_model_optimizes_the_shared_lds(demos):
     assert len(updates) == 5
     loaded = par.from_model(model_io.loads(model_io.dumps(model)))
     assert loaded.lds.as_dict() == record['lds']
+
+
+def test_dmp_for_model_plays_the_generated_dmp_or_refuses(pdmp):
+    model = par.to_model(pdmp)
+    q = pdmp.task_parameters[1]
+    np.testing.assert_array_equal(par.dmp_for_model(model, q).goal, pdmp.dmp_for(q).goal)
+    assert par.dmp_for_model(model, None) is model.dmp
+    assert par.dmp_for_model(model, []) is model.dmp
+    with pytest.raises(ValueError, match='outside the demonstrated range'):
+        par.dmp_for_model(model, [9.0])
+    plain = model_io.Model(model.dmp)
+    with pytest.raises(ValueError, match='not parametric'):
+        par.dmp_for_model(plain, q)
