@@ -1,0 +1,69 @@
+"""The executor node: plays a trained DMP at a fixed rate, towards a goal that may move.
+
+``~/execute`` starts a movement from the robot's current state (``state_topic``) towards the
+current goal (``goal_topic``, else the model's); a wall timer at ``rate_hz`` advances the
+`OnlineStepper` and publishes one setpoint per tick (``stream``) or, in ``trajectory`` mode,
+the whole remaining plan at execute and whenever the goal moves. ``~/stop`` holds the current
+setpoint. Models come from ``model_path`` or the trainer's latched JSON topic (hot-swapped while
+idle). Bad inputs are refused with a warning naming the problem; the node keeps its last good
+state. The executor loop itself is in `dmp_glde_ros.nodes.executor_loop`.
+"""
+from __future__ import annotations
+
+import sys
+
+import rclpy
+from rclpy.exceptions import InvalidParameterValueException, ParameterException
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
+
+from dmp_glde_ros.nodes.executor_loop import EXECUTOR_TYPES, ExecutorNode, SCHEMA
+
+__all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor']
+
+
+def make_executor(kind: str, context=None):
+    """The rclpy executor named by the ``executor_type`` parameter.
+
+    Raises
+    ------
+    ValueError
+        For an unknown kind.
+    """
+    if kind == 'single_threaded':
+        return SingleThreadedExecutor(context=context)
+    if kind == 'events':
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    if kind == 'multi_threaded':
+        return MultiThreadedExecutor(context=context)
+    raise ValueError(f'executor_type must be one of {list(EXECUTOR_TYPES)}, got {kind!r}')
+
+
+def main(args=None) -> int:
+    """Entry point of ``ros2 run dmp_glde_ros executor`` (console script ``executor``)."""
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        try:
+            node = ExecutorNode()
+        except (ValueError, ParameterException, InvalidParameterValueException) as exc:
+            rclpy.logging.get_logger('executor').fatal(f'configuration error: {exc}')
+            code = 2
+            return code
+        executor = make_executor(node.executor_type)
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,458 @@
+"""`ExecutorNode`: parameters, model handling, services, the tick. See ``executor.py``."""
+from __future__ import annotations
+
+import json
+import math
+import time
+from typing import Any, Dict, Optional
+
+import numpy as np
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
+from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower
+from dmp_glde_ros.nodes import params, qos
+from dmp_glde_ros.nodes.params import Kind, ParamSpec
+from msg_adapters.joint_state import JointStateSelector
+from msg_adapters.joint_trajectory import build_joint_trajectory
+from msg_adapters.setpoints import JointSetpointBuilder, PoseSetpointBuilder, build_path
+from msg_adapters.setpoints import joint_goal, pose_goal
+
+EXECUTOR_TYPES = ('single_threaded', 'events', 'multi_threaded')
+JOINT_OUTPUT_TOPIC = '/joint_trajectory_controller/joint_trajectory'
+POSE_OUTPUT_TOPIC = '~/pose_setpoint'
+JOINT_STATE_TOPIC = '/joint_states'
+POSE_STATE_TOPIC = '/current_pose'
+
+SCHEMA = (
+    ParamSpec('model_path', Kind.STRING, '', 'model file to play (JSON, from the trainer); '
+              're-read at ~/execute when it changed; empty: wait for model_topic'),
+    ParamSpec('model_topic', Kind.STRING, '/trainer/model', "the trainer's latched model "
+              'topic (std_msgs/String JSON); a new model replaces the current one when idle; '
+              'empty: none', read_only=True),
+    ParamSpec('rate_hz', Kind.DOUBLE, 100.0, 'control rate, Hz', 1.0, 5000.0,
+              read_only=True),
+    ParamSpec('output_kind', Kind.STRING, 'auto', 'setpoint message: auto follows the model '
+              '(joint: trajectory_msgs/JointTrajectory; cartesian: geometry_msgs/PoseStamped)',
+              choices=('auto', 'joint_trajectory', 'pose'), read_only=True),
+    ParamSpec('output_mode', Kind.STRING, 'stream', 'stream: one point per tick; trajectory: '
+              'the whole remaining plan at execute and at every goal change',
+              choices=('stream', 'trajectory')),
+    ParamSpec('output_topic', Kind.STRING, '', f'setpoint topic; empty: {JOINT_OUTPUT_TOPIC} '
+              f'for joint models, {POSE_OUTPUT_TOPIC} for Cartesian ones', read_only=True),
+    ParamSpec('goal_topic', Kind.STRING, '~/goal', 'live goals: sensor_msgs/JointState '
+              '(matched by name) for joint models, geometry_msgs/PoseStamped for Cartesian ones',
+              read_only=True),
+    ParamSpec('state_topic', Kind.STRING, '', 'robot state that ~/execute starts from; empty: '
+              f'{JOINT_STATE_TOPIC} (JointState) or {POSE_STATE_TOPIC} (PoseStamped)',
+              read_only=True),
+    ParamSpec('frame_id', Kind.STRING, '', "frame of Cartesian setpoints and goals; empty: "
+              "the model's", read_only=True),
+    ParamSpec('time_scale', Kind.DOUBLE, 1.0, 'multiplies the model duration tau (2: twice '
+              'as slow)', 0.05, 20.0),
+    ParamSpec('position_min', Kind.DOUBLE_ARRAY, [], 'lower position limits, one value or '
+              'one per dimension (rad or m); empty: none'),
+    ParamSpec('position_max', Kind.DOUBLE_ARRAY, [], 'upper position limits; empty: none'),
+    ParamSpec('velocity_max', Kind.DOUBLE_ARRAY, [], 'speed limits (rad/s or m/s); empty: none'),
+    ParamSpec('limit_action', Kind.STRING, 'clamp', 'a setpoint outside the limits is clamped '
+              '(with a warning) or stops the execution with an error',
+              choices=('clamp', 'stop')),
+    ParamSpec('goal_filter_time_constant', Kind.DOUBLE, 0.05, 'time constant of each stage of '
+              'the critically damped goal filter (SCT, IJS), s; 0: off', 0.0, 10.0),
+    ParamSpec('max_duration_ratio', Kind.DOUBLE, 2.0, 'a movement ends at the latest after '
+              'this many (scaled) tau', 1.0, 100.0),
+    ParamSpec('goal_tolerance', Kind.DOUBLE, 1e-3, 'after tau, the movement is finished once '
+              'within this distance of the goal and slower than this per second', 0.0, 1.0),
+    ParamSpec('status_rate_hz', Kind.DOUBLE, 10.0, 'how often ~/status is published while '
+              'executing, Hz', 0.1, 1000.0, read_only=True),
+    ParamSpec('executor_type', Kind.STRING, 'single_threaded', 'rclpy executor that spins the '
+              'node', choices=EXECUTOR_TYPES, read_only=True),
+)
+
+
+class ExecutorNode(Node):
+    """Plays DMP models; see the module docstring of ``executor.py`` for the interface.
+
+    Raises
+    ------
+    ValueError
+        At construction, for invalid parameters (the caller logs it and exits non-zero).
+    """
+
+    def __init__(self, node_name: str = 'executor', **kwargs) -> None:
+        super().__init__(node_name, **kwargs)
+        params.declare(self, SCHEMA)
+        self.config = params.read(self, SCHEMA)
+        params.install_validation(self, SCHEMA)
+        cfg = self.config
+        self.executor_type = cfg['executor_type']
+        self.period = 1.0 / cfg['rate_hz']
+        self.schedule = TickSchedule(int(round(self.period * 1e9)))
+        self.model: Optional[Model] = None
+        self.pending_model: Optional[Model] = None
+        self.model_source = ''
+        self.state = 'idle'
+        self.message = 'no model yet' if not cfg['model_path'] else ''
+        self.stepper: Optional[OnlineStepper] = None
+        self.orientation: Optional[OrientationFollower] = None
+        self.goal: Optional[np.ndarray] = None
+        self.goal_orientation: Optional[np.ndarray] = None
+        self.measured: Optional[np.ndarray] = None
+        self.measured_orientation: Optional[np.ndarray] = None
+        self.final_error: Optional[float] = None
+        self.clamped_ticks = 0
+        self.rejected_goals = 0
+        self._replan = False
+        self._kind = ''
+        self._output_pub = self._goal_sub = self._state_sub = None
+        self._builder: Any = None
+        self._limits: Optional[SetpointLimits] = None
+        self._loaded_path = ''
+        self._run: Dict[str, Any] = {}
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._timer = self.create_timer(self.period, self._tick, clock=steady, autostart=False)
+        self._status_every = max(1, int(round(cfg['rate_hz'] / cfg['status_rate_hz'])))
+        self._status_pub = self.create_publisher(String, '~/status', qos.LATCHED)
+        self._preview_pubs: Dict[str, Any] = {}
+        self.create_service(Trigger, '~/execute', self._on_execute)
+        self.create_service(Trigger, '~/stop', self._on_stop)
+        if cfg['model_topic']:
+            self.create_subscription(String, cfg['model_topic'], self._on_model_msg,
+                                     qos.LATCHED)
+        if cfg['model_path']:
+            self._load_path(cfg['model_path'])
+        self._publish_status()
+
+    # ---------------------------------------------------------------- models
+    def _load_path(self, path: str) -> bool:
+        self._loaded_path = path
+        try:
+            model = model_io.load(path)
+            self._install(model, f'file {path}')
+        except ValueError as exc:
+            self.get_logger().error(f'cannot use model_path: {exc}; keeping '
+                                    f'{self.model_source or "no model"}')
+            self.message = str(exc)
+            return False
+        return True
+
+    def _on_model_msg(self, msg: String) -> None:
+        try:
+            model = model_io.loads(msg.data)
+            self._check_model(model)
+        except ValueError as exc:
+            self.get_logger().warning(f'ignoring model from {self.config["model_topic"]}: '
+                                      f'{exc}; keeping {self.model_source or "no model"}')
+            return
+        if self.state == 'executing':
+            self.pending_model = model
+            self.get_logger().info('new model received; it replaces the current one when '
+                                   'this movement ends')
+            return
+        self._install(model, f'topic {self.config["model_topic"]}')
+
+    def _output_kind(self, model: Model) -> str:
+        kind = self.config['output_kind']
+        if kind == 'auto':
+            kind = 'pose' if model.space is Space.CARTESIAN else 'joint_trajectory'
+        return kind
+
+    def _check_model(self, model: Model) -> None:
+        kind = self._output_kind(model)
+        if kind == 'pose' and model.dmp.n_dims != 3:
+            raise ValueError(f'pose output needs a 3-D Cartesian model, this one has '
+                             f'{model.dmp.n_dims} dimensions')
+        if kind == 'joint_trajectory' and not model.names:
+            raise ValueError('joint_trajectory output needs joint names; the model has none')
+
+    def _install(self, model: Model, source: str) -> None:
+        """Make ``model`` current and (re)create the topics its kind needs."""
+        self._check_model(model)
+        kind = self._output_kind(model)
+        cfg = self.config
+        if kind != self._kind:
+            for handle in (self._output_pub, self._goal_sub, self._state_sub):
+                if handle is not None:
+                    (self.destroy_publisher if handle is self._output_pub
+                     else self.destroy_subscription)(handle)
+            if kind == 'pose':
+                from geometry_msgs.msg import PoseStamped as OutType
+                from geometry_msgs.msg import PoseStamped as StateType
+            else:
+                from sensor_msgs.msg import JointState as StateType
+                from trajectory_msgs.msg import JointTrajectory as OutType
+            out_topic = cfg['output_topic'] or (POSE_OUTPUT_TOPIC if kind == 'pose'
+                                                else JOINT_OUTPUT_TOPIC)
+            state_topic = cfg['state_topic'] or (POSE_STATE_TOPIC if kind == 'pose'
+                                                 else JOINT_STATE_TOPIC)
+            self._output_pub = self.create_publisher(OutType, out_topic, qos.RELIABLE)
+            self._goal_sub = self.create_subscription(StateType, cfg['goal_topic'],
+                                                      self._on_goal, qos.RELIABLE)
+            self._state_sub = self.create_subscription(StateType, state_topic, self._on_state,
+                                                       qos.SENSOR)
+            self._kind = kind
+        self.model = model
+        self.model_source = source
+        self.frame_id = cfg['frame_id'] or model.frame_id
+        self._selector = JointStateSelector(model.names) if kind == 'joint_trajectory' else None
+        self.goal = None
+        self.goal_orientation = None
+        self.measured = None
+        self.measured_orientation = None
+        self.message = f'model from {source}'
+        self.get_logger().info(f'model from {source}: {model.dmp.formulation.value}, '
+                               f'{model.dmp.n_dims} dimensions, tau {model.dmp.tau:.3g} s, '
+                               f'output {kind}')
+        self._publish_status()
+
+    # ---------------------------------------------------------------- inputs
+    def _on_state(self, msg) -> None:
+        try:
+            if self._kind == 'pose':
+                self.measured, self.measured_orientation = pose_goal(msg, self.frame_id)
+            else:
+                values = self._selector.select(msg)
+                if values is None:
+                    return  # another publisher's joints (e.g. a gripper) on the same topic
+                if not np.all(np.isfinite(values)):
+                    raise ValueError(f'state contains NaN or inf: {values.tolist()}')
+                self.measured = values
+        except ValueError as exc:
+            self.get_logger().warning(f'ignoring robot state: {exc}', throttle_duration_sec=1.0)
+
+    def _on_goal(self, msg) -> None:
+        model = self.model
+        try:
+            if self._kind == 'pose':
+                goal, orientation = pose_goal(msg, self.frame_id)
+            else:
+                goal, orientation = joint_goal(msg, model.names), None
+        except ValueError as exc:
+            self.rejected_goals += 1
+            self.get_logger().warning(f'rejected goal: {exc}; continuing to the last good goal',
+                                      throttle_duration_sec=0.5)
+            return
+        self.goal = goal
+        if orientation is not None:
+            self.goal_orientation = orientation
+        if self.state == 'executing':
+            self.stepper.set_goal(goal)
+            if orientation is not None and self.orientation is not None:
+                self.orientation.set_goal(orientation)
+            self._replan = self.config['output_mode'] == 'trajectory'
+
+    # ---------------------------------------------------------------- services
+    def _on_execute(self, request, response):
+        try:
+            response.message = self._start()
+            response.success = True
+        except ValueError as exc:
+            response.success = False
+            response.message = str(exc)
+            self.get_logger().warning(f'~/execute refused: {exc}')
+        return response
+
+    def _start(self) -> str:
+        cfg = params.read(self, SCHEMA)
+        self.config = cfg
+        if cfg['model_path'] and cfg['model_path'] != self._loaded_path:
+            if not self._load_path(cfg['model_path']):
+                raise ValueError(self.message)
+        if self.pending_model is not None:
+            self._install(self.pending_model, f'topic {cfg["model_topic"]}')
+            self.pending_model = None
+        model = self.model
+        if model is None:
+            raise ValueError('no model: set model_path or publish one on '
+                             f'{cfg["model_topic"] or "a model topic"}')
+        n = model.dmp.n_dims
+        limits = Limits.from_lists(cfg['position_min'], cfg['position_max'],
+                                   cfg['velocity_max'], n, cfg['limit_action'])
+        if cfg['output_mode'] == 'trajectory' and self._kind == 'pose':
+            raise ValueError('output_mode trajectory needs joint_trajectory output')
+        restart = self.state == 'executing'
+        if self.measured is not None:
+            start, origin, velocity = self.measured.copy(), 'the measured state', None
+        elif restart:
+            start, origin = self.stepper.position.copy(), 'the current setpoint'
+            velocity = self.stepper.velocity.copy()
+        else:
+            start, origin, velocity = model.dmp.start.copy(), "the model's start", None
+            self.get_logger().warning(f'no robot state on {self._state_sub.topic_name} yet: '
+                                      "starting from the model's start")
+        goal = model.dmp.goal if self.goal is None else self.goal
+        dmp = model.dmp.with_tau(model.dmp.tau * cfg['time_scale'])
+        stepper = OnlineStepper(dmp, self.period, cfg['goal_filter_time_constant'])
+        stepper.reset(start, goal, velocity)
+        self._limits = SetpointLimits(limits, n, model.names)
+        orientation = None
+        if self._kind == 'pose':
+            q0 = (self.measured_orientation if self.measured_orientation is not None
+                  else model.start_orientation)
+            q0 = np.array([0.0, 0.0, 0.0, 1.0]) if q0 is None else q0
+            q1 = self.goal_orientation if self.goal_orientation is not None \
+                else model.goal_orientation
+            orientation = OrientationFollower(q0, q0 if q1 is None else q1,
+                                              stepper.filter_gain)
+            self._builder = PoseSetpointBuilder(self.frame_id)
+        else:
+            self._builder = JointSetpointBuilder(model.names, self.period)
+        self._run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
+                     'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
+        n_plan = int(math.ceil(self._run['end'] / self.period))
+        plan = stepper.plan(n_plan)
+        _, _, problem = self._limits.check_plan(plan[1], plan[2])
+        if problem and limits.action.value == 'stop':
+            raise ValueError(f'the planned movement violates the limits: {problem}')
+        self.stepper, self.orientation = stepper, orientation
+        self._publish_preview(plan)
+        if cfg['output_mode'] == 'trajectory':
+            self._publish_plan(plan)
+        self.final_error = None
+        self.clamped_ticks = 0
+        self._replan = False
+        self.state = 'executing'
+        self.message = (f'{"restarted" if restart else "executing"} from {origin} to goal '
+                        f'{np.round(goal, 4).tolist()} over tau {dmp.tau:.3g} s at '
+                        f'{cfg["rate_hz"]:g} Hz')
+        self.schedule.start(time.monotonic_ns())
+        self._timer.reset()
+        self.get_logger().info(self.message)
+        self._publish_status()
+        return self.message
+
+    def _on_stop(self, request, response):
+        if self.state != 'executing':
+            response.success = False
+            response.message = f'not executing (state {self.state})'
+            return response
+        self._finish('stopped', f'stopped by ~/stop at t = {self.stepper.time:.3f} s')
+        self._hold()
+        response.success = True
+        response.message = self.message
+        return response
+
+    # ---------------------------------------------------------------- the tick
+    def _tick(self) -> None:
+        if self.state != 'executing':
+            return
+        steps = self.schedule.due(time.monotonic_ns())
+        if steps == 0:
+            return
+        stepper = self.stepper
+        orientation = self.orientation
+        for _ in range(steps):
+            stepper.step()
+            if orientation is not None:
+                orientation.step()
+        position, velocity, problem = self._limits.check(stepper.position, stepper.velocity)
+        if problem is not None:
+            if self._limits.limits.action.value == 'stop':
+                self._finish('stopped', f'limit violated at t = {stepper.time:.3f} s: {problem}')
+                self.get_logger().error(self.message)
+                self._hold()
+                return
+            self.clamped_ticks += 1
+            self.get_logger().warning(f'setpoint clamped: {problem}', throttle_duration_sec=1.0)
+        if self._run['mode'] == 'stream':
+            self._publish_setpoint(position, velocity, stepper.acceleration)
+        elif self._replan:
+            self._replan = False
+            remaining = int(math.ceil((self._run['end'] - stepper.time) / self.period))
+            self._publish_plan(stepper.plan(max(remaining, 1)))
+        t = stepper.time
+        if t >= self._run['tau']:
+            error = float(np.linalg.norm(stepper.position - stepper.goal))
+            speed = float(np.linalg.norm(stepper.velocity))
+            if (error <= self._run['tol'] and speed <= self._run['tol']) \
+                    or t >= self._run['end']:
+                self._finish('finished', f'finished at t = {t:.3f} s, {error:.3g} from the goal')
+                return
+        if self.schedule.ticks % self._status_every == 0:
+            self._publish_status()
+
+    def _publish_setpoint(self, position, velocity, acceleration) -> None:
+        if self._kind == 'pose':
+            q = self.orientation.at(self.stepper.mean_progress)
+            msg = self._builder.update(position, q, self.get_clock().now().nanoseconds)
+        else:
+            msg = self._builder.update(position, velocity, acceleration)
+        self._output_pub.publish(msg)
+
+    def _hold(self) -> None:
+        """Command the current setpoint at rest (after ~/stop or a limit stop)."""
+        zeros = np.zeros(self.stepper.n_dims)
+        if self._kind == 'pose':
+            self._publish_setpoint(self.stepper.position, zeros, zeros)
+        else:
+            self._output_pub.publish(build_joint_trajectory(
+                self.model.names, [self.period], self.stepper.position[None, :], zeros[None, :],
+                zeros[None, :]))
+
+    def _finish(self, state: str, message: str) -> None:
+        self._timer.cancel()
+        self.state = state
+        self.message = message
+        self.final_error = float(np.linalg.norm(self.stepper.position - self.stepper.goal))
+        self.get_logger().info(message)
+        self._publish_status()
+        if self.pending_model is not None:
+            self._install(self.pending_model, f'topic {self.config["model_topic"]}')
+            self.pending_model = None
+
+    # ---------------------------------------------------------------- plans and status
+    def _preview_pub(self, msg_type, name='~/preview'):
+        pub = self._preview_pubs.get(msg_type)
+        if pub is None:
+            pub = self.create_publisher(msg_type, name, qos.LATCHED)
+            self._preview_pubs[msg_type] = pub
+        return pub
+
+    def _trajectory_msg(self, plan):
+        times, y, yd, ydd, _ = plan
+        t0 = self.stepper.time
+        return build_joint_trajectory(self.model.names, times - t0, y, yd, ydd)
+
+    def _publish_preview(self, plan) -> None:
+        if self._kind == 'pose':
+            from nav_msgs.msg import Path
+
+            follower = self.orientation if self.orientation is not None else None
+            times, y, _, _, prog = plan
+            quats = None if follower is None else np.array([follower.at(p) for p in prog])
+            self._preview_pub(Path).publish(build_path(y, quats, self.frame_id, times=times))
+        else:
+            from trajectory_msgs.msg import JointTrajectory
+
+            times, y, yd, ydd, _ = plan
+            self._preview_pub(JointTrajectory).publish(
+                build_joint_trajectory(self.model.names, times, y, yd, ydd))
+
+    def _publish_plan(self, plan) -> None:
+        times, y, yd, ydd, prog = plan
+        y, yd, _ = self._limits.check_plan(y, yd)
+        self._output_pub.publish(self._trajectory_msg((times, y, yd, ydd, prog)))
+
+    def status(self) -> Dict[str, Any]:
+        """What ~/status publishes, as a dict."""
+        out: Dict[str, Any] = {'state': self.state, 'message': self.message,
+                               'model': self.model_source, 'output_kind': self._kind,
+                               'rate_hz': 1.0 / self.period,
+                               'rejected_goals': self.rejected_goals,
+                               'clamped_ticks': self.clamped_ticks}
+        st = self.stepper
+        if st is not None:
+            out.update({'time': st.time, 'phase': st.phase, 'tau': st.dmp.tau,
+                        'progress': float(st.progress.mean()),
+                        'position': st.position.tolist(), 'goal': st.goal.tolist(),
+                        'final_error': self.final_error})
+            out.update(self.schedule.stats())
+        return out
+
+    def _publish_status(self) -> None:
+        self._status_pub.publish(String(data=json.dumps(self.status())))

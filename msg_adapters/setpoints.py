@@ -1,0 +1,198 @@
+"""Setpoint messages the executor publishes, and the goal/state messages it reads.
+
+Per tick the executor publishes one ``JointTrajectory`` point or one ``PoseStamped``. The
+builders here allocate their message once and then only copy numbers into it: the sequence
+fields are ``array.array('d')`` (what rclpy serializes directly, and what passes
+``ROS_PYTHON_CHECK_FIELDS=1``), and the builder keeps numpy views onto their memory, so an
+update is one ``numpy.copyto`` per field. Whole trajectories (the preview, the ``trajectory``
+output mode) use `msg_adapters.joint_trajectory.build_joint_trajectory` and `build_path`.
+"""
+from __future__ import annotations
+
+from array import array
+from typing import Any, Optional, Sequence, Tuple
+
+import numpy as np
+
+from msg_adapters.stamps import build_duration, build_time, sec_to_ns
+
+
+def _buffer_view(values: array) -> np.ndarray:
+    # A writable numpy view onto the array.array's memory (no copy).
+    return np.frombuffer(values, dtype=np.float64)
+
+
+class JointSetpointBuilder:
+    """A one-point ``JointTrajectory`` reused every tick.
+
+    Parameters
+    ----------
+    names : the D joint names
+    period : ``time_from_start`` of the point, s (one control period: the controller reaches
+        the setpoint when the next one arrives)
+    frame_id : header frame (controllers ignore it)
+
+    Notes
+    -----
+    ``header.stamp`` stays 0, which joint_trajectory_controller reads as "start now".
+    """
+
+    def __init__(self, names: Sequence[str], period: float, frame_id: str = '') -> None:
+        from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+        names = [str(n) for n in names]
+        if not names:
+            raise ValueError('a joint setpoint needs at least one joint name')
+        if not period > 0.0:
+            raise ValueError(f'period must be positive, got {period!r}')
+        n = len(names)
+        msg = JointTrajectory()
+        msg.header.frame_id = frame_id
+        msg.joint_names = names
+        point = JointTrajectoryPoint()
+        point.positions = array('d', [0.0] * n)
+        point.velocities = array('d', [0.0] * n)
+        point.accelerations = array('d', [0.0] * n)
+        point.time_from_start = build_duration(sec_to_ns(period))
+        msg.points = [point]
+        self.msg = msg
+        self.n_dims = n
+        # Read the fields back: rclpy may have stored copies of what was assigned.
+        self._positions = _buffer_view(point.positions)
+        self._velocities = _buffer_view(point.velocities)
+        self._accelerations = _buffer_view(point.accelerations)
+
+    def update(self, positions: np.ndarray, velocities: np.ndarray,
+               accelerations: np.ndarray) -> Any:
+        """Copy (D,) positions (rad or m), velocities (/s), accelerations (/s^2); return msg."""
+        np.copyto(self._positions, positions)
+        np.copyto(self._velocities, velocities)
+        np.copyto(self._accelerations, accelerations)
+        return self.msg
+
+
+class PoseSetpointBuilder:
+    """A ``PoseStamped`` reused every tick."""
+
+    def __init__(self, frame_id: str) -> None:
+        from geometry_msgs.msg import PoseStamped
+
+        self.msg = PoseStamped()
+        self.msg.header.frame_id = str(frame_id)
+        self.msg.pose.orientation.w = 1.0
+
+    def update(self, position: np.ndarray, quaternion: Tuple[float, float, float, float],
+               stamp_ns: int = 0) -> Any:
+        """Position (3,) m and unit quaternion (x, y, z, w); return the message."""
+        msg = self.msg
+        if stamp_ns:
+            sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+            msg.header.stamp.sec = sec
+            msg.header.stamp.nanosec = nanosec
+        p = msg.pose.position
+        p.x, p.y, p.z = float(position[0]), float(position[1]), float(position[2])
+        o = msg.pose.orientation
+        o.x, o.y, o.z, o.w = quaternion
+        return msg
+
+
+def build_path(positions: np.ndarray, orientations: Optional[np.ndarray], frame_id: str,
+               stamp_ns: int = 0, times: Optional[np.ndarray] = None) -> Any:
+    """A ``nav_msgs/Path`` of N poses (the Cartesian preview).
+
+    Parameters
+    ----------
+    positions : (N, 3) m
+    orientations : (N, 4) unit quaternions x y z w, or None (identity)
+    times : (N,) s after ``stamp_ns`` for each pose's header stamp (default: all ``stamp_ns``)
+
+    Raises
+    ------
+    ValueError
+        If the shapes disagree.
+    """
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path
+
+    positions = np.asarray(positions, dtype=float)
+    if positions.ndim != 2 or positions.shape[1] != 3:
+        raise ValueError(f'positions must have shape (N, 3), got {positions.shape}')
+    n = positions.shape[0]
+    if orientations is not None:
+        orientations = np.asarray(orientations, dtype=float)
+        if orientations.shape != (n, 4):
+            raise ValueError(f'orientations must have shape ({n}, 4), got {orientations.shape}')
+    path = Path()
+    path.header.frame_id = str(frame_id)
+    path.header.stamp = build_time(stamp_ns)
+    poses = []
+    for i in range(n):
+        pose = PoseStamped()
+        pose.header.frame_id = str(frame_id)
+        offset = 0 if times is None else sec_to_ns(times[i])
+        pose.header.stamp = build_time(stamp_ns + offset)
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
+            float(v) for v in positions[i])
+        o = pose.pose.orientation
+        if orientations is None:
+            o.w = 1.0
+        else:
+            o.x, o.y, o.z, o.w = (float(v) for v in orientations[i])
+        poses.append(pose)
+    path.poses = poses
+    return path
+
+
+def joint_goal(msg: Any, names: Sequence[str]) -> np.ndarray:
+    """Goal positions (D,) for the model's joints ``names`` from a JointState-like ``msg``.
+
+    The message must name every model joint and no other (a goal for a different robot or a
+    typo must not be half-applied).
+
+    Raises
+    ------
+    ValueError
+        Naming unknown or missing joints, a position list of the wrong length, or NaN/inf.
+    """
+    msg_names = [str(n) for n in msg.name]
+    values = np.asarray(msg.position, dtype=float)
+    if values.shape != (len(msg_names),):
+        raise ValueError(f'goal has {values.size} positions for {len(msg_names)} names')
+    unknown = [n for n in msg_names if n not in names]
+    if unknown:
+        raise ValueError(f'goal names unknown joint(s) {unknown}; the model has {list(names)}')
+    where = {n: i for i, n in enumerate(msg_names)}
+    if len(where) != len(msg_names):
+        raise ValueError(f'goal names a joint twice: {msg_names}')
+    missing = [n for n in names if n not in where]
+    if missing:
+        raise ValueError(f'goal is missing joint(s) {missing}')
+    goal = values[[where[n] for n in names]]
+    if not np.all(np.isfinite(goal)):
+        raise ValueError(f'goal contains NaN or inf: {goal.tolist()}')
+    return goal
+
+
+def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:
+    """Position (3,) and unit quaternion (4,) of a PoseStamped-like goal in ``frame_id``.
+
+    An empty ``header.frame_id`` is taken to mean ``frame_id``.
+
+    Raises
+    ------
+    ValueError
+        If the frame differs, a value is NaN/inf, or the quaternion has zero norm.
+    """
+    from msg_adapters.pose import pose_stamped_to_arrays
+
+    position, quaternion, frame = pose_stamped_to_arrays(msg)
+    frame = frame.lstrip('/')
+    if frame and frame != frame_id.lstrip('/'):
+        raise ValueError(f'goal is in frame {frame!r}, the model moves in {frame_id!r}')
+    if not (np.all(np.isfinite(position)) and np.all(np.isfinite(quaternion))):
+        raise ValueError(f'goal contains NaN or inf: position {position.tolist()}, '
+                         f'orientation {quaternion.tolist()}')
+    norm = float(np.linalg.norm(quaternion))
+    if norm < 1e-9:
+        raise ValueError('goal orientation is a zero quaternion')
+    return position, quaternion / norm

@@ -1,0 +1,172 @@
+"""The executor node with real rclpy: execute, stream, stop, preview, limits, bad input."""
+from __future__ import annotations
+
+from pathlib import Path
+import sys
+
+import numpy as np
+import pytest
+from std_msgs.msg import String
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
+from executor_harness import (ExecutorGraph, JOINTS, joint_demos, joint_model,  # noqa: E402
+                              wait_for, write_model)
+
+from dmp_glde_ros.core import model_io  # noqa: E402
+
+
+@pytest.fixture(scope='module')
+def demo():
+    return joint_demos()[0]
+
+
+@pytest.fixture
+def model_file(demo, tmp_path):
+    return write_model(joint_model(demo), tmp_path / 'model.json')
+
+
+@pytest.fixture
+def graph_factory():
+    graphs = []
+
+    def make(**kwargs):
+        g = ExecutorGraph(**kwargs)
+        graphs.append(g)
+        return g
+
+    yield make
+    for g in graphs:
+        g.close()
+
+
+def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file, rate_hz=100.0)
+    g.wait_state('idle')
+    reply = g.call('execute')
+    assert reply.success, reply.message
+    assert "model's start" in reply.message
+    status = g.wait_state('finished', timeout=15.0)
+    model = model_io.load(model_file)
+    ref = model.dmp.rollout(model.dmp.time_grid(0.01, 2.0)).positions
+    y = g.positions()
+    assert len(y) == status['ticks'] - status['early_ticks']
+    # Every setpoint is a sample of the offline rollout on the same grid (late ticks skip
+    # samples but never leave the grid).
+    nearest = np.min(np.linalg.norm(y[:, None, :] - ref[None, :, :], axis=2), axis=1)
+    assert nearest.max() < 1e-9
+    assert status['final_error'] < 2e-3
+    np.testing.assert_allclose(y[-1], demo.goal, atol=0.05)
+    point = g.setpoints[0].points[0]
+    assert list(g.setpoints[0].joint_names) == JOINTS
+    assert point.time_from_start.nanosec == 10_000_000
+    assert len(point.velocities) == len(point.accelerations) == 7
+    preview = g.previews[-1]
+    assert len(preview.points) >= status['steps']
+    for key in ('phase', 'time', 'late_ticks', 'achieved_rate_hz', 'tick_error_p99_us'):
+        assert key in status
+
+
+def test_execute_starts_from_the_measured_state_and_restarts(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file)
+    start = demo.start + 0.05
+    g.wait_subscribers(g.state_pub)
+    msg_names = JOINTS + ['gripper']
+    from sensor_msgs.msg import JointState
+    g.state_pub.publish(JointState(name=msg_names, position=list(start) + [0.01]))
+    wait_for(lambda: g.node.measured is not None, 5.0, 'robot state')
+    reply = g.call('execute')
+    assert reply.success and 'measured state' in reply.message, reply.message
+    wait_for(lambda: len(g.setpoints) > 5, 5.0, 'setpoints')
+    assert np.linalg.norm(g.positions()[0] - start) < 0.01
+    again = g.call('execute')
+    assert again.success and again.message.startswith('restarted'), again.message
+    stop = g.call('stop')
+    assert stop.success, stop.message
+    g.wait_state('stopped')
+    hold = wait_for(lambda: [m for m in g.setpoints if not any(m.points[0].velocities)], 5.0,
+                    'a hold setpoint')
+    assert len(hold[-1].points) == 1
+    assert not g.call('stop').success
+
+
+def test_bad_goals_are_rejected_and_execution_continues(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file, time_scale=0.5)
+    g.wait_subscribers(g.goal_pub)
+    good = demo.goal + 0.1
+    g.joint_goal(good)
+    wait_for(lambda: g.node.goal is not None, 5.0, 'goal')
+    assert g.call('execute').success
+    g.joint_goal([np.nan] * 7)
+    g.joint_goal(good[:3], JOINTS[:3])
+    g.joint_goal(list(good) + [0.0], JOINTS + ['elbow_typo'])
+    status = g.wait_state('finished', timeout=15.0)
+    assert status['rejected_goals'] == 3
+    np.testing.assert_allclose(status['goal'], good)
+    assert status['final_error'] < 2e-3
+
+
+def test_bad_model_on_the_topic_keeps_the_last_good_one(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file)
+    g.wait_subscribers(g.model_pub)
+    g.model_pub.publish(String(data='{"format": "nonsense"}'))
+    g.model_pub.publish(String(data='not json'))
+    other = joint_model(demo, 'kul')
+    g.model_pub.publish(String(data=model_io.dumps(other)))
+    wait_for(lambda: g.node.model.dmp.formulation.value == 'kul', 5.0, 'hot-swapped model')
+    assert g.call('execute').success
+
+
+def test_execute_without_model_and_with_a_bad_model_file(graph_factory, tmp_path):
+    g = graph_factory(model_topic='')
+    reply = g.call('execute')
+    assert not reply.success and 'no model' in reply.message
+    missing = str(tmp_path / 'missing.json')
+    g.node.set_parameters([__import__('rclpy').parameter.Parameter('model_path', value=missing)])
+    reply = g.call('execute')
+    assert not reply.success and 'missing.json' in reply.message
+    assert g.status()['state'] == 'idle'
+
+
+def test_limits_clamp_or_stop(graph_factory, model_file, demo):
+    lo = float(np.min(demo.positions[:, 0])) + 0.1
+    g = graph_factory(model_path=model_file, position_min=[lo, -10.0, -10.0, -10.0, -10.0,
+                                                          -10.0, -10.0])
+    assert g.call('execute').success
+    status = g.wait_state('finished', timeout=15.0)
+    assert status['clamped_ticks'] > 0
+    assert g.positions()[:, 0].min() >= lo
+    from rclpy.parameter import Parameter
+    g.node.set_parameters([Parameter('limit_action', value='stop')])
+    reply = g.call('execute')
+    assert not reply.success and 'joint1' in reply.message
+    assert g.status()['state'] == 'finished'
+
+
+def test_trajectory_mode_replans_when_the_goal_moves(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file, output_mode='trajectory')
+    g.wait_subscribers(g.goal_pub)
+    assert g.call('execute').success
+    first = wait_for(lambda: list(g.setpoints), 5.0, 'planned trajectory')[0]
+    assert len(first.points) > 100
+    np.testing.assert_allclose(first.points[-1].positions, demo.goal, atol=0.01)
+    new_goal = demo.goal - 0.2
+    g.joint_goal(new_goal)
+    replan = wait_for(lambda: g.setpoints[1:], 5.0, 'replanned trajectory')[0]
+    np.testing.assert_allclose(replan.points[-1].positions, new_goal, atol=0.01)
+    assert replan.points[0].time_from_start.nanosec > 0 or replan.points[0].time_from_start.sec
+
+
+def test_config_errors_exit_non_zero(tmp_path):
+    import subprocess
+
+    exe = Path(sys.executable).with_name('executor')
+    if not exe.exists():
+        pytest.skip('console script executor not installed in this environment')
+    broken = tmp_path / 'broken.yaml'
+    broken.write_text('executor:\n  ros__parameters:\n    rate_hz: fast\n')
+    for extra in (['--params-file', str(broken)], ['-p', 'limit_action:=explode']):
+        result = subprocess.run([str(exe), '--ros-args', *extra], capture_output=True,
+                                text=True, timeout=30)
+        assert result.returncode != 0
+        assert 'Traceback' not in result.stderr, result.stderr
+        assert 'rate_hz' in result.stderr or 'limit_action' in result.stderr, result.stderr

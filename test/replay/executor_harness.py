@@ -1,0 +1,170 @@
+"""An executor node and a client node on one background executor, for the executor tests.
+
+The client records every setpoint (optionally into a rosbag2 bag with rosbags), the status and
+the preview, calls the services and publishes goals and robot states: what a robot's
+controller, a perception node and an operator would do.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+import threading
+import time
+from typing import Any, Callable, List, Optional
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path as PathMsg
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core.fitting import fit_dmp
+from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.nodes.executor import SCHEMA, ExecutorNode
+from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+
+REPO = Path(__file__).resolve().parents[2]
+JOINT_BAG = REPO / 'bags' / 'joint_demos'
+CART_BAG = REPO / 'bags' / 'cartesian_demos'
+JOINTS = [f'joint{i}' for i in range(1, 8)]
+KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
+OUTPUT = '/joint_trajectory_controller/joint_trajectory'
+
+
+def joint_demos():
+    import argparse
+
+    from dmp_glde_ros.io.demos import load_demonstrations
+
+    return load_demonstrations(str(JOINT_BAG), argparse.Namespace(topic='/joint_states'))
+
+
+def cartesian_demos():
+    import argparse
+
+    from dmp_glde_ros.io.demos import load_demonstrations
+
+    return load_demonstrations(str(CART_BAG), argparse.Namespace(topic='/demo_pose'))
+
+
+def joint_model(demo, formulation='sct') -> Model:
+    """A model fitted with the core (default LDS parameters) on one joint demonstration."""
+    return Model(fit_dmp(formulation, demo), Space.JOINT, tuple(demo.names))
+
+
+def cartesian_model(demo) -> Model:
+    return Model(fit_dmp('sct', demo), Space.CARTESIAN, ('x', 'y', 'z'), demo.frame_id,
+                 demo.orientations[0], demo.orientations[-1])
+
+
+def write_model(model: Model, path: Path) -> str:
+    model_io.save(model, path)
+    return str(path)
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float = 10.0, what: str = 'condition'):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.005)
+    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+
+class ExecutorGraph:
+    """Executor node + client node spinning on a background MultiThreadedExecutor."""
+
+    def __init__(self, bag_path: Optional[Path] = None, output_type=JointTrajectory,
+                 output_topic: str = OUTPUT, **overrides) -> None:
+        self.ctx = Context()
+        rclpy.init(context=self.ctx)
+        self.node = ExecutorNode(context=self.ctx, parameter_overrides=[
+            Parameter(k, KINDS[k], v) for k, v in overrides.items()])
+        self.client = rclpy.create_node('executor_test_client', context=self.ctx)
+        self.setpoints: List[Any] = []
+        self.statuses: List[dict] = []
+        self.previews: List[Any] = []
+        self.bag = None
+        self.output_topic = output_topic
+        if bag_path is not None:
+            self.bag = BagRecorder(bag_path, 'sqlite3')
+            msgtype = ('trajectory_msgs/msg/JointTrajectory' if output_type is JointTrajectory
+                       else 'geometry_msgs/msg/PoseStamped')
+            self.bag.add_topic(output_topic, msgtype)
+        self._lock = threading.Lock()
+        self.client.create_subscription(output_type, output_topic, self._on_setpoint, RELIABLE)
+        self.client.create_subscription(String, '/executor/status', self._on_status, LATCHED)
+        preview_type = JointTrajectory if output_type is JointTrajectory else PathMsg
+        self.client.create_subscription(preview_type, '/executor/preview',
+                                        self.previews.append, LATCHED)
+        self.goal_pub = self.client.create_publisher(
+            JointState if output_type is JointTrajectory else PoseStamped, '/executor/goal',
+            RELIABLE)
+        self.state_pub = self.client.create_publisher(
+            JointState if output_type is JointTrajectory else PoseStamped,
+            '/joint_states' if output_type is JointTrajectory else '/current_pose', SENSOR)
+        self.model_pub = self.client.create_publisher(String, '/trainer/model', LATCHED)
+        self.services = {name: self.client.create_client(Trigger, f'/executor/{name}')
+                         for name in ('execute', 'stop')}
+        self.executor = MultiThreadedExecutor(num_threads=3, context=self.ctx)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.client)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def _on_setpoint(self, msg) -> None:
+        now = time.monotonic_ns()
+        with self._lock:
+            self.setpoints.append(msg)
+            if self.bag is not None:
+                self.bag.write(self.output_topic, now, msg)
+
+    def _on_status(self, msg: String) -> None:
+        self.statuses.append(json.loads(msg.data))
+
+    def call(self, name: str, timeout: float = 10.0) -> Trigger.Response:
+        client = self.services[name]
+        assert client.wait_for_service(timeout_sec=10.0), f'/executor/{name} not available'
+        future = client.call_async(Trigger.Request())
+        wait_for(future.done, timeout, f'/executor/{name} reply')
+        return future.result()
+
+    def status(self) -> dict:
+        return self.statuses[-1] if self.statuses else {}
+
+    def wait_state(self, state: str, timeout: float = 10.0) -> dict:
+        return wait_for(lambda: self.status() if self.status().get('state') == state else None,
+                        timeout, f'executor state {state!r} (last: {self.status()})')
+
+    def wait_subscribers(self, publisher, timeout: float = 5.0) -> None:
+        wait_for(lambda: publisher.get_subscription_count() > 0, timeout,
+                 f'a subscriber on {publisher.topic_name}')
+
+    def joint_goal(self, values, names=JOINTS) -> None:
+        msg = JointState(name=list(names), position=[float(v) for v in values])
+        self.goal_pub.publish(msg)
+
+    def positions(self) -> np.ndarray:
+        with self._lock:
+            return np.array([list(m.points[0].positions) for m in self.setpoints])
+
+    def close(self) -> Optional[Path]:
+        self.executor.shutdown(timeout_sec=2.0)
+        self.thread.join(timeout=5.0)
+        path = None
+        if self.bag is not None:
+            with self._lock:
+                path = self.bag.close()
+        self.node.destroy_node()
+        self.client.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+        return path
