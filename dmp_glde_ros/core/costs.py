@@ -72,36 +72,55 @@ class DemoCost:
         self.delta = self.goal - self.start
         h = float(self.times[1] - self.times[0])
         self.grid = SpringDamperGrid(tau, h, self.times.size, self.integrator)
-        # t / tau on the grid, for the delayed goal's closed forms, (L, 1).
-        self._t_over_tau = (self.times / tau)[:, None]
-        v = gating(self.formulation, tau, self.times[:self.n_demo])[:, None]
+        # Everything below is time-last, (D, N): the layout of SpringDamperGrid.
+        self._t_over_tau = self.times / tau
+        self._delta = self.delta[:, None]
+        v = gating(self.formulation, tau, self.times[:self.n_demo])
         inv_v = 1.0 / v
         # F / v = A + k (Y - p E) + d C with everything but k, d and p precomputed.
-        self._a = tau * tau * demo.accelerations * inv_v
-        self._y = (demo.positions - self.start) * inv_v
-        self._e = self.delta * inv_v
-        self._c = tau * demo.velocities * inv_v
-        self._ydd_demo = np.array(demo.accelerations)
+        self._a = tau * tau * demo.accelerations.T * inv_v
+        self._y = (demo.positions - self.start).T * inv_v
+        self._e = self._delta * inv_v
+        self._c = tau * demo.velocities.T * inv_v
+        self._ydd_demo = np.array(demo.accelerations.T)
 
     # -------------------------------------------------------------- pieces
     def progress(self, goal_rate, inflection_ratio, goal_shape) -> np.ndarray:
-        """Delayed-goal progress p on the extended grid, (M, L, D)."""
-        m = np.shape(goal_rate)[0]
+        """Delayed-goal progress p on the extended grid, (M, D, L) (time last)."""
+        rate = np.asarray(goal_rate, dtype=float)
         if self.formulation is Formulation.IJS:
-            return np.ones((m, self.times.size, self.n_dims))
-        rate = np.asarray(goal_rate, dtype=float)[:, None, :]
+            return np.ones(rate.shape + (self.times.size,))
+        rate = rate[..., None]
         if self.formulation is Formulation.KUL:
             return -np.expm1(-rate * self._t_over_tau)
-        return systems.richards_solution(self.times, self.tau, goal_rate, goal_shape,
-                                         inflection_ratio)
+        # Generalized logistic (eqs. 9-10) in closed form: p = a + (1 - a) u,
+        # u = (1 + nu exp(alpha nu (t*/tau - t/tau)))^(-1/nu). Within the search bounds the
+        # exponent stays below ~150, so the direct form cannot overflow.
+        nu = np.asarray(goal_shape, dtype=float)
+        ratio = np.asarray(inflection_ratio, dtype=float)
+        a = systems.richards_asymptote(np.asarray(goal_rate, dtype=float), nu, ratio)[..., None]
+        nu = nu[..., None]
+        rate_nu = rate * nu
+        u = rate_nu * ratio[..., None] - rate_nu * self._t_over_tau
+        np.exp(u, out=u)
+        u *= nu
+        np.log1p(u, out=u)
+        u *= -1.0 / nu
+        np.exp(u, out=u)
+        u *= 1.0 - a
+        u += a
+        return u
 
     def rollout(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape,
                 velocities: bool = True):
-        """Positions y - y0, scaled velocities z (None unless asked) and progress p, (M, L, D)."""
+        """Positions y - y0, scaled velocities z (None unless asked) and progress p.
+
+        Each (M, D, L), time last, on the extended grid.
+        """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
         p = self.progress(goal_rate, inflection_ratio, goal_shape)
-        inputs = (k * self.delta)[:, None, :] * p
+        inputs = (k * self.delta)[..., None] * p
         e, z = self.grid.simulate(k, d, inputs, velocities)
         return e, z, p
 
@@ -114,14 +133,24 @@ class DemoCost:
         e, z, p = self.rollout(k, d, goal_rate, inflection_ratio, goal_shape,
                                self.cost is Cost.ACCELERATION)
         n = self.n_demo
-        goal_err = np.abs(self.delta - e[:, n:, :]).mean(axis=(1, 2)) if e.shape[1] > n else \
-            np.zeros(e.shape[0])
-        k3 = k[:, None, :]
-        d3 = d[:, None, :]
+        batch = e.shape[:-2]
+        if e.shape[-1] > n:
+            extension = self._delta - e[..., n:]
+            goal_err = np.abs(extension, out=extension).reshape(batch + (-1,)).mean(axis=-1)
+        else:
+            goal_err = np.zeros(batch)
+        k3 = k[..., None]
+        d3 = d[..., None]
         if self.cost is Cost.ACCELERATION:
-            ydd = (k3 * (self.delta * p[:, :n] - e[:, :n]) - d3 * z[:, :n]) / (self.tau ** 2)
-            fit = np.abs(self._ydd_demo - ydd).mean(axis=(1, 2))
+            ydd = (k3 * (self._delta * p[..., :n] - e[..., :n]) - d3 * z[..., :n]) * (
+                1.0 / (self.tau * self.tau))
+            diff = self._ydd_demo - ydd
+            fit = np.abs(diff, out=diff).reshape(batch + (-1,)).mean(axis=-1)
             return fit + self.goal_weight * goal_err
-        quotient = self._a + k3 * (self._y - p[:, :n] * self._e) + d3 * self._c
-        fit = np.abs(quotient).mean(axis=(1, 2))
+        quotient = p[..., :n] * self._e
+        np.subtract(self._y, quotient, out=quotient)
+        quotient *= k3
+        quotient += self._a
+        quotient += d3 * self._c
+        fit = np.abs(quotient, out=quotient).reshape(batch + (-1,)).mean(axis=-1)
         return fit + self.goal_weight * np.maximum(goal_err - GOAL_DEAD_ZONE, 0.0)

@@ -147,73 +147,74 @@ def is_even_grid(times: np.ndarray, rtol: float = 1e-6) -> bool:
     return bool(np.all(np.abs(steps - steps.mean()) <= rtol * steps.mean()))
 
 
-def transition_sequence(trace, det, count: int, axis_last: bool = True) -> np.ndarray:
-    """U_m, m = 0..count-1, of 2x2 matrices with given trace and determinant.
+def transition_sequence(sigma, q, count: int):
+    """alpha_m, beta_m (m = 0..count-1) with P^m = alpha_m I + beta_m (P - sigma I).
 
-    By Cayley-Hamilton every power of such a matrix P is P^m = U_m P - det U_{m-1} I with
-    U_m = (l1^m - l2^m) / (l1 - l2) over its eigenvalues l1, l2 (U_0 = 0, U_1 = 1): one
-    sequence per matrix gives all four entries of all powers. Closed forms per case:
-    complex pair rho^m sin(m theta) / omega, distinct real roots the difference quotient,
-    (near-)repeated roots m sigma^(m-1) (1 + (m-1)(m-2) eps^2 / 6) with eps^2 = q / sigma^2.
+    For a 2x2 matrix P with sigma = tr(P)/2, N = P - sigma I satisfies N^2 = q I with
+    q = ((p00 - p11)/2)^2 + p01 p10, so its powers stay in the span of I and N and compose as
+    (a I + b N)(a' I + b' N) = (a a' + q b b') I + (a b' + b a') N. Built by doubling (about
+    log2(count) vectorized steps). This basis (cosh/sinh-like, or cos/sin-like for a complex
+    pair) keeps every product well conditioned in every damping regime, including critical
+    damping (beta_m is the U_m of Cayley-Hamilton, P^m = U_m P - det U_{m-1} I, whose own
+    doubling formula loses digits).
 
-    Shapes: trace, det (..., D) -> (..., count, D) (``axis_last``) or (..., D, count).
+    Shapes: sigma, q (...) -> two arrays (..., count), time last.
     """
-    trace = np.asarray(trace, dtype=float)
-    det = np.asarray(det, dtype=float)
-    sigma = 0.5 * trace
-    q = sigma * sigma - det
-    if axis_last:
-        m = np.arange(count, dtype=float)[:, None]
-        sigma, q, det = sigma[..., None, :], q[..., None, :], det[..., None, :]
-    else:
+    sigma = np.asarray(sigma, dtype=float)
+    q = np.asarray(q, dtype=float)
+    lead = np.broadcast_shapes(sigma.shape, q.shape)
+    eps2 = q / (sigma * sigma)
+    if count > 2 and np.all(np.abs(eps2) * (count * count) < 1e-7) and np.all(sigma > 0.0):
+        # (Near-)critical damping, e.g. d = 2 sqrt(k): repeated eigenvalue sigma, and
+        # alpha_m = sigma^m (1 + m(m-1) eps^2 / 2), beta_m = m sigma^(m-1) (1 + (m-1)(m-2) eps^2 / 6)
+        # to O((m eps)^4) < 1e-14 relative: a few array operations instead of the doubling.
         m = np.arange(count, dtype=float)
-        sigma, q, det = sigma[..., None], q[..., None], det[..., None]
-    eps2 = q / np.where(sigma == 0.0, 1.0, sigma * sigma)
-    near = np.abs(eps2) < 1e-8
-    if np.all(near):
-        return m * np.power(sigma, m - 1.0) * (1.0 + (m - 1.0) * (m - 2.0) * eps2 / 6.0)
-    under = (q < 0.0) & ~near
-    if np.all(under):
-        omega = np.sqrt(-q)
-        theta = np.arctan2(omega, sigma)
-        return np.exp(0.5 * m * np.log(det)) * np.sin(m * theta) / omega
-    # Mixed cases: every formula on safe arguments, then pick per matrix.
-    root = np.sqrt(np.abs(q))
-    safe_root = np.where(near, 1.0, root)
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        near_value = m * np.power(sigma, m - 1.0) * (1.0 + (m - 1.0) * (m - 2.0) * eps2 / 6.0)
-        theta = np.arctan2(root, sigma)
-        under_value = (np.exp(0.5 * m * np.log(np.where(det > 0.0, det, 1.0)))
-                       * np.sin(m * theta) / safe_root)
-        over_value = (np.power(sigma + root, m) - np.power(sigma - root, m)) / (2.0 * safe_root)
-    return np.where(near, near_value, np.where(under, under_value, over_value))
+        e2 = eps2[..., None]
+        power = np.exp(np.log(sigma)[..., None] * (m - 1.0))
+        beta = power * m * (1.0 + ((m - 1.0) * (m - 2.0) / 6.0) * e2)
+        alpha = power * sigma[..., None] * (1.0 + (m * (m - 1.0) / 2.0) * e2)
+        return alpha, beta
+    # (alpha_m, beta_m) of P^(c+m) = C_c (alpha_m, beta_m) of P^m, C_c = [[a_c, q b_c], [b_c, a_c]]:
+    # one small batched matmul per doubling step, written straight into the sequence.
+    seq = np.empty(lead + (2, count))
+    seq[..., 0, 0] = 1.0
+    seq[..., 1, 0] = 0.0
+    step = np.empty(lead + (2, 2))
+    step[..., 0, 0] = sigma
+    step[..., 0, 1] = q
+    step[..., 1, 0] = 1.0
+    step[..., 1, 1] = sigma
+    filled = 1
+    while filled < count:
+        new = min(filled, count - filled)
+        np.matmul(step, seq[..., :new], out=seq[..., filled:filled + new])
+        filled += new
+        if filled < count:
+            step = step @ step
+    return seq[..., 0, :], seq[..., 1, :]
 
 
-def _powers_from_sequence(phi, u_m, u_prev, axis: int):
-    """Entries p00, p01, p10, p11 of phi^m from U_m and U_{m-1} (phi entries broadcast)."""
-    det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
-    e = [np.expand_dims(phi[..., i, j], axis) for i, j in ((0, 0), (0, 1), (1, 0), (1, 1))]
-    det = np.expand_dims(det, axis)
-    return (u_m * e[0] - det * u_prev, u_m * e[1], u_m * e[2], u_m * e[3] - det * u_prev)
+def _sigma_q(phi):
+    """sigma = tr/2 and q with (phi - sigma I)^2 = q I, for phi (..., 2, 2)."""
+    half_diff = 0.5 * (phi[..., 0, 0] - phi[..., 1, 1])
+    sigma = 0.5 * (phi[..., 0, 0] + phi[..., 1, 1])
+    return sigma, half_diff * half_diff + phi[..., 0, 1] * phi[..., 1, 0]
 
 
-def _causal_convolution(kernels, signal, n: int, axis: int):
-    """First n samples of the causal convolutions of each kernel with ``signal`` along axis."""
-    size = sp_fft.next_fast_len(2 * n - 1, real=True)
-    u_hat = np.fft.rfft(signal, size, axis=axis)
-    out = []
-    for kernel in kernels:
-        full = np.fft.irfft(np.fft.rfft(kernel, size, axis=axis) * u_hat, size, axis=axis)
-        out.append(np.take(full, np.arange(n), axis=axis) if axis != -1 else full[..., :n])
-    return out
+def _powers_from_sequence(phi, alpha, beta, axis: int):
+    """Entries p00, p01, p10, p11 of phi^m = alpha_m I + beta_m (phi - sigma I)."""
+    half_diff = np.expand_dims(0.5 * (phi[..., 0, 0] - phi[..., 1, 1]), axis)
+    b_half = beta * half_diff
+    return (alpha + b_half, beta * np.expand_dims(phi[..., 0, 1], axis),
+            beta * np.expand_dims(phi[..., 1, 0], axis), alpha - b_half)
 
 
 class SpringDamperGrid:
     """Fast repeated integration of the spring-damper from rest at 0 on one fixed grid.
 
     For the optimizer: the grid (tau, step, length) and the integrator are fixed, the
-    parameters and inputs change per call. Batches (M, D) of parameters with inputs
-    (M, N, D); the time axis stays in the middle, so no transposes are needed.
+    parameters and inputs change per call. Parameters (..., D) with inputs (..., D, N):
+    time is the LAST axis here, which keeps the FFTs contiguous.
 
     Parameters
     ----------
@@ -232,47 +233,95 @@ class SpringDamperGrid:
         self.h = float(h)
         self.n = int(n)
         self.integrator = Integrator(integrator)
-        self._size = sp_fft.next_fast_len(2 * self.n + 1, real=True)
+        # A power of two: pocketfft is markedly faster there than at other 'fast' lengths.
+        self._size = 1 << int(np.ceil(np.log2(2 * self.n + 1)))
 
     def simulate(self, spring_constant, damping, inputs, velocities: bool = True):
-        """y and z (z = tau dy/dt) from y = z = 0, each (M, N, D); z is None if not asked.
+        """y and z (z = tau dy/dt) from y = z = 0, each (..., D, N); z is None if not asked.
 
-        inputs : (M, N, D), u = k g_hat + v f in tau dz/dt = u - k y - d z.
+        inputs : (..., D, N), u = k g_hat + v f in tau dz/dt = u - k y - d z.
         """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
         n, size, r = self.n, self._size, self.h / self.tau
+        u_hat = sp_fft.rfft(inputs, size)
         if self.integrator is Integrator.EULER:
             # Phi = I + h A; y[j+1] = sum_{i<=j} (Phi^(j-i))_01 h/tau u[i], (Phi^m)_01 = U_m h/tau.
-            seq = transition_sequence(2.0 - r * d, 1.0 - r * d + r * r * k, n)
-            full = np.fft.irfft(np.fft.rfft(seq, size, axis=1) * np.fft.rfft(inputs, size, axis=1),
-                                size, axis=1)
-            y = np.empty(inputs.shape[:1] + (n + 1,) + inputs.shape[2:])
-            y[:, 1:] = (r * r) * full[:, :n]
-            y[:, :2] = 0.0        # exact values at rest (the FFT leaves rounding noise)
+            _, beta = transition_sequence(1.0 - 0.5 * r * d, (r * r) * (0.25 * d * d - k), n)
+            full = sp_fft.irfft(sp_fft.rfft(beta, size) * u_hat, size)
+            y = np.empty(full.shape[:-1] + (n + 1,))
+            y[..., 1:] = full[..., :n]
+            y *= r * r
+            y[..., :2] = 0.0      # exact values at rest (the FFT leaves rounding noise)
             if not velocities:
-                return y[:, :n], None
-            return y[:, :n], (y[:, 1:] - y[:, :n]) / r
-        disc = discretize(self.tau, k, d, self.h, Integrator.EXACT)
-        phi = disc.phi
-        trace = phi[..., 0, 0] + phi[..., 1, 1]
-        det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
-        seq = transition_sequence(trace, det, n + 1)
-        u_m = seq[:, 1:]
-        u_prev = seq[:, :-1]
-        u_prev = np.concatenate([(-1.0 / det)[:, None, :], u_prev[:, 1:]], axis=1)
-        p00, p01, p10, p11 = _powers_from_sequence(phi, u_m[:, :n], u_prev[:, :n], 1)
-        y, z = _fir_response(p00, p01, p10, p11, disc.g0, disc.g1, inputs, n, size, 1,
-                             velocities)
-        return y, z
+                return y[..., :n], None
+            return y[..., :n], (y[..., 1:] - y[..., :n]) * (1.0 / r)
+        # Exact (first-order hold): x[j+1] = Phi x[j] + g0 u[j] + g1 u[j+1], so
+        # x[j] = (K * u)[j] - c1[j] u[0] with c_i[m] = Phi^m g_i and K[m] = c1[m] + c0[m-1].
+        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
+        sigma = 0.5 * (phi00 + phi11)
+        half = 0.5 * (phi00 - phi11)
+        alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, n)
+        u_first = inputs[..., :1]
+        # Row y of Phi^m g = alpha g_y + beta (half g_y + phi01 g_z); row z likewise.
+        rows = [(g1[0], g1[0] * half + g1[1] * phi01, g0[0], g0[0] * half + g0[1] * phi01)]
+        if velocities:
+            rows.append((g1[1], g1[0] * phi10 - g1[1] * half,
+                         g0[1], g0[0] * phi10 - g0[1] * half))
+        out = []
+        for a1, b1, a0, b0 in rows:
+            c1 = alpha * a1[..., None] + beta * b1[..., None]
+            kernel = c1.copy()
+            kernel[..., 1:] += alpha[..., :-1] * a0[..., None] + beta[..., :-1] * b0[..., None]
+            x = sp_fft.irfft(sp_fft.rfft(kernel, size) * u_hat, size)[..., :n]
+            x -= c1 * u_first
+            x[..., 0] = 0.0       # exact value at rest (the FFT leaves rounding noise)
+            out.append(x)
+        return out[0], (out[1] if velocities else None)
 
 
-def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=True):
+def _exact_foh(tau, k, d, h):
+    """Entries of Phi = exp(A h) and the first-order-hold input vectors g0, g1, elementwise.
+
+    A = [[0, 1/tau], [-k/tau, -d/tau]], input vector b = [0, 1/tau]. Written out for 2x2
+    matrices (exp(A h) = a I + b (A - sigma I) with entire functions of q h^2) because the
+    optimizer calls it for every batch: far fewer array operations than ``discretize``.
+    """
+    sigma = -0.5 * d / tau
+    x = (0.25 * d * d - k) * (h * h / (tau * tau))          # q h^2
+    root = np.sqrt(np.abs(x))
+    safe = np.where(root > 0.0, root, 1.0)
+    even = np.where(x >= 0.0, np.cosh(root), np.cos(root))
+    odd = np.where(x > 0.0, np.sinh(root) / safe, np.where(x < 0.0, np.sin(root) / safe, 1.0))
+    decay = np.exp(sigma * h)
+    a = decay * even
+    b = decay * odd * h                                      # so that Phi = a I + b N
+    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
+    phi00 = a + b * half
+    phi01 = b / tau
+    phi10 = -b * k / tau
+    phi11 = a - b * half
+    # A^-1 = [[-d tau / k, -tau / k], [tau, 0]]; only second columns are needed (b = e2 / tau).
+    e01, e11 = phi01, phi11 - 1.0                            # (Phi - I) e2
+    i1_0 = (-d * tau / k) * e01 - (tau / k) * e11            # A^-1 (Phi - I) e2
+    i1_1 = tau * e01
+    r0 = phi01 - i1_0 / h                                    # (Phi - phi1 / h) e2
+    r1 = phi11 - i1_1 / h
+    t0 = (-d * tau / k) * r0 - (tau / k) * r1                # phi_t e2
+    t1 = tau * r0
+    g0 = (t0 / tau, t1 / tau)
+    g1 = ((i1_0 - t0) / tau, (i1_1 - t1) / tau)
+    return phi00, phi01, phi10, phi11, g0, g1
+
+
+def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=True,
+                  u_hat=None):
     """x[n] = (K * u)[n] - c1[n] u[0], K[m] = c1[m] + c0[m-1], c_i[m] = P^m g_i (FOH)."""
     g0 = [np.expand_dims(g0[..., i], axis) for i in (0, 1)]
     g1 = [np.expand_dims(g1[..., i], axis) for i in (0, 1)]
     rows = ((p00, p01),) + (((p10, p11),) if velocities else ())
-    u_hat = np.fft.rfft(inputs, size, axis=axis)
+    if u_hat is None:
+        u_hat = sp_fft.rfft(inputs, size, axis=axis)
     u_first = np.take(inputs, [0], axis=axis)
     out = []
     for pa, pb in rows:
@@ -280,7 +329,7 @@ def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=
         kernel = np.array(c1)
         c0 = pa * g0[0] + pb * g0[1]
         _shifted_add(kernel, c0, axis)
-        full = np.fft.irfft(np.fft.rfft(kernel, size, axis=axis) * u_hat, size, axis=axis)
+        full = sp_fft.irfft(sp_fft.rfft(kernel, size, axis=axis) * u_hat, size, axis=axis)
         response = np.moveaxis(full, axis, 0)[:n] - np.moveaxis(c1 * u_first, axis, 0)
         response[0] = 0.0     # x[0] = 0 exactly (the FFT leaves rounding noise)
         out.append(np.moveaxis(response, 0, axis))
@@ -317,13 +366,10 @@ def simulate(tau, spring_constant, damping, y0, z0, inputs, h, integrator: Integ
     disc = discretize(tau, np.broadcast_to(k, lead), np.broadcast_to(d, lead), h, integrator)
     phi = disc.phi
     u = np.broadcast_to(inputs, lead[:-1] + (n, lead[-1]))
-    trace = phi[..., 0, 0] + phi[..., 1, 1]
-    det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
-    seq = transition_sequence(trace, det, n + 1)            # (..., n + 1, D)
-    u_m = seq[..., :n, :]
-    u_prev = np.concatenate([(-1.0 / det)[..., None, :], seq[..., :n - 1, :]], axis=-2)
-    p00, p01, p10, p11 = _powers_from_sequence(phi, u_m, u_prev, -2)
-    size = sp_fft.next_fast_len(2 * n - 1, real=True)
+    alpha, beta = transition_sequence(*_sigma_q(phi), n)
+    p00, p01, p10, p11 = _powers_from_sequence(phi, np.swapaxes(alpha, -1, -2),
+                                               np.swapaxes(beta, -1, -2), -2)
+    size = 1 << int(np.ceil(np.log2(2 * n - 1)))
     y, z = _fir_response(p00, p01, p10, p11, disc.g0, disc.g1, u, n, size, -2)
     y0 = np.broadcast_to(np.asarray(y0, dtype=float), lead)[..., None, :]
     z0 = np.broadcast_to(np.asarray(z0, dtype=float), lead)[..., None, :]

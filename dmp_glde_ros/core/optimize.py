@@ -77,17 +77,25 @@ def initial_state(mean, std, lower=-np.inf, upper=np.inf) -> PiBBState:
     return PiBBState(np.asarray(mean, dtype=float), np.diag(std * std), lower, upper)
 
 
+def _sample(mean, factor, diagonal: bool, lower, upper, rng, n_samples: int) -> np.ndarray:
+    noise = rng.standard_normal((n_samples, mean.size))
+    noise = noise * factor if diagonal else noise @ factor.T
+    return np.clip(mean + noise, lower, upper)
+
+
+def _factor(covariance: np.ndarray):
+    """(factor, diagonal): per-entry stds of a diagonal covariance, else its Cholesky factor."""
+    if np.count_nonzero(covariance - np.diag(np.diagonal(covariance))) == 0:
+        return np.sqrt(np.diagonal(covariance)), True
+    return np.linalg.cholesky(covariance), False
+
+
 def ask(state: PiBBState, rng: np.random.Generator, n_samples: int) -> np.ndarray:
     """``n_samples`` samples from N(mean, C), each clipped to the bounds, shape (K, P)."""
     if int(n_samples) != n_samples or n_samples < 1:
         raise ValueError(f'n_samples must be a positive integer, got {n_samples!r}')
-    cov = state.covariance
-    if np.count_nonzero(cov - np.diag(np.diagonal(cov))) == 0:
-        factor = np.sqrt(np.diagonal(cov))
-        noise = rng.standard_normal((int(n_samples), state.n_params)) * factor
-    else:
-        noise = rng.standard_normal((int(n_samples), state.n_params)) @ np.linalg.cholesky(cov).T
-    return np.clip(state.mean + noise, state.lower, state.upper)
+    factor, diagonal = _factor(state.covariance)
+    return _sample(state.mean, factor, diagonal, state.lower, state.upper, rng, int(n_samples))
 
 
 def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
@@ -99,18 +107,19 @@ def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
         If a cost is NaN (infinite costs get weight 0 unless all are infinite).
     """
     costs = np.asarray(costs, dtype=float)
+    c_min = costs.min()
+    c_max = costs.max()
+    if np.isfinite(c_max) and np.isfinite(c_min):       # the usual case, kept cheap
+        if c_max == c_min:
+            return np.full(costs.shape, 1.0 / costs.size)
+        weights = np.exp((costs - c_min) * (-eliteness / (c_max - c_min)))
+        return weights / weights.sum()
     if np.any(np.isnan(costs)):
         raise ValueError('a cost is NaN')
     finite = np.isfinite(costs)
     if not np.any(finite):
         return np.full(costs.shape, 1.0 / costs.size)
-    c_min = costs[finite].min()
-    c_max = costs[finite].max()
-    if c_max == c_min:
-        weights = finite.astype(float)
-    else:
-        weights = np.where(finite, np.exp(-eliteness * (np.where(finite, costs, c_max) - c_min)
-                                          / (c_max - c_min)), 0.0)
+    weights = finite * pibb_weights(np.where(finite, costs, costs[finite].max()), eliteness)
     return weights / weights.sum()
 
 
@@ -163,19 +172,32 @@ def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
     """
     if int(n_updates) != n_updates or n_updates < 0:
         raise ValueError(f'n_updates must be a non-negative integer, got {n_updates!r}')
+    if int(n_samples) != n_samples or n_samples < 1:
+        raise ValueError(f'n_samples must be a positive integer, got {n_samples!r}')
+    if not 0.0 < covariance_decay <= 1.0:
+        raise ValueError(f'covariance_decay must be in (0, 1], got {covariance_decay!r}')
+    # The loop works on plain arrays (the same arithmetic and random draws as ask/tell):
+    # building a validated state per update would cost more than the update itself.
+    mean = state.mean
+    factor, diagonal = _factor(state.covariance)
+    shrink = float(covariance_decay)
     curve: List[float] = []
     means: List[np.ndarray] = []
     for update in range(int(n_updates)):
-        samples = ask(state, rng, n_samples)
-        costs = np.asarray(costs_of(np.vstack([state.mean[None, :], samples])), dtype=float)
+        samples = _sample(mean, factor, diagonal, state.lower, state.upper, rng, int(n_samples))
+        costs = np.asarray(costs_of(np.vstack([mean[None, :], samples])), dtype=float)
         curve.append(float(costs[0]))
-        means.append(state.mean)
+        means.append(mean)
         if progress is not None:
             progress(update, curve[-1])
-        state = tell(state, samples, costs[1:], eliteness, covariance_decay)
-    final = float(np.asarray(costs_of(state.mean[None, :]), dtype=float)[0])
+        mean = pibb_weights(costs[1:], eliteness) @ samples
+        factor = factor * shrink
+    final = float(np.asarray(costs_of(mean[None, :]), dtype=float)[0])
     curve.append(final)
-    means.append(state.mean)
+    means.append(mean)
     if progress is not None:
         progress(int(n_updates), final)
-    return OptimizationResult(state, np.array(curve), np.array(means))
+    decay2 = shrink ** (2 * int(n_updates))
+    final_state = replace(state, mean=mean, covariance=state.covariance * decay2,
+                          n_updates=state.n_updates + int(n_updates))
+    return OptimizationResult(final_state, np.array(curve), np.array(means))

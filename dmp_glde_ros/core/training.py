@@ -189,11 +189,13 @@ class SearchSpace:
     def arrays(self, vectors: np.ndarray) -> Dict[str, np.ndarray]:
         """Vectors (M, P) -> dict of the five LDS parameters, each (M, D)."""
         vectors = np.asarray(vectors, dtype=float)
-        m = vectors.shape[0]
-        blocks = vectors.reshape(m, len(self.names), self.width)
-        out = {n: np.broadcast_to(blocks[:, i, :], (m, self.n_dims))
-               for i, n in enumerate(self.names)}
-        full = (m, self.n_dims)
+        width, n_dims = self.width, self.n_dims
+        # Column of each (parameter, dimension) in the vector: coupled spaces repeat one.
+        columns = (np.arange(len(self.names))[:, None] * width
+                   + (np.arange(n_dims) if self.decoupled else np.zeros(n_dims, int)))
+        blocks = vectors[:, columns]                       # (M, n_names, D)
+        out = {n: blocks[:, i] for i, n in enumerate(self.names)}
+        full = blocks.shape[:1] + (n_dims,)
         if 'damping' not in out:
             out['damping'] = 2.0 * np.sqrt(out['spring_constant'])
         if 'goal_rate' not in out:
