@@ -9,10 +9,10 @@ from typing import Any, Dict, Optional
 import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from std_msgs.msg import String
+from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
 
-from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core import model_io, parametric
 from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower
@@ -72,6 +72,13 @@ SCHEMA = (
               'executing, Hz', 0.1, 1000.0, read_only=True),
     ParamSpec('executor_type', Kind.STRING, 'single_threaded', 'rclpy executor that spins the '
               'node', choices=EXECUTOR_TYPES, read_only=True),
+    ParamSpec('task_parameter', Kind.DOUBLE_ARRAY, [], 'parametric models: task parameter '
+              'the DMP is generated for at ~/execute (a message on task_parameter_topic '
+              "overrides it); empty: the model's stored DMP"),
+    ParamSpec('task_parameter_topic', Kind.STRING, '~/task_parameter', 'task parameters '
+              '(std_msgs/Float64MultiArray), checked on arrival; empty: none', read_only=True),
+    ParamSpec('allow_extrapolation', Kind.BOOL, False, 'accept task parameters outside the '
+              'demonstrated range'),
 )
 
 
@@ -114,6 +121,11 @@ class ExecutorNode(Node):
         self._limits: Optional[SetpointLimits] = None
         self._loaded_path = ''
         self._run: Dict[str, Any] = {}
+        self.task_parameter: Optional[list] = None
+        self.rejected_task_parameters = 0
+        if cfg['task_parameter_topic']:
+            self.create_subscription(Float64MultiArray, cfg['task_parameter_topic'],
+                                     self._on_task_parameter, qos.RELIABLE)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._timer = self.create_timer(self.period, self._tick, clock=steady, autostart=False)
         self._status_every = max(1, int(round(cfg['rate_hz'] / cfg['status_rate_hz'])))
@@ -246,6 +258,21 @@ class ExecutorNode(Node):
                 self.orientation.set_goal(orientation)
             self._replan = self.config['output_mode'] == 'trajectory'
 
+    def _on_task_parameter(self, msg: Float64MultiArray) -> None:
+        """Keep a task parameter for the next ~/execute if the current model accepts it."""
+        try:
+            if self.model is None:
+                raise ValueError('no model yet')
+            parametric.dmp_for_model(self.model, list(msg.data),
+                                     self.get_parameter('allow_extrapolation').value)
+        except ValueError as exc:
+            self.rejected_task_parameters += 1
+            self.get_logger().warning(f'rejected task parameter {list(msg.data)}: {exc}; '
+                                      f'keeping {self.task_parameter}')
+            return
+        self.task_parameter = list(msg.data)
+        self.get_logger().info(f'task parameter {self.task_parameter} for the next ~/execute')
+
     # ---------------------------------------------------------------- services
     def _on_execute(self, request, response):
         try:
@@ -270,6 +297,8 @@ class ExecutorNode(Node):
         if model is None:
             raise ValueError('no model: set model_path or publish one on '
                              f'{cfg["model_topic"] or "a model topic"}')
+        task_parameter = self.task_parameter or cfg['task_parameter'] or None
+        source = parametric.dmp_for_model(model, task_parameter, cfg['allow_extrapolation'])
         n = model.dmp.n_dims
         limits = Limits.from_lists(cfg['position_min'], cfg['position_max'],
                                    cfg['velocity_max'], n, cfg['limit_action'])
@@ -282,11 +311,11 @@ class ExecutorNode(Node):
             start, origin = self.stepper.position.copy(), 'the current setpoint'
             velocity = self.stepper.velocity.copy()
         else:
-            start, origin, velocity = model.dmp.start.copy(), "the model's start", None
+            start, origin, velocity = source.start.copy(), "the model's start", None
             self.get_logger().warning(f'no robot state on {self._state_sub.topic_name} yet: '
                                       "starting from the model's start")
-        goal = model.dmp.goal if self.goal is None else self.goal
-        dmp = model.dmp.with_tau(model.dmp.tau * cfg['time_scale'])
+        goal = source.goal if self.goal is None else self.goal
+        dmp = source.with_tau(source.tau * cfg['time_scale'])
         stepper = OnlineStepper(dmp, self.period, cfg['goal_filter_time_constant'])
         stepper.reset(start, goal, velocity)
         self._limits = SetpointLimits(limits, n, model.names)
@@ -319,7 +348,9 @@ class ExecutorNode(Node):
         self.state = 'executing'
         self.message = (f'{"restarted" if restart else "executing"} from {origin} to goal '
                         f'{np.round(goal, 4).tolist()} over tau {dmp.tau:.3g} s at '
-                        f'{cfg["rate_hz"]:g} Hz')
+                        f'{cfg["rate_hz"]:g} Hz'
+                        + ('' if task_parameter is None else
+                           f' for task parameter {list(task_parameter)}'))
         self.schedule.start(time.monotonic_ns())
         self._timer.reset()
         self.get_logger().info(self.message)
@@ -444,7 +475,9 @@ class ExecutorNode(Node):
                                'model': self.model_source, 'output_kind': self._kind,
                                'rate_hz': 1.0 / self.period,
                                'rejected_goals': self.rejected_goals,
-                               'clamped_ticks': self.clamped_ticks}
+                               'clamped_ticks': self.clamped_ticks,
+                               'task_parameter': self.task_parameter,
+                               'rejected_task_parameters': self.rejected_task_parameters}
         st = self.stepper
         if st is not None:
             out.update({'time': st.time, 'phase': st.phase, 'tau': st.dmp.tau,

@@ -8,6 +8,7 @@ from pathlib import Path
 import threading
 import time
 
+import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
@@ -108,3 +109,68 @@ def test_trainer_parametric_mode_refuses_bad_task_parameters(graph, tmp_path):
     node.set_parameters([Parameter('task_parameter_rule', Parameter.Type.STRING, 'goal_0')])
     reply = graph.trigger('/trainer/train')
     assert reply.success, reply.message
+
+
+# ------------------------------------------------------------------ executor
+
+def joint_parametric_model(tmp_path: Path) -> str:
+    """A parametric SCT model on the 3 joint_demos reaches, task parameter = joint1's goal."""
+    import argparse
+
+    from dmp_glde_ros.core.model_io import Space
+    from dmp_glde_ros.io.demos import load_demonstrations
+
+    demos = load_demonstrations(JOINT_BAG, argparse.Namespace(topic='/joint_states'))
+    q = par.resolve_task_parameters(demos, rule='goal_0')
+    model = par.train_parametric_model('sct', demos, q, space=Space.JOINT,
+                                       names=demos[0].names)
+    path = tmp_path / 'parametric.json'
+    model_io.save(model, path)
+    return str(path)
+
+
+def test_executor_generates_and_executes_for_a_task_parameter_from_its_topic(tmp_path):
+    import sys
+
+    from std_msgs.msg import Float64MultiArray
+
+    sys.path.insert(0, str(REPO / 'test' / 'replay'))
+    from executor_harness import ExecutorGraph, wait_for
+
+    path = joint_parametric_model(tmp_path)
+    pdmp = par.from_model(model_io.load(path))
+    low, high = pdmp.parameter_range
+    q = [float(0.5 * (low[0] + high[0]))]
+    expected = pdmp.dmp_for(q)
+    g = ExecutorGraph(model_path=path, rate_hz=100.0)
+    try:
+        g.wait_state('idle')
+        pub = g.client.create_publisher(Float64MultiArray, '/executor/task_parameter', 10)
+        g.wait_subscribers(pub)
+        for bad in ([float('nan')], [q[0], 1.0], [float(high[0]) + 1.0]):
+            pub.publish(Float64MultiArray(data=bad))
+        pub.publish(Float64MultiArray(data=q))
+        wait_for(lambda: g.node.task_parameter == q, 5.0, 'the task parameter')
+        assert g.node.rejected_task_parameters == 3
+        reply = g.call('execute')
+        assert reply.success, reply.message
+        assert f'task parameter {q}' in reply.message
+        status = g.wait_state('finished', timeout=20.0)
+        assert status['task_parameter'] == q
+        y = g.positions()
+        reference = expected.rollout(expected.time_grid(0.01, 2.0)).positions
+        nearest = np.min(np.linalg.norm(y[:, None, :] - reference[None, :, :], axis=2), axis=1)
+        assert nearest.max() < 1e-6
+        np.testing.assert_allclose(y[-1], expected.goal, atol=0.01)
+        assert np.linalg.norm(expected.goal - pdmp.dmp_for(low).goal) > 0.1
+        # Out-of-range parameters set as a parameter are refused at ~/execute, with the reason.
+        g.node.set_parameters([Parameter('task_parameter', Parameter.Type.DOUBLE_ARRAY,
+                                         [float(low[0]) - 1.0])])
+        g.node.task_parameter = None
+        reply = g.call('execute')
+        assert not reply.success and 'outside the demonstrated range' in reply.message
+        g.node.set_parameters([Parameter('allow_extrapolation', Parameter.Type.BOOL, True)])
+        reply = g.call('execute')
+        assert reply.success, reply.message
+    finally:
+        g.close()
