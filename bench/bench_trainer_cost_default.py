@@ -2,7 +2,7 @@
 """Which LDS cost should the trainer use by default? Both, side by side, on the 36 dataset
 trajectories (stulp09compact, stulp13learning_meka, coathanger23 traj000..011).
 
-    python bench/bench_trainer_cost_default.py [--datasets ../shared/datasets]
+    python bench/bench_trainer_cost_default.py [--datasets ../shared/datasets] [--seed 0]
 
 For each cost at its default goal weight (acceleration: u = 1e4, forcing_targets: u = 1000)
 and one decade either side,
@@ -49,12 +49,12 @@ def _config(**kw) -> TrainingConfig:
     return TrainingConfig(bag_paths=(), model_path='unused.json', report=False, **kw)
 
 
-def run(datasets: Path) -> dict:
+def run(datasets: Path, seed: int = 0) -> dict:
     data = {name: [Trajectory.load_text(datasets / name / f'traj{i:03d}.txt')
                    for i in range(12)] for name in DATASETS}
     out = {}
     for label, options in VARIANTS:
-        config = _config(**options)
+        config = _config(seed=seed, **options)
         row = {}
         t0 = time.perf_counter()
         for name, demos in data.items():
@@ -80,8 +80,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--datasets', type=Path, default=HERE.parent.parent / 'shared' /
                         'datasets')
+    parser.add_argument('--seed', type=int, default=0, help='optimizer seed (default 0)')
     args = parser.parse_args()
-    results = run(args.datasets)
+    results = run(args.datasets, args.seed)
     print(f'{"variant":22} {"dataset":22} {"fit RMSE mm":>12} {"weights std":>12} '
           f'{"held-out RMSE mm":>17}')
     for label, row in results.items():
@@ -93,7 +94,8 @@ def main() -> int:
     ratios = {k: acc[k] / ft[k] for k in acc}
     print('ratio acceleration / forcing_targets (all datasets): ' +
           ', '.join(f'{k} {v:.2f}' for k, v in ratios.items()))
-    out = HERE / 'results' / 'trainer_cost_default.json'
+    suffix = '' if args.seed == 0 else f'_seed{args.seed}'
+    out = HERE / 'results' / f'trainer_cost_default{suffix}.json'
     out.parent.mkdir(exist_ok=True)
     out.write_text(json.dumps({'results': results, 'ratio_acceleration_to_forcing_targets':
                                ratios}, indent=1))

@@ -42,7 +42,9 @@ class TrainingConfig:
     """One training run. Field meanings are those of the trainer node's parameters.
 
     ``rest_speed`` 0 and ``goal_cost_weight`` < 0 mean "automatic" (5 % of the peak speed;
-    the chosen cost's own default weight); ``windows`` is flat [t0, t1, t0, t1, ...] in s;
+    the chosen cost's own default weight). The defaults ``forcing_targets`` with u = 1e4
+    were measured with ``bench/bench_trainer_cost_default.py`` (same held-out RMSE as
+    ``acceleration``, forcing weights 2-3x smaller); ``windows`` is flat [t0, t1, t0, t1, ...] in s;
     ``segments`` empty means all demonstrations, otherwise 0-based indices into the list
     of all demonstrations of all bags, in ``bag_paths`` order.
     """
@@ -70,7 +72,7 @@ class TrainingConfig:
     n_updates: int = 25
     n_samples: int = 10
     cost: str = 'forcing_targets'
-    goal_cost_weight: float = -1.0
+    goal_cost_weight: float = 1e4
     seed: int = 0
     forcing_scaling: bool = True
     report: bool = True
@@ -253,6 +255,7 @@ class TrainingResult:
     rmse: Tuple[float, ...]
     cost_before: Optional[float]
     cost_after: Optional[float]
+    cost: str = ''
     model_path: str = ''
     report_path: str = ''
     notes: Tuple[str, ...] = field(default=())
@@ -262,7 +265,7 @@ class TrainingResult:
         if self.cost_before is None:
             cost = 'LDS not optimized (default parameters)'
         else:
-            cost = f'cost {self.cost_before:.4g} -> {self.cost_after:.4g}'
+            cost = f'{self.cost} cost {self.cost_before:.4g} -> {self.cost_after:.4g}'
         rmse = np.asarray(self.rmse)
         text = (f'trained on {len(self.demos)} demonstration(s), {cost}, position RMSE '
                 f'mean {rmse.mean():.4g} max {rmse.max():.4g}, model {self.model_path}')
@@ -336,7 +339,8 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
     baseline = Model(base_dmp, space, first.names, first.frame_id, start_q, goal_q, None,
                      dict(training, position_rmse=list(base_rmse), optimization={
                          'optimized': False}))
-    return TrainingResult(model, baseline, tuple(demos), rmse, cost_before, cost_after)
+    return TrainingResult(model, baseline, tuple(demos), rmse, cost_before, cost_after,
+                          config.cost)
 
 
 def run(config: TrainingConfig, progress: Optional[Progress] = None) -> TrainingResult:

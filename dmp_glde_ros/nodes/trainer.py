@@ -29,6 +29,7 @@ import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -45,7 +46,7 @@ RECORDABLE_TYPES = ('sensor_msgs/msg/JointState', 'geometry_msgs/msg/PoseStamped
 
 SCHEMA = (
     ParamSpec('bag_paths', Kind.STRING_ARRAY, [], 'rosbag2 bags (directories, .db3 or .mcap) '
-              'to train from'),
+              'to train from; ~/record_stop appends the bag it recorded'),
     ParamSpec('topic', Kind.STRING, '', 'demonstration topic (empty: the only '
               'demonstration topic of each bag); also the topic ~/record_start records'),
     ParamSpec('joint_names', Kind.STRING_ARRAY, [], 'JointState/JointTrajectory: joints to '
@@ -84,8 +85,8 @@ SCHEMA = (
               maximum=1000),
     ParamSpec('cost', Kind.STRING, 'forcing_targets', 'LDS optimization cost',
               choices=training_job.COSTS),
-    ParamSpec('goal_cost_weight', Kind.DOUBLE, -1.0, 'weight u of the goal term (negative: '
-              "the cost's default, 1e4 for acceleration, 1000 for forcing_targets)",
+    ParamSpec('goal_cost_weight', Kind.DOUBLE, 1e4, 'weight u of the goal term (negative: '
+              "the cost's own default, 1e4 for acceleration, 1000 for forcing_targets)",
               minimum=-1.0),
     ParamSpec('seed', Kind.INTEGER, 0, 'optimizer seed (same seed, same model)', minimum=0,
               maximum=2 ** 31 - 1),
@@ -210,7 +211,6 @@ class TrainerNode(Node):
         self._config_from_parameters()  # fail at start-up, not at the first request
         self._train_lock = threading.Lock()
         self._training_since = 0.0
-        self._recorded: List[str] = []
         self._recording: Optional[_Recording] = None
         train_group = ReentrantCallbackGroup()  # a second request must run, to be refused
         self._record_group = MutuallyExclusiveCallbackGroup()
@@ -227,8 +227,7 @@ class TrainerNode(Node):
     # -------------------------------------------------------------- training
     def _config_from_parameters(self) -> training_job.TrainingConfig:
         values = params.read(self, SCHEMA)
-        config = training_job.TrainingConfig.from_mapping(values)
-        return config.with_bags(getattr(self, '_recorded', []))
+        return training_job.TrainingConfig.from_mapping(values)
 
     def _publish_progress(self, event: Dict[str, Any]) -> None:
         if 'update' in event:
@@ -377,11 +376,13 @@ class TrainerNode(Node):
                                 f'but it is not usable for training, so it was not added: {exc}')
             self.get_logger().error(response.message)
             return response
-        self._recorded.append(recording.path)
+        # The training set is the parameter, so `ros2 param get` shows what ~/train will use.
+        bags = list(self.get_parameter('bag_paths').value or []) + [recording.path]
+        self.set_parameters([Parameter('bag_paths', Parameter.Type.STRING_ARRAY, bags)])
         response.success = True
         response.message = (f'recorded {recording.count} messages of {recording.topic} into '
-                            f'{recording.path} ({found.n_found} demonstration(s)); added to '
-                            f'the training set ({len(self._recorded)} recorded bag(s))')
+                            f'{recording.path} ({found.n_found} demonstration(s)); appended '
+                            f'to bag_paths ({len(bags)} bag(s))')
         self.get_logger().info(response.message)
         return response
 

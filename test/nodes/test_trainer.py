@@ -260,6 +260,7 @@ def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
     assert '1 demonstration(s)' in reply.message
     bags = [p for p in tmp_path.iterdir() if p.name.startswith('demo_')]
     assert len(bags) == 1 and (bags[0] / 'metadata.yaml').exists()
+    assert graph.trainer.get_parameter('bag_paths').value == [str(bags[0])]
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
