@@ -35,13 +35,19 @@ import numpy as np
 from dmp_glde_ros.core import optimize
 from dmp_glde_ros.core.costs import Cost, DemoCost, default_goal_weight
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import check_demonstration, fit_forcing_term
+from dmp_glde_ros.core.fitting import check_demonstration, default_basis, fit_forcing_term
+from dmp_glde_ros.core.fitting import forcing_targets
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS
+from dmp_glde_ros.core.forcing import fit_weights_on_quotient
 from dmp_glde_ros.core.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 
 __all__ = ['Cost', 'OptimizationSettings', 'LdsFit', 'SearchSpace', 'optimize_lds', 'train',
-           'lds_cost']
+           'lds_cost', 'quotient_weights']
+
+# The authors' RBFN for the Fig. 4 weight statistics: 30 Gaussians meeting at height 0.85.
+QUOTIENT_N_BASIS = 30
+QUOTIENT_INTERSECTION = 0.85
 
 # Search space: parameter names in vector order, per formulation.
 _PARAMS = {
@@ -280,3 +286,19 @@ def train(formulation, demos: Sequence[Trajectory], settings: OptimizationSettin
         dmp = dmp.with_forcing(fit_forcing_term(formulation, fit.lds, demos, n_basis,
                                                 intersection_height))
     return dmp, fit
+
+
+def quotient_weights(formulation, lds: LdsParameters, demo: Trajectory,
+                     n_basis: int = QUOTIENT_N_BASIS,
+                     intersection_height: float = QUOTIENT_INTERSECTION) -> np.ndarray:
+    """Forcing-term weights (D, B) fitted as the authors' evaluation does (for Fig. 4).
+
+    Unnormalized Gaussians with centres evenly over the phase range, plain least squares on
+    the targets divided by the gating, F / v (``forcing.fit_weights_on_quotient``); our own
+    models use the gated fit of ``fitting.fit_forcing_term`` instead.
+    """
+    formulation = Formulation.parse(formulation)
+    check_demonstration(demo, lds.n_dims)
+    targets, s, v = forcing_targets(formulation, lds, demo)
+    basis = default_basis(formulation, n_basis, intersection_height)
+    return fit_weights_on_quotient(basis, s, targets / v[:, None])
