@@ -11,6 +11,7 @@ from dmp_glde_ros.core.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.integration import Integrator
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.training import Cost, OptimizationSettings, train
 from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
 
 
@@ -39,6 +40,19 @@ def _space_of(demo: Trajectory) -> Space:
     return Space.JOINT if demo.names else Space.GENERIC
 
 
+def _optimization_settings(args: argparse.Namespace) -> OptimizationSettings:
+    if args.n_updates < 0:
+        raise ValueError(f'--n-updates must be >= 0, got {args.n_updates}')
+    if args.n_samples < 2:
+        raise ValueError(f'--n-samples must be >= 2, got {args.n_samples}')
+    if args.goal_weight is not None and not args.goal_weight >= 0.0:
+        raise ValueError(f'--goal-weight must be >= 0, got {args.goal_weight}')
+    return OptimizationSettings(cost=Cost(args.cost), goal_weight=args.goal_weight,
+                                n_updates=args.n_updates, n_samples=args.n_samples,
+                                seed=args.seed, decoupled=bool(args.decoupled),
+                                integrator=Integrator(args.integrator))
+
+
 def run_fit(args: argparse.Namespace) -> int:
     demos = load_demonstrations(args.demo, args)
     if len(demos) != 1:
@@ -46,20 +60,36 @@ def run_fit(args: argparse.Namespace) -> int:
                          '--segment N')
     demo = demos[0]
     formulation = Formulation.parse(args.formulation)
-    dmp = fit_dmp(formulation, demo, n_basis=args.n_basis)
+    if args.n_basis < 0:
+        raise ValueError(f'--n-basis must be >= 0, got {args.n_basis}')
+    fit = None
+    if args.optimize:
+        settings = _optimization_settings(args)
+        dmp, fit = train(formulation, [demo], settings, n_basis=args.n_basis)
+    else:
+        if args.decoupled:
+            raise ValueError('--decoupled selects per-dimension LDS optimization; it needs '
+                             '--optimize')
+        dmp = fit_dmp(formulation, demo, n_basis=args.n_basis)
     training = {'demonstrations': [{'source': args.demo, 'duration': demo.duration,
                                     'n_samples': demo.n_samples}],
                 'n_basis': args.n_basis, 'decoupled': bool(args.decoupled),
-                'optimized': False}
+                'optimized': fit is not None}
+    if fit is not None:
+        training['optimization'] = fit.as_record()
     model = Model(dmp, _space_of(demo), demo.names, demo.frame_id,
                   None if demo.orientations is None else demo.orientations[0],
                   None if demo.orientations is None else demo.orientations[-1],
                   training=training)
     model_io.save(model, args.out)
     report = evaluate(dmp, demo)
+    extra = ''
+    if fit is not None:
+        extra = (f', {fit.settings.cost.value} cost {fit.cost_before:.4g} -> '
+                 f'{fit.cost_after:.4g}')
     print(f'wrote {args.out}: {formulation.value} {"decoupled" if args.decoupled else "coupled"}'
           f', {demo.n_dims} dims, tau {dmp.tau:.3f} s, position RMSE '
-          f'{report.position_rmse:.5f} m')
+          f'{report.position_rmse:.5f} m{extra}')
     return 0
 
 
@@ -116,9 +146,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     fit.add_argument('demo', help='demonstration: a dataset text file or a rosbag2 bag')
     fit.add_argument('--formulation', default='sct', choices=[f.value for f in Formulation])
     fit.add_argument('--decoupled', action='store_true',
-                     help='one LDS parameter set per dimension (default: one shared set)')
+                     help='with --optimize: one LDS parameter set per dimension (default: one '
+                          'shared set)')
     fit.add_argument('--n-basis', type=int, default=10,
                      help='basis functions of the forcing term (0: none)')
+    fit.add_argument('--optimize', action='store_true',
+                     help='optimize the LDS parameters with PI^BB before fitting the forcing '
+                          'term (two-phase training)')
+    fit.add_argument('--cost', default=Cost.FORCING_TARGETS.value,
+                     choices=[c.value for c in Cost], help='cost the optimization minimizes')
+    fit.add_argument('--goal-weight', type=float, default=None,
+                     help='u of the goal term (default: 1000 for forcing_targets, 1e4 for '
+                          'acceleration)')
+    fit.add_argument('--n-updates', type=int, default=25, help='PI^BB updates')
+    fit.add_argument('--n-samples', type=int, default=10, help='samples per update')
+    fit.add_argument('--seed', type=int, default=0, help='seed of the optimizer')
+    fit.add_argument('--integrator', default=Integrator.EXACT.value,
+                     choices=[i.value for i in Integrator],
+                     help='spring-damper integration of the optimization rollouts')
     fit.add_argument('--out', required=True, help='model file to write (JSON)')
     add_demo_arguments(fit)
     fit.set_defaults(run=run_fit)

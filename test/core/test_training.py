@@ -1,0 +1,197 @@
+"""LDS optimization and two-phase training on the stulp09compact demonstrations."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+from dmp_glde_ros.core.costs import Cost, DemoCost
+from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
+from dmp_glde_ros.core.fitting import extended_grid
+from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.training import OptimizationSettings, SearchSpace, lds_cost
+from dmp_glde_ros.core.training import optimize_lds, quotient_weights, train
+
+DATASET = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'shared', 'datasets',
+                       'stulp09compact')
+if not os.path.isdir(DATASET):
+    DATASET = '/work/shared/datasets/stulp09compact'
+FIELDS = ('spring_constant', 'damping', 'goal_rate', 'inflection_ratio', 'goal_shape')
+
+
+@pytest.fixture(scope='module')
+def demos():
+    return [Trajectory.load_text(os.path.join(DATASET, f'traj{i:03d}.txt')) for i in range(12)]
+
+
+def _arrays(lds: LdsParameters) -> dict:
+    return {f: getattr(lds, f)[None, :] for f in FIELDS}
+
+
+# ------------------------------------------------------------------ costs by hand
+
+
+def _line_demo(n):
+    """y from 0 to 1 in 1 s at constant velocity 1 (zero acceleration), one dimension."""
+    t = np.linspace(0.0, 1.0, n)
+    return Trajectory(t, t[:, None], np.ones((n, 1)), np.zeros((n, 1)))
+
+
+def test_forcing_targets_cost_by_hand():
+    """IJS, k = 100, d = 20, tau = 1, no extension (3 samples): F = 100 (y - 1) + 20."""
+    demo = _line_demo(3)
+    lds = LdsParameters.defaults(Formulation.IJS, 1)
+    settings = OptimizationSettings(cost=Cost.FORCING_TARGETS, integrator=Integrator.EULER)
+    # F = [-80, -30, 20], v = exp(-4 t) = [1, e^-2, e^-4].
+    expected = (80.0 + 30.0 * np.e ** 2 + 20.0 * np.e ** 4) / 3.0
+    assert lds_cost(Formulation.IJS, [demo], lds, settings) == pytest.approx(expected, rel=1e-12)
+
+
+def test_acceleration_cost_by_hand_with_euler():
+    """Euler at h = 0.5 from rest at 0 towards 1: ydd = 100, -900, 5600 (demo ydd = 0)."""
+    demo = _line_demo(3)
+    lds = LdsParameters.defaults(Formulation.IJS, 1)
+    settings = OptimizationSettings(cost=Cost.ACCELERATION, integrator=Integrator.EULER)
+    assert lds_cost(Formulation.IJS, [demo], lds, settings) == pytest.approx(2200.0, rel=1e-12)
+
+
+@pytest.mark.parametrize('cost', list(Cost))
+def test_goal_term_weight_and_dead_zone(demos, cost):
+    demo = demos[4]
+    formulation = Formulation.SCT
+    lds = LdsParameters(100.0 * np.ones(3), 5.0 * np.ones(3), 3.0 * np.ones(3),
+                        0.6 * np.ones(3), np.ones(3))     # slow: far from the goal at 1.25 tau
+    times = extended_grid(demo)
+    out = rollout_batch(formulation, lds, demo.duration, demo.start, demo.goal, times,
+                        Integrator.EULER)
+    goal_error = np.mean(np.abs(demo.goal - out.positions[demo.n_samples:]))
+    assert goal_error > 0.001
+    costs = [lds_cost(formulation, [demo], lds, OptimizationSettings(
+        cost=cost, goal_weight=u, integrator=Integrator.EULER)) for u in (0.0, 10.0)]
+    dead_zone = 0.001 if cost is Cost.FORCING_TARGETS else 0.0
+    assert costs[1] - costs[0] == pytest.approx(10.0 * (goal_error - dead_zone), rel=1e-9)
+    if cost is Cost.ACCELERATION:
+        fit = np.mean(np.abs(demo.accelerations - out.accelerations[:demo.n_samples]))
+        assert costs[0] == pytest.approx(fit, rel=1e-9)
+
+
+@pytest.mark.parametrize('formulation', list(Formulation))
+@pytest.mark.parametrize('integrator', list(Integrator))
+def test_batch_rollout_equals_per_sample_rollout(demos, formulation, integrator):
+    demo = demos[2]
+    space = SearchSpace(formulation, 3, decoupled=True)
+    rng = np.random.default_rng(5)
+    lower, upper = space.bounds()
+    vectors = np.clip(space.initial_mean() + rng.standard_normal((6, space.n_params))
+                      * space.initial_std(), lower, upper)
+    arrays = space.arrays(vectors)
+    evaluator = DemoCost(formulation, demo, Cost.ACCELERATION, 1e4, integrator)
+    e, z, p = evaluator.rollout(**arrays)
+    batch_costs = evaluator.costs(**arrays)
+    for i in range(len(vectors)):
+        lds = LdsParameters(**{f: arrays[f][i] for f in FIELDS})
+        out = rollout_batch(formulation, lds, demo.duration, demo.start, demo.goal,
+                            evaluator.times, integrator)
+        np.testing.assert_allclose(e[i].T + demo.start, out.positions, atol=1e-12)
+        np.testing.assert_allclose(z[i].T / demo.duration, out.velocities, atol=1e-10)
+        np.testing.assert_allclose(p[i].T, out.progress, atol=1e-13)
+        single = evaluator.costs(**{f: arrays[f][i:i + 1] for f in FIELDS})
+        assert single[0] == pytest.approx(batch_costs[i], rel=1e-12)
+
+
+# ------------------------------------------------------------------ search space
+
+
+def test_search_space_per_formulation():
+    sct = SearchSpace(Formulation.SCT, 3, decoupled=True)
+    assert sct.n_params == 15
+    np.testing.assert_allclose(sct.initial_mean()[::3], [100.0, 20.0, 10.0, 0.3, 1.0])
+    np.testing.assert_allclose(sct.initial_std()[::3], [25.0, 5.0, 2.5, 0.25, 0.25])
+    lower, upper = sct.bounds()
+    np.testing.assert_allclose(lower[::3], [10.0, 2.0, 1.0, 0.0, 1.0])
+    np.testing.assert_allclose(upper[::3], [200.0, 40.0, 20.0, 0.9, 8.0])
+    kul = SearchSpace(Formulation.KUL, 3, decoupled=False)
+    assert kul.n_params == 2
+    arrays = kul.arrays(np.array([[64.0, 12.0]]))
+    np.testing.assert_allclose(arrays['damping'], 16.0)          # critical: d = 2 sqrt(k)
+    np.testing.assert_allclose(arrays['goal_rate'], 12.0)
+    ijs = SearchSpace(Formulation.IJS, 2, decoupled=True)
+    np.testing.assert_allclose(ijs.arrays(np.array([[4.0, 9.0]]))['damping'], [[4.0, 6.0]])
+
+
+# ------------------------------------------------------------------ optimization
+
+
+@pytest.mark.parametrize('formulation', list(Formulation))
+def test_optimized_cost_below_initial_cost_on_every_trajectory(demos, formulation):
+    settings = OptimizationSettings()
+    for i, demo in enumerate(demos):
+        fit = optimize_lds(formulation, [demo], settings)
+        assert fit.cost_after < fit.cost_before, f'trajectory {i}'
+        assert fit.cost_after == pytest.approx(
+            lds_cost(formulation, [demo], fit.lds, settings), rel=1e-12)
+        assert len(fit.learning_curve) == settings.n_updates + 1
+
+
+def test_same_seed_same_parameters(demos):
+    runs = [optimize_lds(Formulation.SCT, demos[:2], OptimizationSettings(seed=s))
+            for s in (4, 4, 5)]
+    for field in FIELDS:
+        np.testing.assert_array_equal(getattr(runs[0].lds, field), getattr(runs[1].lds, field))
+    assert not np.array_equal(runs[0].lds.spring_constant, runs[2].lds.spring_constant)
+
+
+def test_several_demonstrations_sum_their_costs(demos):
+    lds = LdsParameters.defaults(Formulation.KUL, 3)
+    settings = OptimizationSettings()
+    both = lds_cost(Formulation.KUL, demos[:2], lds, settings)
+    assert both == pytest.approx(lds_cost(Formulation.KUL, demos[:1], lds, settings)
+                                 + lds_cost(Formulation.KUL, demos[1:2], lds, settings))
+
+
+def test_decoupled_sct_weights_spread_less_than_default_kul(demos):
+    """Fig. 4: the weights left to the forcing term after SCT optimization are small."""
+    settings = OptimizationSettings(integrator=Integrator.EULER)
+    kul = LdsParameters.defaults(Formulation.KUL, 3)
+    kul_weights = np.concatenate([quotient_weights(Formulation.KUL, kul, d).ravel()
+                                  for d in demos])
+    sct_weights = np.concatenate([
+        quotient_weights(Formulation.SCT, optimize_lds(Formulation.SCT, [d], settings).lds,
+                         d).ravel() for d in demos])
+    assert np.std(sct_weights) < np.std(kul_weights)
+    assert np.std(kul_weights) == pytest.approx(2.97, rel=0.02)   # the authors' figure
+
+
+def test_train_fits_the_forcing_term_with_the_optimized_lds(demos):
+    dmp, fit = train(Formulation.SCT, [demos[0]], OptimizationSettings(n_updates=5), n_basis=8)
+    assert dmp.forcing is not None and dmp.forcing.weights.shape == (3, 8)
+    np.testing.assert_array_equal(dmp.lds.spring_constant, fit.lds.spring_constant)
+    record = fit.as_record()
+    json.dumps(record)
+    assert record['cost_before'] == fit.cost_before and len(record['learning_curve']) == 6
+    assert record['settings']['goal_weight'] == 1000.0
+
+
+def test_settings_reject_bad_values():
+    with pytest.raises(ValueError, match='n_samples'):
+        OptimizationSettings(n_samples=1)
+    with pytest.raises(ValueError, match='goal_weight'):
+        OptimizationSettings(goal_weight=-1.0)
+    with pytest.raises(ValueError, match='no demonstrations'):
+        optimize_lds(Formulation.SCT, [], OptimizationSettings())
+
+
+def test_cli_fit_optimize_then_evaluate_json(tmp_path, capsys):
+    from dmp_glde_ros.cli import main
+    demo = os.path.join(DATASET, 'traj001.txt')
+    model = str(tmp_path / 'model.json')
+    assert main(['fit', demo, '--formulation', 'sct', '--optimize', '--decoupled',
+                 '--n-updates', '6', '--seed', '3', '--out', model]) == 0
+    capsys.readouterr()
+    assert main(['evaluate', model, demo, '--json']) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report['cost_after'] < report['cost_before']
+    assert len(report['learning_curve']) == 7
+    assert main(['fit', demo, '--decoupled', '--out', model]) == 2
+    assert 'needs --optimize' in capsys.readouterr().err
