@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 import threading
 import time
-from typing import Any, Callable, List, Optional
+from typing import Any, Callable, List, Optional, Tuple
 
 import numpy as np
 import rclpy
@@ -84,24 +84,38 @@ class ExecutorGraph:
     """Executor node + client node spinning on a background MultiThreadedExecutor."""
 
     def __init__(self, bag_path: Optional[Path] = None, output_type=JointTrajectory,
-                 output_topic: str = OUTPUT, **overrides) -> None:
+                 output_topic: str = OUTPUT, trainer: Optional[dict] = None,
+                 **overrides) -> None:
         self.ctx = Context()
         rclpy.init(context=self.ctx)
+        self.trainer = None
+        if trainer is not None:
+            from dmp_glde_ros.nodes.trainer import SCHEMA as TRAINER_SCHEMA, TrainerNode
+
+            kinds = {spec.name: spec.kind.value for spec in TRAINER_SCHEMA}
+            self.trainer = TrainerNode(context=self.ctx, parameter_overrides=[
+                Parameter(k, kinds[k], v) for k, v in trainer.items()])
         self.node = ExecutorNode(context=self.ctx, parameter_overrides=[
             Parameter(k, KINDS[k], v) for k, v in overrides.items()])
         self.client = rclpy.create_node('executor_test_client', context=self.ctx)
-        self.setpoints: List[Any] = []
+        self._raw: List[bytes] = []
+        self._decoded: List[Any] = []
         self.statuses: List[dict] = []
         self.previews: List[Any] = []
         self.bag = None
         self.output_topic = output_topic
         if bag_path is not None:
-            self.bag = BagRecorder(bag_path, 'sqlite3')
+            # mcap: the writer is used from the executor's threads (sqlite3 objects are not).
+            self.bag = BagRecorder(bag_path, 'mcap')
             msgtype = ('trajectory_msgs/msg/JointTrajectory' if output_type is JointTrajectory
                        else 'geometry_msgs/msg/PoseStamped')
             self.bag.add_topic(output_topic, msgtype)
         self._lock = threading.Lock()
-        self.client.create_subscription(output_type, output_topic, self._on_setpoint, RELIABLE)
+        self.output_type = output_type
+        # Raw CDR: the recorder writes the bytes as they came over the wire, and the callback
+        # stays cheap enough not to disturb the executor's ticks.
+        self.client.create_subscription(output_type, output_topic, self._on_setpoint, RELIABLE,
+                                        raw=True)
         self.client.create_subscription(String, '/executor/status', self._on_status, LATCHED)
         preview_type = JointTrajectory if output_type is JointTrajectory else PathMsg
         self.client.create_subscription(preview_type, '/executor/preview',
@@ -115,27 +129,40 @@ class ExecutorGraph:
         self.model_pub = self.client.create_publisher(String, '/trainer/model', LATCHED)
         self.services = {name: self.client.create_client(Trigger, f'/executor/{name}')
                          for name in ('execute', 'stop')}
+        self.services['train'] = self.client.create_client(Trigger, '/trainer/train')
         self.executor = MultiThreadedExecutor(num_threads=3, context=self.ctx)
         self.executor.add_node(self.node)
         self.executor.add_node(self.client)
+        if self.trainer is not None:
+            self.executor.add_node(self.trainer)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()
 
-    def _on_setpoint(self, msg) -> None:
+    def _on_setpoint(self, raw: bytes) -> None:
         now = time.monotonic_ns()
         with self._lock:
-            self.setpoints.append(msg)
+            self._raw.append(raw)
             if self.bag is not None:
-                self.bag.write(self.output_topic, now, msg)
+                self.bag.write(self.output_topic, now, raw)
+
+    @property
+    def setpoints(self) -> List[Any]:
+        """The setpoints received so far, deserialized."""
+        from rclpy.serialization import deserialize_message
+
+        with self._lock:
+            new = self._raw[len(self._decoded):]
+        self._decoded.extend(deserialize_message(r, self.output_type) for r in new)
+        return list(self._decoded)
 
     def _on_status(self, msg: String) -> None:
         self.statuses.append(json.loads(msg.data))
 
     def call(self, name: str, timeout: float = 10.0) -> Trigger.Response:
         client = self.services[name]
-        assert client.wait_for_service(timeout_sec=10.0), f'/executor/{name} not available'
+        assert client.wait_for_service(timeout_sec=10.0), f'{client.srv_name} not available'
         future = client.call_async(Trigger.Request())
-        wait_for(future.done, timeout, f'/executor/{name} reply')
+        wait_for(future.done, timeout, f'{client.srv_name} reply')
         return future.result()
 
     def status(self) -> dict:
@@ -154,8 +181,7 @@ class ExecutorGraph:
         self.goal_pub.publish(msg)
 
     def positions(self) -> np.ndarray:
-        with self._lock:
-            return np.array([list(m.points[0].positions) for m in self.setpoints])
+        return np.array([list(m.points[0].positions) for m in self.setpoints])
 
     def close(self) -> Optional[Path]:
         self.executor.shutdown(timeout_sec=2.0)
@@ -166,5 +192,40 @@ class ExecutorGraph:
                 path = self.bag.close()
         self.node.destroy_node()
         self.client.destroy_node()
+        if self.trainer is not None:
+            self.trainer.destroy_node()
         rclpy.shutdown(context=self.ctx)
         return path
+
+
+def bag_joint_states(path: Path, topic: str = '/joint_states') -> List[Tuple[int, JointState]]:
+    """(receive time ns, rclpy JointState) of every message on ``topic``, in bag order."""
+    from rosbags.rosbag2 import Reader
+
+    from dmp_glde_ros.io.bag_writer import jazzy_typestore
+
+    store = jazzy_typestore()
+    out = []
+    with Reader(path) as reader:
+        conns = [c for c in reader.connections if c.topic == topic]
+        for conn, stamp, raw in reader.messages(connections=conns):
+            m = store.deserialize_cdr(raw, conn.msgtype)
+            msg = JointState(name=list(m.name), position=[float(v) for v in m.position])
+            msg.header.stamp.sec = int(m.header.stamp.sec)
+            msg.header.stamp.nanosec = int(m.header.stamp.nanosec)
+            out.append((int(stamp), msg))
+    return out
+
+
+def replay(publisher, messages: List[Tuple[int, Any]], speed: float = 1.0) -> None:
+    """Publish ``messages`` (receive time ns, msg) with their recorded spacing / ``speed``."""
+    if not messages:
+        return
+    t0 = messages[0][0]
+    wall0 = time.monotonic_ns()
+    for stamp, msg in messages:
+        due = wall0 + (stamp - t0) / speed
+        delay = (due - time.monotonic_ns()) * 1e-9
+        if delay > 0:
+            time.sleep(delay)
+        publisher.publish(msg)
