@@ -1,0 +1,274 @@
+"""The whole pipeline on the bundled sample bags, with no manual step:
+
+    python -m dmp_glde_ros.demo [--out demo_output] [--rate 100] [--no-plot]
+
+1. starts the trainer and executor nodes (in this process, one multi-threaded rclpy executor),
+2. trains through ``/trainer/train`` on ``bags/joint_demos`` (its first demonstration, or
+   several: ``--segments``; the executor receives the model on the latched ``/trainer/model``),
+3. executes through ``/executor/execute`` and moves the goal half way through the movement
+   (a ``JointState`` on ``/executor/goal``),
+4. records every setpoint into a rosbag2 bag (rosbags, mcap) and prints a summary (fit error,
+   final error, achieved rate, late ticks); writes a plot when matplotlib is installed.
+
+ROS traffic stays on this machine: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a domain id of
+its own; run as root where ``unshare`` works, the demo re-executes itself in a private network
+namespace with only loopback up.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+import random
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from typing import List, Optional
+
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT_BAG = REPO / 'bags' / 'joint_demos'
+_NETNS_FLAG = 'DMP_GLDE_DEMO_NETNS'
+
+
+def _isolate(argv: List[str]) -> None:
+    """Loopback-only ROS traffic; as root, re-exec inside ``unshare -n`` (lo up) if possible."""
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(150, 230)))
+    if os.environ.get(_NETNS_FLAG) or os.geteuid() != 0 or shutil.which('unshare') is None:
+        return
+    if subprocess.run(['unshare', '-n', 'true'], capture_output=True).returncode != 0:
+        return
+    os.environ[_NETNS_FLAG] = '1'
+    os.execvp('unshare', ['unshare', '-n', 'sh', '-c',
+                          'ip link set lo up 2>/dev/null || true; exec "$@"', 'sh',
+                          sys.executable, '-m', 'dmp_glde_ros.demo', *argv])
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog='python -m dmp_glde_ros.demo', description=__doc__.split(
+        '\n\n')[0], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument('--bag', default=str(DEFAULT_BAG), help='demonstration bag (JointState on '
+                   '/joint_states; default: the bundled %(default)s)')
+    p.add_argument('--out', default='demo_output', help='folder for the model, the recorded '
+                   'setpoint bag, summary.json and demo.png (default: %(default)s)')
+    p.add_argument('--segments', default='0', help="demonstrations of the bag to train on: "
+                   "comma-separated indices, or 'all' for one model of all of them (default: "
+                   "%(default)s, the first)")
+    p.add_argument('--rate', type=float, default=100.0, help='executor rate, Hz')
+    p.add_argument('--goal-shift', type=float, default=0.15, help='how far the goal moves '
+                   'half way, rad (default: %(default)s)')
+    p.add_argument('--no-plot', action='store_true', help='skip the plot')
+    return p
+
+
+def run(args: argparse.Namespace) -> dict:
+    """Run the pipeline; return the summary. Raises ValueError for user errors."""
+    import numpy as np
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import String
+    from std_srvs.srv import Trigger
+    from trajectory_msgs.msg import JointTrajectory
+
+    from dmp_glde_ros.io.bag_writer import BagRecorder
+    from dmp_glde_ros.nodes import executor as executor_node, qos, trainer as trainer_node
+    from dmp_glde_ros.nodes.executor_loop import JOINT_OUTPUT_TOPIC
+
+    if args.segments.strip() == 'all':
+        segments = []
+    else:
+        try:
+            segments = [int(x) for x in args.segments.split(',') if x.strip()]
+        except ValueError:
+            raise ValueError(f"--segments must be indices like 0,2 or 'all', got "
+                             f'{args.segments!r}') from None
+    bag = Path(args.bag)
+    if not bag.exists():
+        raise ValueError(f'demonstration bag {str(bag)!r} does not exist (give --bag)')
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    record = out / 'setpoints'
+    if record.exists():
+        shutil.rmtree(record)
+    model_path = out / 'model.json'
+
+    def typed(schema, values):
+        kinds = {s.name: s.kind.value for s in schema}
+        return [Parameter(k, kinds[k], v) for k, v in values.items()]
+
+    ctx = Context()
+    rclpy.init(context=ctx)
+    trainer = trainer_node.TrainerNode(context=ctx, parameter_overrides=typed(
+        trainer_node.SCHEMA, {'bag_paths': [str(bag)], 'topic': '/joint_states',
+                              'model_path': str(model_path), 'report': False,
+                              'segments': segments}))
+    executor = executor_node.ExecutorNode(context=ctx, parameter_overrides=typed(
+        executor_node.SCHEMA, {'rate_hz': float(args.rate)}))
+    client = rclpy.create_node('demo_client', context=ctx)
+    recorder = BagRecorder(record, 'mcap')
+    topic = JOINT_OUTPUT_TOPIC
+    recorder.add_topic(topic, 'trajectory_msgs/msg/JointTrajectory')
+    raw: List[tuple] = []
+    lock = threading.Lock()
+
+    def on_setpoint(data: bytes) -> None:
+        now = time.monotonic_ns()
+        with lock:
+            raw.append((now, data))
+            recorder.write(topic, now, data)
+
+    client.create_subscription(JointTrajectory, topic, on_setpoint, qos.RELIABLE, raw=True)
+    statuses: List[dict] = []
+    client.create_subscription(String, '/executor/status',
+                               lambda m: statuses.append(json.loads(m.data)), qos.LATCHED)
+    goal_pub = client.create_publisher(JointState, '/executor/goal', qos.RELIABLE)
+    spin = MultiThreadedExecutor(num_threads=4, context=ctx)
+    for node in (trainer, executor, client):
+        spin.add_node(node)
+    thread = threading.Thread(target=spin.spin, daemon=True)
+    thread.start()
+
+    def call(service: str, timeout: float) -> Trigger.Response:
+        cli = client.create_client(Trigger, service)
+        if not cli.wait_for_service(timeout_sec=10.0):
+            raise RuntimeError(f'{service} is not available')
+        future = cli.call_async(Trigger.Request())
+        deadline = time.monotonic() + timeout
+        while not future.done():
+            if time.monotonic() > deadline:
+                raise RuntimeError(f'{service} did not reply within {timeout:g} s')
+            time.sleep(0.01)
+        return future.result()
+
+    def wait(predicate, timeout: float, what: str):
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > deadline:
+                raise RuntimeError(f'timed out waiting for {what}')
+            time.sleep(0.005)
+
+    try:
+        t_start = time.monotonic()
+        print(f'[demo] ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID")}, discovery '
+              f'{os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")}, private network namespace: '
+              f'{"yes" if os.environ.get(_NETNS_FLAG) else "no"}')
+        print(f'[demo] training on {bag} through /trainer/train ...', flush=True)
+        trained = call('/trainer/train', 45.0)
+        if not trained.success:
+            raise RuntimeError(f'training failed: {trained.message}')
+        print(f'[demo] {trained.message}')
+        wait(lambda: executor.model is not None, 10.0, 'the model on /trainer/model')
+        model = executor.model
+        wait(lambda: goal_pub.get_subscription_count() > 0, 5.0, 'the goal subscription')
+        started = call('/executor/execute', 10.0)
+        if not started.success:
+            raise RuntimeError(f'execute failed: {started.message}')
+        print(f'[demo] {started.message}')
+        tau = model.dmp.tau
+        time.sleep(0.5 * tau)
+        shift = np.zeros(model.dmp.n_dims)
+        shift[: min(3, shift.size)] = [args.goal_shift, -args.goal_shift, args.goal_shift][
+            : min(3, shift.size)]
+        new_goal = model.dmp.goal + shift
+        goal_pub.publish(JointState(name=list(model.names),
+                                    position=[float(v) for v in new_goal]))
+        switch_time = executor.stepper.time
+        print(f'[demo] goal moved at t = {switch_time:.2f} s by {shift.round(3).tolist()}')
+        wait(lambda: statuses and statuses[-1]['state'] in ('finished', 'stopped'),
+             4.0 * tau + 5.0, 'the end of the movement')
+        status = statuses[-1]
+    finally:
+        spin.shutdown(timeout_sec=2.0)
+        thread.join(timeout=5.0)
+        with lock:
+            recorder.close()
+        for node in (trainer, executor, client):
+            node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    messages = [deserialize_message(data, JointTrajectory) for _, data in raw]
+    y = np.array([list(m.points[0].positions) for m in messages])
+    stamps = np.array([t for t, _ in raw], dtype=float)
+    summary = {
+        'fit_position_rmse': model.training.get('position_rmse'),
+        'final_error': float(np.linalg.norm(y[-1] - new_goal)),
+        'setpoints': len(messages), 'rate_hz': float(args.rate),
+        'achieved_rate_hz': status.get('achieved_rate_hz'),
+        'late_ticks': status.get('late_ticks'), 'ticks': status.get('ticks'),
+        'tick_error_p50_us': status.get('tick_error_p50_us'),
+        'tick_error_p99_us': status.get('tick_error_p99_us'),
+        'goal_switch_time': switch_time, 'state': status.get('state'),
+        'max_step': float(np.linalg.norm(np.diff(y, axis=0), axis=1).max()),
+        'bag': str(record), 'model': str(model_path),
+        'wall_time_s': time.monotonic() - t_start,
+    }
+    if not args.no_plot:
+        summary['plot'] = _plot(out / 'demo.png', (stamps - stamps[0]) * 1e-9 + 1.0 / args.rate,
+                                y, model, new_goal, switch_time, bag)
+    with open(out / 'summary.json', 'w', encoding='utf-8') as f:
+        json.dump(summary, f, indent=1)
+    return summary
+
+
+def _plot(path: Path, times, y, model, new_goal, switch_time, bag) -> Optional[str]:
+    try:
+        import matplotlib
+
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print('[demo] matplotlib is not installed: no plot')
+        return None
+    ref = model.dmp.rollout(model.dmp.time_grid(0.01, 2.0))
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for j in range(y.shape[1]):
+        line, = ax.plot(times, y[:, j], lw=1.8, label=model.names[j] if model.names else None)
+        ax.plot(ref.times, ref.positions[:, j], ls=':', color=line.get_color(), lw=1)
+        ax.axhline(new_goal[j], color=line.get_color(), lw=0.5, alpha=0.5)
+    ax.axvline(switch_time, color='k', ls='--', lw=1)
+    ax.text(switch_time, ax.get_ylim()[1], ' goal moves', va='top')
+    ax.set_xlabel('time since ~/execute (s)')
+    ax.set_ylabel('setpoint (rad)')
+    ax.set_title(f'executor setpoints (solid) vs model towards the trained goal (dotted); '
+                 f'{Path(bag).name}', fontsize=9)
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return str(path)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = _parser().parse_args(argv)
+    _isolate(argv)
+    try:
+        summary = run(args)
+    except ValueError as exc:
+        print(f'demo: {exc}', file=sys.stderr)
+        return 2
+    except RuntimeError as exc:
+        print(f'demo failed: {exc}', file=sys.stderr)
+        return 1
+    rmse = summary['fit_position_rmse'] or [float('nan')]
+    print('\n== summary ==')
+    print(f'fit error (position RMSE over the demonstrations): mean {sum(rmse) / len(rmse):.4g} '
+          f'rad, max {max(rmse):.4g} rad')
+    print(f'final error to the moved goal: {summary["final_error"]:.3g} rad '
+          f'(state {summary["state"]}); largest setpoint step {summary["max_step"]:.3g} rad')
+    print(f'rate: {summary["setpoints"]} setpoints, achieved {summary["achieved_rate_hz"]:.1f} '
+          f'Hz of {summary["rate_hz"]:g} Hz, {summary["late_ticks"]} late ticks, tick error '
+          f'p50 {summary["tick_error_p50_us"]:.0f} us p99 {summary["tick_error_p99_us"]:.0f} us')
+    print(f'setpoint bag: {summary["bag"]}; plot: {summary.get("plot")}; '
+          f'took {summary["wall_time_s"]:.1f} s')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
