@@ -2,10 +2,10 @@
 """Which LDS cost should the trainer use by default? Both, side by side, on the 36 dataset
 trajectories (stulp09compact, stulp13learning_meka, coathanger23 traj000..011).
 
-    python bench/bench_trainer_cost_default.py [--datasets ../shared/datasets] [--seed 0]
+    python bench/bench_trainer_cost_default.py [--datasets ../shared/datasets] [--seeds 0 1 2]
 
-For each cost at its default goal weight (acceleration: u = 1e4, forcing_targets: u = 1000)
-and one decade either side,
+For each cost at three goal weights u (acceleration 1e3, 1e4 (the paper's), 1e5;
+forcing_targets 1e2, 1e3 (the authors' code's), 1e4),
 with the trainer's defaults (SCT, decoupled, 25 updates x 10 samples, seed 0, 10 basis
 functions), and the default LDS parameters as a reference:
 
@@ -35,14 +35,15 @@ from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
 from dmp_glde_ros.io.training_job import TrainingConfig, train  # noqa: E402
 
 DATASETS = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
-# The cost's default goal weight first, then one decade either side.
-VARIANTS = (('default LDS', dict(optimize_lds=False)),
-            ('acceleration', dict(cost='acceleration')),
-            ('forcing_targets', dict(cost='forcing_targets')),
-            ('acceleration u=1e3', dict(cost='acceleration', goal_cost_weight=1e3)),
-            ('acceleration u=1e5', dict(cost='acceleration', goal_cost_weight=1e5)),
-            ('forcing_targets u=100', dict(cost='forcing_targets', goal_cost_weight=100.0)),
-            ('forcing_targets u=1e4', dict(cost='forcing_targets', goal_cost_weight=1e4)))
+# Each cost at three goal weights u (acceleration: 1e4 is the paper's; forcing_targets: 1e3
+# is the authors' code's), with the weight given explicitly.
+VARIANTS = (('default LDS', dict(optimize_lds=False)),) + tuple(
+    (f'{cost} u={u:g}', dict(cost=cost, goal_cost_weight=u))
+    for cost, weights in (('acceleration', (1e3, 1e4, 1e5)),
+                          ('forcing_targets', (1e2, 1e3, 1e4)))
+    for u in weights)
+# The pair compared as a ratio: the paper's cost and weight vs the trainer's default.
+COMPARED = ('acceleration u=10000', 'forcing_targets u=10000')
 
 
 def _config(**kw) -> TrainingConfig:
@@ -76,29 +77,37 @@ def run(datasets: Path, seed: int = 0) -> dict:
     return out
 
 
+METRICS = ('fit_rmse_mm', 'weights_std', 'held_out_rmse_mm')
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--datasets', type=Path, default=HERE.parent.parent / 'shared' /
                         'datasets')
-    parser.add_argument('--seed', type=int, default=0, help='optimizer seed (default 0)')
+    parser.add_argument('--seeds', type=int, nargs='+', default=[0, 1, 2],
+                        help='optimizer seeds; the table shows their mean (default 0 1 2)')
     args = parser.parse_args()
-    results = run(args.datasets, args.seed)
-    print(f'{"variant":22} {"dataset":22} {"fit RMSE mm":>12} {"weights std":>12} '
+    per_seed = {seed: run(args.datasets, seed) for seed in args.seeds}
+    mean = {label: {name: {k: float(np.mean([per_seed[s][label][name][k] for s in args.seeds]))
+                           for k in METRICS} for name in DATASETS + ('all',)}
+            for label, _ in VARIANTS}
+    print(f'mean over seeds {args.seeds}')
+    print(f'{"variant":24} {"dataset":22} {"fit RMSE mm":>12} {"weights std":>12} '
           f'{"held-out RMSE mm":>17}')
-    for label, row in results.items():
+    for label, row in mean.items():
         for name in DATASETS + ('all',):
             r = row[name]
-            print(f'{label:22} {name:22} {r["fit_rmse_mm"]:12.3f} {r["weights_std"]:12.3f} '
+            print(f'{label:24} {name:22} {r["fit_rmse_mm"]:12.3f} {r["weights_std"]:12.3f} '
                   f'{r["held_out_rmse_mm"]:17.2f}')
-    acc, ft = results['acceleration']['all'], results['forcing_targets']['all']
-    ratios = {k: acc[k] / ft[k] for k in acc}
-    print('ratio acceleration / forcing_targets (all datasets): ' +
+    acc, ft = (mean[label]['all'] for label in COMPARED)
+    ratios = {k: acc[k] / ft[k] for k in METRICS}
+    print(f'ratio {COMPARED[0]} / {COMPARED[1]} (all datasets): ' +
           ', '.join(f'{k} {v:.2f}' for k, v in ratios.items()))
-    suffix = '' if args.seed == 0 else f'_seed{args.seed}'
-    out = HERE / 'results' / f'trainer_cost_default{suffix}.json'
+    out = HERE / 'results' / 'trainer_cost_default.json'
     out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps({'results': results, 'ratio_acceleration_to_forcing_targets':
-                               ratios}, indent=1))
+    out.write_text(json.dumps({'seeds': args.seeds, 'mean': mean,
+                               'per_seed': {str(s): r for s, r in per_seed.items()},
+                               'compared': COMPARED, 'ratio': ratios}, indent=1))
     print(f'wrote {out}')
     return 0
 

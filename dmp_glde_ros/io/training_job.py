@@ -30,9 +30,11 @@ from dmp_glde_ros.core.training import Cost, OptimizationSettings, optimize_lds
 COSTS = tuple(c.value for c in Cost)
 TIME_BASES = ('header', 'receive')
 NON_FINITE = ('drop', 'reject')
-# Below this fraction of a dimension's range, start and goal count as equal: scaling by the
-# ratio of amplitudes would amplify noise, so that dimension is only translated.
+# Below this fraction of a dimension's range, start and goal count as equal (a movement
+# there and back); beyond this factor a dimension hardly moved in one of the two (noise).
+# Scaling by the ratio of amplitudes would then amplify noise: only translate.
 SCALING_MIN_AMPLITUDE = 0.05
+SCALING_MAX_FACTOR = 10.0
 
 Progress = Callable[[Dict[str, Any]], None]
 
@@ -215,7 +217,8 @@ def scale_to(demo: Trajectory, start: np.ndarray, goal: np.ndarray) -> Trajector
 
     y' = start + a (y - y0) with a = (goal - start) / (g - y0); velocities and accelerations
     scale by a. Where either amplitude is below `SCALING_MIN_AMPLITUDE` of the dimension's
-    range, a = 1 (translation only): a near-zero amplitude makes the ratio meaningless.
+    range, or |a| is beyond `SCALING_MAX_FACTOR` (or its inverse), a = 1 (translation only):
+    the ratio of a near-zero amplitude is meaningless.
     """
     amplitude = demo.goal - demo.start
     target = goal - start
@@ -224,6 +227,8 @@ def scale_to(demo: Trajectory, start: np.ndarray, goal: np.ndarray) -> Trajector
     ok = ((np.abs(amplitude) >= SCALING_MIN_AMPLITUDE * span)
           & (np.abs(target) >= SCALING_MIN_AMPLITUDE * span))
     a = np.where(ok, target / np.where(ok, amplitude, 1.0), 1.0)
+    a = np.where((np.abs(a) > SCALING_MAX_FACTOR) | (np.abs(a) < 1.0 / SCALING_MAX_FACTOR),
+                 1.0, a)
     return Trajectory(demo.times, start + a * (demo.positions - demo.start),
                       a * demo.velocities, a * demo.accelerations, demo.orientations,
                       demo.names, demo.frame_id)

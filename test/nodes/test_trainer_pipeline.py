@@ -1,0 +1,133 @@
+"""The trainer's ROS-free pipeline (dmp_glde_ros.io.training_job): configuration checks,
+demonstration selection over several bags, forcing-term scaling, the training record."""
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core.fitting import evaluate, fit_forcing_term
+from dmp_glde_ros.core.dmp import LdsParameters
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io import training_job as tj
+
+REPO = Path(__file__).resolve().parents[2]
+JOINT_BAG = str(REPO / 'bags' / 'joint_demos')
+CART_BAG = str(REPO / 'bags' / 'cartesian_demos')
+
+
+def _reach(amplitude, start, duration=1.0, n=101, wiggle=0.0) -> Trajectory:
+    t = np.linspace(0.0, duration, n)
+    s = t / duration
+    shape = 10 * s**3 - 15 * s**4 + 6 * s**5 + wiggle * np.sin(np.pi * s) ** 2
+    return Trajectory.from_positions(t, np.asarray(start) + np.outer(shape, amplitude))
+
+
+def test_config_checks_name_the_field(tmp_path):
+    base = dict(bag_paths=(JOINT_BAG,), model_path=str(tmp_path / 'm.json'))
+    for bad, word in ((dict(cost='jerk'), 'cost'), (dict(model_path=''), 'model_path'),
+                      (dict(windows=(0.0, 1.0, 2.0)), 'windows'),
+                      (dict(segments=(-1,)), 'segments'),
+                      (dict(child_frame='tool0'), 'parent_frame'),
+                      (dict(formulation='dmp'), 'formulation'),
+                      (dict(time_base='gps'), 'time_base')):
+        with pytest.raises(ValueError, match=word):
+            tj.TrainingConfig(**dict(base, **bad))
+    with pytest.raises(ValueError, match='bag_paths and model_path'):
+        tj.TrainingConfig.from_mapping({'topic': '/x'})
+    config = tj.TrainingConfig.from_mapping(dict(base, unrelated=1, goal_cost_weight=-1.0))
+    assert config.settings().goal_weight is None  # the cost's own default
+    assert replace(config, goal_cost_weight=5.0).settings().goal_weight == 5.0
+
+
+def test_segments_count_over_all_bags_in_order(tmp_path):
+    config = tj.TrainingConfig(bag_paths=(JOINT_BAG, JOINT_BAG), topic='/joint_states',
+                               model_path=str(tmp_path / 'm.json'), segments=(4, 0))
+    loaded = tj.load_demonstrations(config)
+    assert loaded.n_found == 6
+    assert [s['index'] for s in loaded.sources] == [4, 0]
+    assert [s['segment'] for s in loaded.sources] == [1, 0]
+    assert loaded.space is model_io.Space.JOINT
+    # The same bag twice: demonstration 4 is the second bag's demonstration 1.
+    second = tj.load_demonstrations(replace(config, bag_paths=(JOINT_BAG,), segments=(1,)))
+    np.testing.assert_array_equal(loaded.trajectories[0].positions,
+                                  second.trajectories[0].positions)
+
+
+def test_bags_with_different_joints_do_not_mix(tmp_path):
+    from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
+
+    types = jazzy_typestore().types
+    demo = _reach([0.8, -0.4], [0.1, 0.2], duration=1.2, n=121)
+    positions = np.concatenate([np.repeat(demo.positions[:1], 50, 0), demo.positions,
+                                np.repeat(demo.positions[-1:], 50, 0)])
+    with BagRecorder(tmp_path / 'two_joints') as bag:
+        bag.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        for i, p in enumerate(positions):
+            ns = 10**12 + i * 10**7
+            stamp = types['builtin_interfaces/msg/Time'](sec=ns // 10**9, nanosec=ns % 10**9)
+            bag.write('/joint_states', ns, types['sensor_msgs/msg/JointState'](
+                header=types['std_msgs/msg/Header'](stamp=stamp, frame_id=''),
+                name=['a', 'b'], position=p, velocity=np.empty(0), effort=np.empty(0)))
+    config = tj.TrainingConfig(bag_paths=(JOINT_BAG, str(tmp_path / 'two_joints')),
+                               model_path=str(tmp_path / 'm.json'))
+    with pytest.raises(ValueError, match="two_joints.*dimensions \\['a', 'b'\\].*joint_names"):
+        tj.load_demonstrations(config)
+    alone = tj.load_demonstrations(replace(config, bag_paths=config.bag_paths[1:]))
+    assert alone.n_found == 1 and alone.trajectories[0].names == ('a', 'b')
+
+
+def test_scale_to_maps_endpoints_and_scales_derivatives():
+    demo = _reach([0.5, -0.2, 1e-4], [0.1, 0.2, 0.3], wiggle=0.3)
+    start, goal = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.2, 1.5])
+    scaled = tj.scale_to(demo, start, goal)
+    np.testing.assert_allclose(scaled.start, start, atol=1e-12)
+    np.testing.assert_allclose(scaled.goal[:2], goal[:2], atol=1e-12)
+    np.testing.assert_allclose(scaled.velocities[:, 0], 2.0 * demo.velocities[:, 0])
+    np.testing.assert_allclose(scaled.accelerations[:, 1], -demo.accelerations[:, 1])
+    # Dimension 2 hardly moves: translated, not blown up by 5000.
+    np.testing.assert_allclose(scaled.positions[:, 2] - demo.positions[:, 2], 0.7)
+
+
+def test_scaling_fits_the_common_shape():
+    # Same shape, different amplitudes (one reversed), starts and durations.
+    shape = [_reach([a, 2 * a], [s, -s], duration=d, wiggle=0.4)
+             for a, s, d in ((0.5, 0.0, 1.0), (-1.0, 0.3, 1.5), (1.5, -0.2, 0.8))]
+    config = tj.TrainingConfig(bag_paths=(), model_path='m.json', optimize_lds=False)
+    result = tj.train(config, shape)
+    start, goal = tj.common_endpoints(shape)
+    mean_tau = np.mean([d.duration for d in shape])
+    np.testing.assert_allclose(result.model.dmp.start, start)
+    np.testing.assert_allclose(result.model.dmp.goal, goal)
+    assert result.model.dmp.tau == pytest.approx(mean_tau)
+    # All scaled demonstrations are the same movement, so the forcing term is the one of
+    # that movement alone.
+    reference = tj.scale_to(shape[0], start, goal)
+    lds = LdsParameters.defaults(config.formulation, 2)
+    alone = fit_forcing_term(config.formulation, lds, [reference], config.n_basis)
+    np.testing.assert_allclose(result.model.dmp.forcing.weights, alone.weights, rtol=1e-6,
+                               atol=1e-6)
+    assert evaluate(result.model.dmp, reference).position_rmse < 1e-3
+    record = result.model.training
+    assert record['forcing_scaling']['enabled'] is True
+    assert len(record['position_rmse']) == 3 and record['optimization'] == {'optimized': False}
+
+
+def test_run_records_cost_before_and_after_and_writes_the_model(tmp_path):
+    config = tj.TrainingConfig(bag_paths=(CART_BAG,), topic='/demo_pose', segments=(0,),
+                               model_path=str(tmp_path / 'm.json'), n_updates=4,
+                               n_samples=5, report=False)
+    events = []
+    result = tj.run(config, events.append)
+    assert [e['update'] for e in events if 'update' in e] == list(range(5))
+    assert events[0]['stage'] == 'loading' and events[-1]['stage'] == 'done'
+    model = model_io.load(tmp_path / 'm.json')
+    record = model.training['optimization']
+    assert record['optimized'] is True
+    assert record['cost_before'] == pytest.approx(result.cost_before)
+    assert f'{result.cost_before:.4g} -> {result.cost_after:.4g}' in result.summary()
+    assert model.frame_id == 'base_link' and model.space is model_io.Space.CARTESIAN
+    assert model_io.dumps(model) == (tmp_path / 'm.json').read_text()
