@@ -6,9 +6,11 @@ The transformation system is linear and time-invariant in its state x = (y, z):
 
 driven by u(t) = k g_hat(t) + v(t) f(s(t)), which does not depend on x. Its solution over an
 even time grid is therefore a discrete convolution of the input with powers of the one-step
-transition matrix, and those powers have a closed form for a 2x2 matrix. This module
-computes whole rollouts that way (FFT convolution, no Python loop over time or samples) and
-single steps for online use, for two integrators:
+transition matrix. All powers of a 2x2 matrix P are alpha_m I + beta_m (P - tr(P)/2 I)
+(``transition_sequence``, built by doubling), so a whole rollout is two scalar sequences and
+an FFT convolution: no Python loop over time or samples. ``simulate`` does this for any batch
+shape; ``SpringDamperGrid`` is the optimizer's variant for one fixed grid called many times
+(time-last layout, closed-form discretization, one FFT call per batch). Two integrators:
 
 - ``Integrator.EXACT``: the exact transition for an input that is linear between samples
   (first-order hold): x[n+1] = Phi x[n] + G0 u[n] + G1 u[n+1].
@@ -235,6 +237,7 @@ class SpringDamperGrid:
         self.integrator = Integrator(integrator)
         # A power of two: pocketfft is markedly faster there than at other 'fast' lengths.
         self._size = 1 << int(np.ceil(np.log2(2 * self.n + 1)))
+        self._buffers = {}       # zero-padded FFT buffers per batch shape (tails stay 0)
 
     def simulate(self, spring_constant, damping, inputs, velocities: bool = True):
         """y and z (z = tau dy/dt) from y = z = 0, each (..., D, N); z is None if not asked.
@@ -244,11 +247,11 @@ class SpringDamperGrid:
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
         n, size, r = self.n, self._size, self.h / self.tau
-        u_hat = sp_fft.rfft(inputs, size)
+        inputs = np.asarray(inputs, dtype=float)
         if self.integrator is Integrator.EULER:
             # Phi = I + h A; y[j+1] = sum_{i<=j} (Phi^(j-i))_01 h/tau u[i], (Phi^m)_01 = U_m h/tau.
             _, beta = transition_sequence(1.0 - 0.5 * r * d, (r * r) * (0.25 * d * d - k), n)
-            full = sp_fft.irfft(sp_fft.rfft(beta, size) * u_hat, size)
+            (full,) = self._convolve([beta], inputs)
             y = np.empty(full.shape[:-1] + (n + 1,))
             y[..., 1:] = full[..., :n]
             y *= r * r
@@ -268,16 +271,38 @@ class SpringDamperGrid:
         if velocities:
             rows.append((g1[1], g1[0] * phi10 - g1[1] * half,
                          g0[1], g0[0] * phi10 - g0[1] * half))
-        out = []
+        first, kernels = [], []
         for a1, b1, a0, b0 in rows:
             c1 = alpha * a1[..., None] + beta * b1[..., None]
             kernel = c1.copy()
             kernel[..., 1:] += alpha[..., :-1] * a0[..., None] + beta[..., :-1] * b0[..., None]
-            x = sp_fft.irfft(sp_fft.rfft(kernel, size) * u_hat, size)[..., :n]
-            x -= c1 * u_first
+            first.append(c1)
+            kernels.append(kernel)
+        out = []
+        for c1, x in zip(first, self._convolve(kernels, inputs)):
+            x = x[..., :n] - c1 * u_first
             x[..., 0] = 0.0       # exact value at rest (the FFT leaves rounding noise)
             out.append(x)
         return out[0], (out[1] if velocities else None)
+
+    def _convolve(self, kernels, signal):
+        """Causal convolutions of each kernel with ``signal`` (..., N), full FFT length.
+
+        All transforms go through one preallocated, zero-padded buffer and one FFT call:
+        at these sizes the per-call overhead, not the arithmetic, is what costs.
+        """
+        count = len(kernels) + 1
+        shape = (count,) + signal.shape[:-1] + (self._size,)
+        buffer = self._buffers.get(shape)
+        if buffer is None:
+            buffer = self._buffers[shape] = np.zeros(shape)
+        n = self.n
+        for i, kernel in enumerate(kernels):
+            buffer[i, ..., :n] = kernel
+        buffer[-1, ..., :n] = signal
+        spectra = sp_fft.rfft(buffer)
+        products = spectra[:-1] * spectra[-1]
+        return list(sp_fft.irfft(products, self._size))
 
 
 def _exact_foh(tau, k, d, h):
@@ -314,14 +339,12 @@ def _exact_foh(tau, k, d, h):
     return phi00, phi01, phi10, phi11, g0, g1
 
 
-def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=True,
-                  u_hat=None):
+def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=True):
     """x[n] = (K * u)[n] - c1[n] u[0], K[m] = c1[m] + c0[m-1], c_i[m] = P^m g_i (FOH)."""
     g0 = [np.expand_dims(g0[..., i], axis) for i in (0, 1)]
     g1 = [np.expand_dims(g1[..., i], axis) for i in (0, 1)]
     rows = ((p00, p01),) + (((p10, p11),) if velocities else ())
-    if u_hat is None:
-        u_hat = sp_fft.rfft(inputs, size, axis=axis)
+    u_hat = sp_fft.rfft(inputs, size, axis=axis)
     u_first = np.take(inputs, [0], axis=axis)
     out = []
     for pa, pb in rows:

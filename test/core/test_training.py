@@ -195,3 +195,20 @@ def test_cli_fit_optimize_then_evaluate_json(tmp_path, capsys):
     assert len(report['learning_curve']) == 7
     assert main(['fit', demo, '--decoupled', '--out', model]) == 2
     assert 'needs --optimize' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('integrator', list(Integrator))
+def test_transition_sequence_equals_repeated_2x2_products(integrator):
+    """The (alpha, beta) doubling behind the fast rollouts, against plain matrix products,
+    in every damping regime (critical included) and over long grids."""
+    from dmp_glde_ros.core.integration import discretize, matrix_powers, transition_sequence
+    from dmp_glde_ros.core.integration import _powers_from_sequence, _sigma_q
+    rng = np.random.default_rng(2)
+    k = rng.uniform(10.0, 200.0, 200)
+    d = np.concatenate([rng.uniform(2.0, 40.0, 100), 2.0 * np.sqrt(k[100:])])
+    for n, ratio in ((175, 1 / 137), (1500, 1 / 1200)):
+        phi = discretize(1.0, k, d, ratio, integrator).phi
+        fast = _powers_from_sequence(phi, *transition_sequence(*_sigma_q(phi), n), -1)
+        for got, want in zip(fast, matrix_powers(phi, n)):
+            scale = np.abs(want).max(axis=1, keepdims=True)
+            assert np.max(np.abs(got - want) / scale) < 1e-12
