@@ -57,7 +57,7 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
     rmse_before = before.training.get('position_rmse', [])
     rmse_after = after.training.get('position_rmse', [])
     fig = Figure(figsize=(2.6 * n_dims + 1.0, 9.0))
-    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.06, top=0.92, wspace=0.35, hspace=0.3)
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.06, top=0.88, wspace=0.35, hspace=0.3)
     axes = fig.subplots(4, n_dims, squeeze=False)
     rows = ('position', 'velocity', 'acceleration')
     for demo in demos:
