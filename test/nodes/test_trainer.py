@@ -245,7 +245,10 @@ def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
     assert reply.success, reply.message
     refused = graph.call('record_start')
     assert not refused.success and 'already recording' in refused.message
-    time.sleep(0.5)  # the recorder's subscription matches the publisher
+    deadline = time.monotonic() + 10.0
+    while publisher.get_subscription_count() == 0:  # the recorder's subscription matched
+        assert time.monotonic() < deadline, 'the recorder never subscribed'
+        time.sleep(0.02)
     times = np.arange(230) * 0.01
     t0 = 2000 * 10**9
     for t, p in zip(times, _reach(times)):
