@@ -16,6 +16,7 @@ last row of its learning curve instead, which is the mean at the start of update
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 import json
 import os
 import sys
@@ -79,8 +80,7 @@ def run_cell(dataset: str, demos: List[Trajectory], formulation: Formulation, de
     w_before, w_after, g_before, g_after = [], [], [], []
     authors_index = max(settings.n_updates - 2, 0)   # the authors' "last" row: the mean at n-2
     for i, demo in enumerate(demos):
-        cell_settings = OptimizationSettings(**{**settings.__dict__, 'decoupled': decoupled,
-                                                'seed': settings.seed + i})
+        cell_settings = replace(settings, decoupled=decoupled, seed=settings.seed + i)
         start = time.perf_counter()
         fit = optimize_lds(formulation, [demo], cell_settings)
         seconds.append(time.perf_counter() - start)
