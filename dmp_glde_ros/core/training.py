@@ -23,7 +23,8 @@ the same dt up to 1.25 tau (``fitting.extended_grid``):
   from the demonstration, + u max(0, mean |g - y_repro| - 0.001) over the extension
   (u = 1000 by default).
 
-The evaluation of all samples of an update is one vectorized computation (``costs.py``).
+The mean and all samples of an update are evaluated in one vectorized computation
+(``core.costs.DemoCost``).
 """
 from __future__ import annotations
 
@@ -243,7 +244,8 @@ def optimize_lds(formulation, demos: Sequence[Trajectory], settings: Optimizatio
     """Optimize the LDS parameters on ``demos`` (the sum of the per-demonstration costs).
 
     All demonstrations must have the same number of dimensions; each keeps its own tau,
-    start and goal. ``progress(update, cost_of_mean)`` is called once per update.
+    start and goal. ``progress(update, cost_of_mean)`` is called after every evaluation of
+    the mean: before each update and once more for the final mean (n_updates + 1 calls).
 
     Raises
     ------
