@@ -168,8 +168,9 @@ def transition_sequence(sigma, q, count: int):
     eps2 = q / (sigma * sigma)
     if count > 2 and np.all(np.abs(eps2) * (count * count) < 1e-7) and np.all(sigma > 0.0):
         # (Near-)critical damping, e.g. d = 2 sqrt(k): repeated eigenvalue sigma, and
-        # alpha_m = sigma^m (1 + m(m-1) eps^2 / 2), beta_m = m sigma^(m-1) (1 + (m-1)(m-2) eps^2 / 6)
-        # to O((m eps)^4) < 1e-14 relative: a few array operations instead of the doubling.
+        # alpha_m = sigma^m (1 + m (m-1) eps^2 / 2),
+        # beta_m = m sigma^(m-1) (1 + (m-1) (m-2) eps^2 / 6),
+        # exact to O((m eps)^4) < 1e-15 relative: a few array operations, no doubling.
         m = np.arange(count, dtype=float)
         e2 = eps2[..., None]
         power = np.exp(np.log(sigma)[..., None] * (m - 1.0))
