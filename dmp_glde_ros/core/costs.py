@@ -13,6 +13,10 @@ continued at the same dt up to 1.25 tau:
   mean_{t<=tau, dims} |F / v| + u max(0, mean_{t>tau, dims} |g - y_repro| - 0.001),
   F = tau^2 ydd_demo + k (y_demo - g_hat) + d tau yd_demo, g_hat and v of the rollout.
 
+Both are means over dimensions of per-dimension terms (``DemoCost.terms``), so a decoupled
+optimization can weight each dimension's parameters by that dimension's own cost
+(``DemoCost.per_dimension``).
+
 tau is the demonstration's duration, y0 its first and g its last position; the
 demonstration's stored velocities and accelerations are used as they are.
 """
@@ -125,32 +129,70 @@ class DemoCost:
         return e, z, p
 
     # -------------------------------------------------------------- cost
-    def costs(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape
-              ) -> np.ndarray:
-        """Costs of M parameter sets, each argument (M, D); returns (M,)."""
+    def terms(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape):
+        """Per-dimension cost terms of M parameter sets, each argument (M, D).
+
+        Returns
+        -------
+        fit : (M, D) mean over the demonstration's steps of |F / v| (FORCING_TARGETS) or of
+            |ydd_demo - ydd_repro| (ACCELERATION), per dimension
+        goal_error : (M, D) mean over the extension of |g - y_repro| (m), per dimension;
+            zeros when the grid has no extension
+        """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
         e, z, p = self.rollout(k, d, goal_rate, inflection_ratio, goal_shape,
                                self.cost is Cost.ACCELERATION)
         n = self.n_demo
-        batch = e.shape[:-2]
         if e.shape[-1] > n:
             extension = self._delta - e[..., n:]
-            goal_err = np.abs(extension, out=extension).reshape(batch + (-1,)).mean(axis=-1)
+            goal_err = np.abs(extension, out=extension).mean(axis=-1)
         else:
-            goal_err = np.zeros(batch)
+            goal_err = np.zeros(e.shape[:-1])
         k3 = k[..., None]
         d3 = d[..., None]
         if self.cost is Cost.ACCELERATION:
             ydd = (k3 * (self._delta * p[..., :n] - e[..., :n]) - d3 * z[..., :n]) * (
                 1.0 / (self.tau * self.tau))
             diff = self._ydd_demo - ydd
-            fit = np.abs(diff, out=diff).reshape(batch + (-1,)).mean(axis=-1)
-            return fit + self.goal_weight * goal_err
+            return np.abs(diff, out=diff).mean(axis=-1), goal_err
         quotient = p[..., :n] * self._e
         np.subtract(self._y, quotient, out=quotient)
         quotient *= k3
         quotient += self._a
         quotient += d3 * self._c
-        fit = np.abs(quotient, out=quotient).reshape(batch + (-1,)).mean(axis=-1)
-        return fit + self.goal_weight * np.maximum(goal_err - GOAL_DEAD_ZONE, 0.0)
+        return np.abs(quotient, out=quotient).mean(axis=-1), goal_err
+
+    def total(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
+        """The cost (M,) from the per-dimension ``terms`` (M, D): means over dimensions.
+
+        FORCING_TARGETS applies the dead zone to the goal error averaged over dimensions,
+        as the authors' code does.
+        """
+        goal = goal_error.mean(axis=-1)
+        if self.cost is Cost.ACCELERATION:
+            return fit.mean(axis=-1) + self.goal_weight * goal
+        return fit.mean(axis=-1) + self.goal_weight * np.maximum(goal - GOAL_DEAD_ZONE, 0.0)
+
+    def per_dimension(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
+        """Per-dimension costs (M, D): the cost of each dimension as a 1-D demonstration.
+
+        For ACCELERATION their mean over dimensions is the total cost. For FORCING_TARGETS
+        the dead zone applies per dimension here (what D separate 1-D optimizations would
+        see), so their mean can exceed the total by at most u * 0.001.
+        """
+        if self.cost is Cost.ACCELERATION:
+            return fit + self.goal_weight * goal_error
+        return fit + self.goal_weight * np.maximum(goal_error - GOAL_DEAD_ZONE, 0.0)
+
+    def costs(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape
+              ) -> np.ndarray:
+        """Costs of M parameter sets, each argument (M, D); returns (M,)."""
+        return self.total(*self.terms(spring_constant, damping, goal_rate, inflection_ratio,
+                                      goal_shape))
+
+    def dimension_costs(self, spring_constant, damping, goal_rate, inflection_ratio,
+                        goal_shape):
+        """(total (M,), per-dimension costs (M, D)) of M parameter sets from one rollout."""
+        terms = self.terms(spring_constant, damping, goal_rate, inflection_ratio, goal_shape)
+        return self.total(*terms), self.per_dimension(*terms)

@@ -11,7 +11,9 @@ One update (Stulp and Sigaud 2012; DESIGN.md section 4):
 The state is a frozen dataclass passed in and returned; randomness comes only from the
 ``numpy.random.Generator`` the caller passes, so the same seed gives the same result.
 ``minimize`` runs the loop and records the learning curve (the cost of the mean at the
-start of every update, plus the final mean).
+start of every update, plus the final mean). Parameters can be split into groups with costs
+of their own (``groups``): each group then moves by its own weights, which for a separable
+cost is one independent PI^BB run per group on a shared, batched evaluation.
 """
 from __future__ import annotations
 
@@ -101,12 +103,22 @@ def ask(state: PiBBState, rng: np.random.Generator, n_samples: int) -> np.ndarra
 def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
     """Normalized PI^BB weights exp(-h (c - c_min) / (c_max - c_min)); equal if all costs tie.
 
+    ``costs`` (K,) gives weights (K,); costs (K, G) of G independent groups give weights
+    (K, G), each column normalized on its own.
+
     Raises
     ------
     ValueError
         If a cost is NaN (infinite costs get weight 0 unless all are infinite).
     """
     costs = np.asarray(costs, dtype=float)
+    if costs.ndim == 2:
+        c_min = costs.min(axis=0)
+        spread = costs.max(axis=0) - c_min
+        if np.all(np.isfinite(spread) & (spread > 0.0)):   # the usual case, vectorized
+            weights = np.exp((costs - c_min) * (-eliteness / spread))
+            return weights / weights.sum(axis=0)
+        return np.stack([pibb_weights(column, eliteness) for column in costs.T], axis=1)
     c_min = costs.min()
     c_max = costs.max()
     if np.isfinite(c_max) and np.isfinite(c_min):       # the usual case, kept cheap
@@ -123,19 +135,44 @@ def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
     return weights / weights.sum()
 
 
+def _check_groups(groups, n_params: int) -> np.ndarray:
+    groups = np.asarray(groups)
+    if (groups.shape != (n_params,) or not np.issubdtype(groups.dtype, np.integer)
+            or groups.min() < 0):
+        raise ValueError(f'groups must be {n_params} non-negative integers, got {groups!r}')
+    return groups
+
+
+def _weighted_mean(weights: np.ndarray, samples: np.ndarray, groups) -> np.ndarray:
+    """sum_k w_k x_k, with parameter j weighted by its group's column when grouped."""
+    if groups is None:
+        return weights @ samples
+    return np.einsum('kj,kj->j', weights[:, groups], samples)
+
+
 def tell(state: PiBBState, samples: np.ndarray, costs: np.ndarray, eliteness: float = 10.0,
-         covariance_decay: float = 0.9) -> PiBBState:
-    """The state after one update from ``samples`` (K, P) and their ``costs`` (K,)."""
+         covariance_decay: float = 0.9, groups=None) -> PiBBState:
+    """The state after one update from ``samples`` (K, P) and their ``costs``.
+
+    Without ``groups`` the costs are (K,). With ``groups`` (P,) (the group index of every
+    parameter, 0..G-1) the costs are (K, G), one per group, and each group's parameters move
+    by the PI^BB weights of that group's costs alone: G independent updates on one batch.
+    """
     samples = np.asarray(samples, dtype=float)
     costs = np.asarray(costs, dtype=float)
     if samples.ndim != 2 or samples.shape[1] != state.n_params:
         raise ValueError(f'samples must have shape (K, {state.n_params}), got {samples.shape}')
-    if costs.shape != (samples.shape[0],):
-        raise ValueError(f'costs must have shape ({samples.shape[0]},), got {costs.shape}')
+    if groups is not None:
+        groups = _check_groups(groups, state.n_params)
+        want = (samples.shape[0], int(groups.max()) + 1)
+    else:
+        want = (samples.shape[0],)
+    if costs.shape != want:
+        raise ValueError(f'costs must have shape {want}, got {costs.shape}')
     if not 0.0 < covariance_decay <= 1.0:
         raise ValueError(f'covariance_decay must be in (0, 1], got {covariance_decay!r}')
     weights = pibb_weights(costs, eliteness)
-    return replace(state, mean=weights @ samples,
+    return replace(state, mean=_weighted_mean(weights, samples, groups),
                    covariance=state.covariance * (covariance_decay * covariance_decay),
                    n_updates=state.n_updates + 1)
 
@@ -163,12 +200,18 @@ class OptimizationResult:
 def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
              rng: np.random.Generator, n_updates: int = 25, n_samples: int = 10,
              eliteness: float = 10.0, covariance_decay: float = 0.9,
-             progress: Optional[Callable[[int, float], None]] = None) -> OptimizationResult:
+             progress: Optional[Callable[[int, float], None]] = None,
+             groups=None) -> OptimizationResult:
     """Run ``n_updates`` PI^BB updates.
 
     ``costs_of`` maps parameter vectors (M, P) to costs (M,). Each update evaluates the mean
     and the K samples in one call (M = K + 1), so a vectorized cost does all of them at once.
     ``progress(update, cost_of_mean)`` is called after every evaluation of the mean.
+
+    With ``groups`` (P,) (group index 0..G-1 of every parameter), ``costs_of`` returns a pair
+    (total (M,), group costs (M, G)): every group is updated by the weights of its own costs
+    (``tell`` with groups) and the learning curve records the total. For a cost that is a sum
+    of per-group terms this is G independent PI^BB runs sharing one batched evaluation.
     """
     if int(n_updates) != n_updates or n_updates < 0:
         raise ValueError(f'n_updates must be a non-negative integer, got {n_updates!r}')
@@ -178,6 +221,8 @@ def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
         raise ValueError(f'covariance_decay must be in (0, 1], got {covariance_decay!r}')
     # The loop works on plain arrays (the same arithmetic and random draws as ask/tell):
     # building a validated state per update would cost more than the update itself.
+    if groups is not None:
+        groups = _check_groups(groups, state.n_params)
     mean = state.mean
     factor, diagonal = _factor(state.covariance)
     shrink = float(covariance_decay)
@@ -185,14 +230,19 @@ def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
     means: List[np.ndarray] = []
     for update in range(int(n_updates)):
         samples = _sample(mean, factor, diagonal, state.lower, state.upper, rng, int(n_samples))
-        costs = np.asarray(costs_of(np.vstack([mean[None, :], samples])), dtype=float)
-        curve.append(float(costs[0]))
+        evaluated = costs_of(np.vstack([mean[None, :], samples]))
+        if groups is None:
+            total = costs = np.asarray(evaluated, dtype=float)
+        else:
+            total, costs = (np.asarray(c, dtype=float) for c in evaluated)
+        curve.append(float(total[0]))
         means.append(mean)
         if progress is not None:
             progress(update, curve[-1])
-        mean = pibb_weights(costs[1:], eliteness) @ samples
+        mean = _weighted_mean(pibb_weights(costs[1:], eliteness), samples, groups)
         factor = factor * shrink
-    final = float(np.asarray(costs_of(mean[None, :]), dtype=float)[0])
+    evaluated = costs_of(mean[None, :])
+    final = float(np.asarray(evaluated if groups is None else evaluated[0], dtype=float)[0])
     curve.append(final)
     means.append(mean)
     if progress is not None:

@@ -8,8 +8,11 @@ KUL   k, alpha_g                  d = 2 sqrt(k)
 SCT   k, d, alpha_g, t*/tau, nu   k and d independent
 ====  ==========================  =====================================================
 
-Coupled: one value per parameter shared by all dimensions; decoupled: one per dimension
-(parameter-major layout: k_1..k_D, d_1..d_D, ...). Initial mean k = 100, d = 20, KUL
+Coupled: one value per parameter shared by all dimensions, weighted by the total cost;
+decoupled: one per dimension (parameter-major layout: k_1..k_D, d_1..d_D, ...), and each
+dimension's parameters are weighted by that dimension's own cost (``DemoCost.per_dimension``,
+summed over the demonstrations), which makes a decoupled optimization D independent PI^BB
+runs on one batched rollout per update, as the paper advises (Section IV-B). Initial mean k = 100, d = 20, KUL
 alpha_g = 15, SCT alpha_g = 10, t*/tau = 0.3, nu = 1; initial std a quarter of each value
 (t*/tau: 0.25); bounds 0.1x to 2x the initial value, nu in [1, 8], t*/tau in [0, 0.9].
 
@@ -77,7 +80,8 @@ class OptimizationSettings:
     covariance_decay : factor on the standard deviations per update (covariance x decay^2)
     eliteness : h of the PI^BB weights
     seed : seed of the numpy Generator (same seed, same result)
-    decoupled : one parameter set per dimension (else one shared set)
+    decoupled : one parameter set per dimension, each weighted by its own cost (else one
+        shared set weighted by the total cost)
     integrator : how the rollouts integrate the spring-damper
     """
 
@@ -212,6 +216,12 @@ class SearchSpace:
                 out[name] = np.full(full, _INITIAL[name])
         return out
 
+    def dimension_of_parameter(self) -> np.ndarray:
+        """(P,) the dimension each vector entry acts on (all 0 when coupled)."""
+        if not self.decoupled:
+            return np.zeros(self.n_params, dtype=int)
+        return np.tile(np.arange(self.n_dims), len(self.names))
+
     def lds(self, vector: np.ndarray) -> LdsParameters:
         """One vector (P,) -> LdsParameters of shape (D,)."""
         arrays = self.arrays(np.asarray(vector, dtype=float)[None, :])
@@ -263,11 +273,29 @@ def optimize_lds(formulation, demos: Sequence[Trajectory], settings: Optimizatio
             total = total + evaluator.costs(**arrays)
         return total
 
+    def dimension_costs_of(vectors: np.ndarray):
+        arrays = space.arrays(vectors)
+        total, per_dim = evaluators[0].dimension_costs(**arrays)
+        for evaluator in evaluators[1:]:
+            more_total, more_per_dim = evaluator.dimension_costs(**arrays)
+            total = total + more_total
+            per_dim = per_dim + more_per_dim
+        return total, per_dim
+
     lower, upper = space.bounds()
     state = optimize.initial_state(space.initial_mean(), space.initial_std(), lower, upper)
     rng = np.random.default_rng(settings.seed)
-    result = optimize.minimize(costs_of, state, rng, settings.n_updates, settings.n_samples,
-                               settings.eliteness, settings.covariance_decay, progress)
+    if space.decoupled:
+        # One independent PI^BB run per dimension (paper, Section IV-B), all sharing each
+        # update's batched rollout: dimension d's parameters move by the weights of its own
+        # cost, summed over the demonstrations.
+        result = optimize.minimize(dimension_costs_of, state, rng, settings.n_updates,
+                                   settings.n_samples, settings.eliteness,
+                                   settings.covariance_decay, progress,
+                                   groups=space.dimension_of_parameter())
+    else:
+        result = optimize.minimize(costs_of, state, rng, settings.n_updates, settings.n_samples,
+                                   settings.eliteness, settings.covariance_decay, progress)
     curve = [float(c) for c in result.learning_curve]
     return LdsFit(space.lds(result.mean), curve[0], curve[-1], curve, settings, result.means)
 

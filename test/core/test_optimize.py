@@ -91,3 +91,48 @@ def test_invalid_inputs_raise_value_errors():
         optimize.tell(state, np.zeros((3, 4)), np.zeros(3))
     with pytest.raises(ValueError, match='covariance_decay'):
         optimize.tell(state, np.zeros((3, 2)), np.zeros(3), covariance_decay=1.5)
+
+
+def test_grouped_weights_and_tell_are_independent_per_group():
+    """With groups, each group's columns move by the weights of that group's costs alone."""
+    rng = np.random.default_rng(5)
+    costs = rng.uniform(0.0, 3.0, (8, 3))
+    costs[:, 2] = 1.0                                   # a tie: equal weights in that group
+    weights = optimize.pibb_weights(costs)
+    for g in range(3):
+        np.testing.assert_allclose(weights[:, g], optimize.pibb_weights(costs[:, g]),
+                                   rtol=1e-15)
+    groups = np.array([0, 1, 2, 0, 1, 2])
+    state = optimize.initial_state(np.zeros(6), 1.0)
+    samples = rng.standard_normal((8, 6))
+    new = optimize.tell(state, samples, costs, groups=groups)
+    for g in range(3):
+        alone = optimize.tell(optimize.initial_state(np.zeros(2), 1.0),
+                              samples[:, groups == g], costs[:, g])
+        np.testing.assert_allclose(new.mean[groups == g], alone.mean, rtol=1e-13)
+    with pytest.raises(ValueError, match='costs must have shape'):
+        optimize.tell(state, samples, costs[:, :2], groups=groups)
+    with pytest.raises(ValueError, match='groups'):
+        optimize.tell(state, samples, costs, groups=groups[:5])
+
+
+def test_grouped_minimize_solves_a_separable_problem_and_equals_ask_tell():
+    target = np.array([1.0, -1.0, 2.0, 0.5])
+    groups = np.array([0, 1, 0, 1])
+
+    def costs_of(x):
+        per_group = np.stack([((x - target) ** 2)[:, groups == g].sum(axis=1)
+                              for g in (0, 1)], axis=1)
+        return per_group.sum(axis=1), per_group
+
+    state = optimize.initial_state(np.zeros(4), 1.0)
+    result = optimize.minimize(costs_of, state, np.random.default_rng(2), 40, 10,
+                               covariance_decay=0.9, groups=groups)
+    np.testing.assert_allclose(result.mean, target, atol=0.1)
+    np.testing.assert_allclose(result.learning_curve, costs_of(result.means)[0], rtol=1e-12)
+    rng = np.random.default_rng(2)
+    for _ in range(40):
+        samples = optimize.ask(state, rng, 10)
+        state = optimize.tell(state, samples, costs_of(samples)[1], covariance_decay=0.9,
+                              groups=groups)
+    np.testing.assert_allclose(result.mean, state.mean, rtol=1e-12)

@@ -5,6 +5,7 @@ import os
 import numpy as np
 import pytest
 
+from dmp_glde_ros.core import optimize
 from dmp_glde_ros.core.costs import Cost, DemoCost
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
 from dmp_glde_ros.core.fitting import extended_grid
@@ -212,3 +213,72 @@ def test_transition_sequence_equals_repeated_2x2_products(integrator):
         for got, want in zip(fast, matrix_powers(phi, n)):
             scale = np.abs(want).max(axis=1, keepdims=True)
             assert np.max(np.abs(got - want) / scale) < 1e-12
+
+
+# ------------------------------------------------------------------ per-dimension weighting
+
+
+def _dimension(demo: Trajectory, d: int) -> Trajectory:
+    return Trajectory(demo.times, demo.positions[:, [d]], demo.velocities[:, [d]],
+                      demo.accelerations[:, [d]])
+
+
+@pytest.mark.parametrize('n_demos', [1, 2])
+def test_decoupled_equals_independent_one_dimensional_runs(demos, n_demos):
+    """Decoupled SCT on 3-D demos = three 1-D PI^BB runs, one per dimension, each on that
+    dimension alone (costs summed over the demos) and fed the same random draws; weighting
+    by the total cost (the joint run on the same draws) gives a different result."""
+    settings = OptimizationSettings(n_updates=8, seed=7)
+    train_demos = demos[3:3 + n_demos]
+    fit = optimize_lds(Formulation.SCT, train_demos, settings)
+    n_dims, k = 3, settings.n_samples
+    space3 = SearchSpace(Formulation.SCT, n_dims, True)
+    space1 = SearchSpace(Formulation.SCT, 1, True)
+    rng = np.random.default_rng(settings.seed)
+    noise = [rng.standard_normal((k, space3.n_params)) for _ in range(settings.n_updates)]
+    lower, upper = space1.bounds()
+    for d in range(n_dims):
+        evaluators = [DemoCost(Formulation.SCT, _dimension(demo, d), Cost.FORCING_TARGETS,
+                               1000.0, settings.integrator) for demo in train_demos]
+        columns = np.arange(len(space1.names)) * n_dims + d
+        mean, std = space1.initial_mean(), space1.initial_std()
+        for draws in noise:
+            samples = np.clip(mean + draws[:, columns] * std, lower, upper)
+            costs = sum(e.costs(**space1.arrays(samples)) for e in evaluators)
+            mean = optimize.pibb_weights(costs, settings.eliteness) @ samples
+            std = std * settings.covariance_decay
+        alone = space1.lds(mean)
+        for field in FIELDS:
+            np.testing.assert_allclose(getattr(fit.lds, field)[d], getattr(alone, field)[0],
+                                       rtol=1e-9, err_msg=f'{field}, dimension {d}')
+    evaluators = [DemoCost(Formulation.SCT, demo, Cost.FORCING_TARGETS, 1000.0,
+                           settings.integrator) for demo in train_demos]
+    lower3, upper3 = space3.bounds()
+    joint = optimize.minimize(
+        lambda v: sum(e.costs(**space3.arrays(v)) for e in evaluators),
+        optimize.initial_state(space3.initial_mean(), space3.initial_std(), lower3, upper3),
+        np.random.default_rng(settings.seed), settings.n_updates, k)
+    assert not np.allclose(space3.lds(joint.mean).spring_constant, fit.lds.spring_constant,
+                           rtol=1e-3)
+
+
+def test_per_dimension_costs_are_one_dimensional_costs(demos):
+    """Each column of the per-dimension costs is that dimension's cost as a 1-D demo; the
+    total is the authors' cost of the 3-D demo (dead zone on the mean goal error)."""
+    rng = np.random.default_rng(0)
+    space3 = SearchSpace(Formulation.SCT, 3, True)
+    lower, upper = space3.bounds()
+    vectors = rng.uniform(lower, upper, (6, space3.n_params))
+    for cost in Cost:
+        evaluator = DemoCost(Formulation.SCT, demos[5], cost, 1000.0, Integrator.EXACT)
+        total, per_dim = evaluator.dimension_costs(**space3.arrays(vectors))
+        np.testing.assert_allclose(total, evaluator.costs(**space3.arrays(vectors)), rtol=1e-13)
+        arrays = space3.arrays(vectors)
+        for d in range(3):
+            alone = DemoCost(Formulation.SCT, _dimension(demos[5], d), cost, 1000.0,
+                             Integrator.EXACT)
+            np.testing.assert_allclose(
+                per_dim[:, d], alone.costs(**{n: a[:, [d]] for n, a in arrays.items()}),
+                rtol=1e-10)
+        if cost is Cost.ACCELERATION:
+            np.testing.assert_allclose(per_dim.mean(axis=1), total, rtol=1e-13)
