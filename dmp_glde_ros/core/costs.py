@@ -87,6 +87,9 @@ class DemoCost:
         self._e = self._delta * inv_v
         self._c = tau * demo.velocities.T * inv_v
         self._ydd_demo = np.array(demo.accelerations.T)
+        self._tail_only = (self.cost is Cost.FORCING_TARGETS
+                           and self.integrator is Integrator.EXACT
+                           and self.times.size > self.n_demo)
 
     # -------------------------------------------------------------- pieces
     def progress(self, goal_rate, inflection_ratio, goal_shape) -> np.ndarray:
@@ -99,7 +102,9 @@ class DemoCost:
             return -np.expm1(-rate * self._t_over_tau)
         # Generalized logistic (eqs. 9-10) in closed form: p = a + (1 - a) u,
         # u = (1 + nu exp(alpha nu (t*/tau - t/tau)))^(-1/nu). Within the search bounds the
-        # exponent stays below ~150, so the direct form cannot overflow.
+        # exponent stays below ~150, so the direct form cannot overflow. log(1 + x) rather
+        # than log1p(x) (twice as fast here): where they differ (x < 1e-16) u = 1 to within
+        # 1e-16 either way.
         nu = np.asarray(goal_shape, dtype=float)
         ratio = np.asarray(inflection_ratio, dtype=float)
         a = systems.richards_asymptote(np.asarray(goal_rate, dtype=float), nu, ratio)[..., None]
@@ -108,7 +113,8 @@ class DemoCost:
         u = rate_nu * ratio[..., None] - rate_nu * self._t_over_tau
         np.exp(u, out=u)
         u *= nu
-        np.log1p(u, out=u)
+        u += 1.0
+        np.log(u, out=u)
         u *= -1.0 / nu
         np.exp(u, out=u)
         u *= 1.0 - a
@@ -141,12 +147,20 @@ class DemoCost:
         """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
-        e, z, p = self.rollout(k, d, goal_rate, inflection_ratio, goal_shape,
-                               self.cost is Cost.ACCELERATION)
         n = self.n_demo
-        if e.shape[-1] > n:
-            extension = self._delta - e[..., n:]
-            goal_err = np.abs(extension, out=extension).mean(axis=-1)
+        if self._tail_only:
+            # The forcing-target term needs only g_hat; the positions only after tau.
+            p = self.progress(goal_rate, inflection_ratio, goal_shape)
+            e = self.grid.tail_positions(k, d, (k * self.delta)[..., None] * p, n)
+            extension = self._delta - e
+        else:
+            e, z, p = self.rollout(k, d, goal_rate, inflection_ratio, goal_shape,
+                                   self.cost is Cost.ACCELERATION)
+            extension = self._delta - e[..., n:] if e.shape[-1] > n else None
+        # Means as np.add.reduce / count: the same values as .mean() without its Python layer.
+        if extension is not None:
+            goal_err = np.add.reduce(np.abs(extension, out=extension), axis=-1)
+            goal_err /= extension.shape[-1]
         else:
             goal_err = np.zeros(e.shape[:-1])
         k3 = k[..., None]
@@ -155,13 +169,16 @@ class DemoCost:
             ydd = (k3 * (self._delta * p[..., :n] - e[..., :n]) - d3 * z[..., :n]) * (
                 1.0 / (self.tau * self.tau))
             diff = self._ydd_demo - ydd
-            return np.abs(diff, out=diff).mean(axis=-1), goal_err
-        quotient = p[..., :n] * self._e
-        np.subtract(self._y, quotient, out=quotient)
-        quotient *= k3
-        quotient += self._a
-        quotient += d3 * self._c
-        return np.abs(quotient, out=quotient).mean(axis=-1), goal_err
+            fit = np.add.reduce(np.abs(diff, out=diff), axis=-1)
+        else:
+            quotient = p[..., :n] * self._e
+            np.subtract(self._y, quotient, out=quotient)
+            quotient *= k3
+            quotient += self._a
+            quotient += d3 * self._c
+            fit = np.add.reduce(np.abs(quotient, out=quotient), axis=-1)
+        fit /= n
+        return fit, goal_err
 
     def total(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
         """The cost (M,) from the per-dimension ``terms`` (M, D): means over dimensions.
@@ -169,10 +186,12 @@ class DemoCost:
         FORCING_TARGETS applies the dead zone to the goal error averaged over dimensions,
         as the authors' code does.
         """
-        goal = goal_error.mean(axis=-1)
+        n_dims = fit.shape[-1]
+        goal = np.add.reduce(goal_error, axis=-1) / n_dims
+        fit = np.add.reduce(fit, axis=-1) / n_dims
         if self.cost is Cost.ACCELERATION:
-            return fit.mean(axis=-1) + self.goal_weight * goal
-        return fit.mean(axis=-1) + self.goal_weight * np.maximum(goal - GOAL_DEAD_ZONE, 0.0)
+            return fit + self.goal_weight * goal
+        return fit + self.goal_weight * np.maximum(goal - GOAL_DEAD_ZONE, 0.0)
 
     def per_dimension(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
         """Per-dimension costs (M, D): the cost of each dimension as a 1-D demonstration.

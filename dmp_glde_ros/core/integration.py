@@ -164,9 +164,10 @@ def transition_sequence(sigma, q, count: int):
     """
     sigma = np.asarray(sigma, dtype=float)
     q = np.asarray(q, dtype=float)
-    lead = np.broadcast_shapes(sigma.shape, q.shape)
+    lead = np.broadcast(sigma, q).shape
     eps2 = q / (sigma * sigma)
-    if count > 2 and np.all(np.abs(eps2) * (count * count) < 1e-7) and np.all(sigma > 0.0):
+    # (ndarray methods, not np.all: this runs for every rollout batch of the optimizer)
+    if count > 2 and (np.abs(eps2) < 1e-7 / (count * count)).all() and (sigma > 0.0).all():
         # (Near-)critical damping, e.g. d = 2 sqrt(k): repeated eigenvalue sigma, and
         # alpha_m = sigma^m (1 + m (m-1) eps^2 / 2),
         # beta_m = m sigma^(m-1) (1 + (m-1) (m-2) eps^2 / 6),
@@ -177,24 +178,26 @@ def transition_sequence(sigma, q, count: int):
         beta = power * m * (1.0 + ((m - 1.0) * (m - 2.0) / 6.0) * e2)
         alpha = power * sigma[..., None] * (1.0 + (m * (m - 1.0) / 2.0) * e2)
         return alpha, beta
-    # (alpha_m, beta_m) of P^(c+m) = C_c (alpha_m, beta_m) of P^m, C_c = [[a_c, q b_c], [b_c, a_c]]:
-    # one small batched matmul per doubling step, written straight into the sequence.
-    seq = np.empty(lead + (2, count))
+    # Row vectors (alpha_m, beta_m) of P^(c+m) = (alpha_m, beta_m) C_c, C_c = [[a_c, b_c],
+    # [q b_c, a_c]]: one small batched matmul per doubling step, written straight into the
+    # sequence. Time before the (alpha, beta) pair keeps every block read and written
+    # contiguous, which matmul needs to be quick on these tiny matrices.
+    seq = np.empty(lead + (count, 2))
     seq[..., 0, 0] = 1.0
-    seq[..., 1, 0] = 0.0
+    seq[..., 0, 1] = 0.0
     step = np.empty(lead + (2, 2))
     step[..., 0, 0] = sigma
-    step[..., 0, 1] = q
-    step[..., 1, 0] = 1.0
+    step[..., 0, 1] = 1.0
+    step[..., 1, 0] = q
     step[..., 1, 1] = sigma
     filled = 1
     while filled < count:
         new = min(filled, count - filled)
-        np.matmul(step, seq[..., :new], out=seq[..., filled:filled + new])
+        np.matmul(seq[..., :new, :], step, out=seq[..., filled:filled + new, :])
         filled += new
         if filled < count:
             step = step @ step
-    return seq[..., 0, :], seq[..., 1, :]
+    return seq[..., 0], seq[..., 1]
 
 
 def _sigma_q(phi):
@@ -239,6 +242,7 @@ class SpringDamperGrid:
         # A power of two: pocketfft is markedly faster there than at other 'fast' lengths.
         self._size = 1 << int(np.ceil(np.log2(2 * self.n + 1)))
         self._buffers = {}       # zero-padded FFT buffers per batch shape (tails stay 0)
+        self._toeplitz = {}      # gather indices of tail_positions' short convolution
 
     def simulate(self, spring_constant, damping, inputs, velocities: bool = True):
         """y and z (z = tau dy/dt) from y = z = 0, each (..., D, N); z is None if not asked.
@@ -247,7 +251,7 @@ class SpringDamperGrid:
         """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
-        n, size, r = self.n, self._size, self.h / self.tau
+        n, r = self.n, self.h / self.tau
         inputs = np.asarray(inputs, dtype=float)
         if self.integrator is Integrator.EULER:
             # Phi = I + h A; y[j+1] = sum_{i<=j} (Phi^(j-i))_01 h/tau u[i], (Phi^m)_01 = U_m h/tau.
@@ -261,49 +265,135 @@ class SpringDamperGrid:
                 return y[..., :n], None
             return y[..., :n], (y[..., 1:] - y[..., :n]) * (1.0 / r)
         # Exact (first-order hold): x[j+1] = Phi x[j] + g0 u[j] + g1 u[j+1], so
-        # x[j] = (K * u)[j] - c1[j] u[0] with c_i[m] = Phi^m g_i and K[m] = c1[m] + c0[m-1].
+        # x[j] = (K * u)[j] - c1[j] u[0] with c1[m] = Phi^m g1 and K[0] = g1,
+        # K[m] = Phi^m g1 + Phi^(m-1) g0 = Phi^(m-1) w (m >= 1), w = Phi g1 + g0.
         phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
         sigma = 0.5 * (phi00 + phi11)
         half = 0.5 * (phi00 - phi11)
         alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, n)
-        u_first = inputs[..., :1]
-        # Row y of Phi^m g = alpha g_y + beta (half g_y + phi01 g_z); row z likewise.
-        rows = [(g1[0], g1[0] * half + g1[1] * phi01, g0[0], g0[0] * half + g0[1] * phi01)]
+        w = (phi00 * g1[0] + phi01 * g1[1] + g0[0], phi10 * g1[0] + phi11 * g1[1] + g0[1])
+        # Row y of Phi^m v = alpha_m v_y + beta_m (half v_y + phi01 v_z); row z likewise:
+        # (first value, alpha and beta coefficients of c1, of K[1:]) per row.
+        rows = [(g1[0], g1[0] * half + g1[1] * phi01, w[0], w[0] * half + w[1] * phi01)]
         if velocities:
             rows.append((g1[1], g1[0] * phi10 - g1[1] * half,
-                         g0[1], g0[0] * phi10 - g0[1] * half))
-        first, kernels = [], []
-        for a1, b1, a0, b0 in rows:
-            c1 = alpha * a1[..., None] + beta * b1[..., None]
-            kernel = c1.copy()
-            kernel[..., 1:] += alpha[..., :-1] * a0[..., None] + beta[..., :-1] * b0[..., None]
-            first.append(c1)
-            kernels.append(kernel)
+                         w[1], w[0] * phi10 - w[1] * half))
+        buffer = self._buffer(len(rows) + 1, inputs.shape[:-1])
+        for i, (first, _, a_w, b_w) in enumerate(rows):
+            kernel = buffer[i, ..., 1:n]
+            np.multiply(alpha[..., :n - 1], a_w[..., None], out=kernel)
+            kernel += beta[..., :n - 1] * b_w[..., None]
+            buffer[i, ..., 0] = first
+        buffer[-1, ..., :n] = inputs
+        u_first = inputs[..., 0]
         out = []
-        for c1, x in zip(first, self._convolve(kernels, inputs)):
-            x = x[..., :n] - c1 * u_first
+        for (a_1, b_1, _, _), full in zip(rows, self._transform(buffer)):
+            x = alpha * (a_1 * u_first)[..., None]
+            x += beta * (b_1 * u_first)[..., None]
+            np.subtract(full[..., :n], x, out=x)
             x[..., 0] = 0.0       # exact value at rest (the FFT leaves rounding noise)
             out.append(x)
         return out[0], (out[1] if velocities else None)
 
-    def _convolve(self, kernels, signal):
-        """Causal convolutions of each kernel with ``signal`` (..., N), full FFT length.
+    def tail_positions(self, spring_constant, damping, inputs, start: int) -> np.ndarray:
+        """y[start:] from y = z = 0 (EXACT integrator), (..., D, N - start), without an FFT.
 
-        All transforms go through one preallocated, zero-padded buffer and one FFT call:
-        at these sizes the per-call overhead, not the arithmetic, is what costs.
+        For costs that need the positions only after ``start`` (the goal term over the
+        extension): the state at ``start`` is one dot product of the kernel with the
+        reversed input, x[s] = sum_l K[l] u[s - l] - c1[s] u[0], and from there
+        y[s + m] = (Phi^m x[s])_y + (K * v)[m] - c1[m] v[0] with v = u[s:], a short
+        convolution done as a product with Toeplitz windows of v. Same notation as
+        ``simulate``.
+
+        Raises
+        ------
+        ValueError
+            If the integrator is not EXACT or ``start`` is not in [0, N).
         """
-        count = len(kernels) + 1
-        shape = (count,) + signal.shape[:-1] + (self._size,)
+        if self.integrator is not Integrator.EXACT:
+            raise ValueError('tail_positions needs the EXACT integrator')
+        n = self.n
+        start = int(start)
+        if not 0 <= start < n:
+            raise ValueError(f'start must be in [0, {n}), got {start}')
+        tail = n - start
+        k = np.asarray(spring_constant, dtype=float)
+        d = np.asarray(damping, dtype=float)
+        inputs = np.asarray(inputs, dtype=float)
+        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
+        sigma = 0.5 * (phi00 + phi11)
+        half = 0.5 * (phi00 - phi11)
+        count = max(start, tail)
+        alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, count + 1)
+        lead = alpha.shape[:-1]
+        # Rows y and z stacked (axis 0): K[0] = g1, K[m] = alpha_(m-1) a_w + beta_(m-1) b_w,
+        # c1[m] = alpha_m g1 + beta_m b_1.
+        coef = np.empty((3, 2) + lead + (1,))
+        w_y = phi00 * g1[0] + phi01 * g1[1] + g0[0]
+        w_z = phi10 * g1[0] + phi11 * g1[1] + g0[1]
+        coef[0, 0, ..., 0] = w_y
+        coef[0, 1, ..., 0] = w_z
+        coef[1, 0, ..., 0] = w_y * half + w_z * phi01
+        coef[1, 1, ..., 0] = w_y * phi10 - w_z * half
+        b_1y = g1[0] * half + g1[1] * phi01
+        coef[2, 0, ..., 0] = b_1y
+        coef[2, 1, ..., 0] = g1[0] * phi10 - g1[1] * half
+        kernel = np.empty((2,) + lead + (count + 1,))
+        kernel[0, ..., 0] = g1[0]
+        kernel[1, ..., 0] = g1[1]
+        np.multiply(alpha[..., :count], coef[0], out=kernel[..., 1:])
+        kernel[..., 1:] += beta[..., :count] * coef[1]
+        # State at start: dot products with the reversed input, minus c1[start] u[0].
+        x = np.matmul(kernel[..., None, :start + 1], inputs[..., start::-1, None])[..., 0, 0]
+        x -= (alpha[..., start] * np.stack(g1) + beta[..., start] * coef[2, ..., 0]) * (
+            inputs[..., 0])
+        # (K * v)[m] = sum_j K[m - j] v[j]: v gathered into Toeplitz windows (cached index).
+        windows = self._windows(inputs[..., start:], tail)
+        y = np.matmul(windows, kernel[0, ..., :tail, None])[..., 0]
+        v_first = inputs[..., start]
+        y += alpha[..., :tail] * (x[0] - g1[0] * v_first)[..., None]
+        y += beta[..., :tail] * (half * x[0] + phi01 * x[1] - b_1y * v_first)[..., None]
+        return y
+
+    def _windows(self, v: np.ndarray, length: int) -> np.ndarray:
+        """W[..., m, j] = v[..., m - j] for j <= m, else 0: (..., length, length)."""
+        index = self._toeplitz.get(length)
+        if index is None:
+            m, j = np.meshgrid(np.arange(length), np.arange(length), indexing='ij')
+            # Index length (one past the end) points at an appended zero.
+            index = self._toeplitz[length] = np.where(j <= m, m - j, length)
+        padded = np.zeros(v.shape[:-1] + (length + 1,))
+        padded[..., :length] = v
+        return padded[..., index]
+
+    def _buffer(self, count: int, lead: tuple) -> np.ndarray:
+        """The zero-padded FFT buffer (count, *lead, size) for this batch shape (reused)."""
+        shape = (count,) + tuple(lead) + (self._size,)
         buffer = self._buffers.get(shape)
         if buffer is None:
             buffer = self._buffers[shape] = np.zeros(shape)
+        return buffer
+
+    def _transform(self, buffer: np.ndarray):
+        """Circular convolutions of buffer[:-1] (kernels) with buffer[-1] (signal), full length.
+
+        One FFT call for all rows: at these sizes the per-call overhead, not the arithmetic,
+        is what costs. The tails past n stay zero, so the first n values are causal
+        convolutions.
+        """
+        spectra = sp_fft.rfft(buffer)
+        products = spectra[:-1]
+        products *= spectra[-1]
+        return list(sp_fft.irfft(products, self._size))
+
+    def _convolve(self, kernels, signal):
+        """Causal convolutions of each kernel with ``signal`` (..., N), full FFT length."""
+        buffer = self._buffer(len(kernels) + 1, signal.shape[:-1])
         n = self.n
         for i, kernel in enumerate(kernels):
             buffer[i, ..., :n] = kernel
         buffer[-1, ..., :n] = signal
-        spectra = sp_fft.rfft(buffer)
-        products = spectra[:-1] * spectra[-1]
-        return list(sp_fft.irfft(products, self._size))
+        return self._transform(buffer)
 
 
 def _exact_foh(tau, k, d, h):
@@ -312,28 +402,31 @@ def _exact_foh(tau, k, d, h):
     A = [[0, 1/tau], [-k/tau, -d/tau]], input vector b = [0, 1/tau]. Written out for 2x2
     matrices (exp(A h) = a I + b (A - sigma I) with entire functions of q h^2) because the
     optimizer calls it for every batch: far fewer array operations than ``discretize``.
+    Common factors are computed once; the order of operations is kept, so the values are
+    the same to the last bit as the plain transcription.
     """
-    sigma = -0.5 * d / tau
+    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
     x = (0.25 * d * d - k) * (h * h / (tau * tau))          # q h^2
     root = np.sqrt(np.abs(x))
-    safe = np.where(root > 0.0, root, 1.0)
-    even = np.where(x >= 0.0, np.cosh(root), np.cos(root))
-    odd = np.where(x > 0.0, np.sinh(root) / safe, np.where(x < 0.0, np.sin(root) / safe, 1.0))
-    decay = np.exp(sigma * h)
+    over = x > 0.0
+    even = np.where(over, np.cosh(root), np.cos(root))      # x = 0 gives cos(0) = 1
+    odd = np.where(over, np.sinh(root), np.sin(root))
+    odd = np.where(root > 0.0, odd / np.where(root > 0.0, root, 1.0), 1.0)
+    decay = np.exp(-half * h)
     a = decay * even
     b = decay * odd * h                                      # so that Phi = a I + b N
-    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
-    phi00 = a + b * half
+    b_half = b * half
+    phi00 = a + b_half
     phi01 = b / tau
     phi10 = -b * k / tau
-    phi11 = a - b * half
+    phi11 = a - b_half
     # A^-1 = [[-d tau / k, -tau / k], [tau, 0]]; only second columns are needed (b = e2 / tau).
-    e01, e11 = phi01, phi11 - 1.0                            # (Phi - I) e2
-    i1_0 = (-d * tau / k) * e01 - (tau / k) * e11            # A^-1 (Phi - I) e2
-    i1_1 = tau * e01
+    m00 = -d * tau / k
+    m01 = tau / k
+    i1_0 = m00 * phi01 - m01 * (phi11 - 1.0)                 # A^-1 (Phi - I) e2
+    i1_1 = tau * phi01
     r0 = phi01 - i1_0 / h                                    # (Phi - phi1 / h) e2
-    r1 = phi11 - i1_1 / h
-    t0 = (-d * tau / k) * r0 - (tau / k) * r1                # phi_t e2
+    t0 = m00 * r0 - m01 * (phi11 - i1_1 / h)                 # phi_t e2
     t1 = tau * r0
     g0 = (t0 / tau, t1 / tau)
     g1 = ((i1_0 - t0) / tau, (i1_1 - t1) / tau)

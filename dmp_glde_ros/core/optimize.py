@@ -79,10 +79,18 @@ def initial_state(mean, std, lower=-np.inf, upper=np.inf) -> PiBBState:
     return PiBBState(np.asarray(mean, dtype=float), np.diag(std * std), lower, upper)
 
 
-def _sample(mean, factor, diagonal: bool, lower, upper, rng, n_samples: int) -> np.ndarray:
-    noise = rng.standard_normal((n_samples, mean.size))
-    noise = noise * factor if diagonal else noise @ factor.T
-    return np.clip(mean + noise, lower, upper)
+def _sample(mean, factor, diagonal: bool, lower, upper, rng, n_samples: int,
+            out: Optional[np.ndarray] = None) -> np.ndarray:
+    """Clipped samples (n_samples, P), written into ``out`` when given (C-contiguous)."""
+    if out is None:
+        out = np.empty((n_samples, mean.size))
+    rng.standard_normal(out=out)
+    if diagonal:
+        out *= factor
+    else:
+        out[...] = out @ factor.T
+    out += mean
+    return np.clip(out, lower, upper, out=out)
 
 
 def _factor(covariance: np.ndarray):
@@ -115,9 +123,12 @@ def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
     if costs.ndim == 2:
         c_min = costs.min(axis=0)
         spread = costs.max(axis=0) - c_min
-        if np.all(np.isfinite(spread) & (spread > 0.0)):   # the usual case, vectorized
-            weights = np.exp((costs - c_min) * (-eliteness / spread))
-            return weights / weights.sum(axis=0)
+        if (spread > 0.0).all() and (spread < np.inf).all():   # the usual case, vectorized
+            weights = costs - c_min
+            weights *= -eliteness / spread
+            np.exp(weights, out=weights)
+            weights /= np.add.reduce(weights, axis=0)
+            return weights
         return np.stack([pibb_weights(column, eliteness) for column in costs.T], axis=1)
     c_min = costs.min()
     c_max = costs.max()
@@ -147,7 +158,7 @@ def _weighted_mean(weights: np.ndarray, samples: np.ndarray, groups) -> np.ndarr
     """sum_k w_k x_k, with parameter j weighted by its group's column when grouped."""
     if groups is None:
         return weights @ samples
-    return np.einsum('kj,kj->j', weights[:, groups], samples)
+    return np.add.reduce(weights[:, groups] * samples, axis=0)
 
 
 def tell(state: PiBBState, samples: np.ndarray, costs: np.ndarray, eliteness: float = 10.0,
@@ -229,8 +240,12 @@ def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
     curve: List[float] = []
     means: List[np.ndarray] = []
     for update in range(int(n_updates)):
-        samples = _sample(mean, factor, diagonal, state.lower, state.upper, rng, int(n_samples))
-        evaluated = costs_of(np.vstack([mean[None, :], samples]))
+        # The mean and the samples in one (K + 1, P) batch: row 0 is the mean.
+        batch = np.empty((int(n_samples) + 1, mean.size))
+        batch[0] = mean
+        samples = _sample(mean, factor, diagonal, state.lower, state.upper, rng, int(n_samples),
+                          batch[1:])
+        evaluated = costs_of(batch)
         if groups is None:
             total = costs = np.asarray(evaluated, dtype=float)
         else:

@@ -200,11 +200,16 @@ class SearchSpace:
     def arrays(self, vectors: np.ndarray) -> Dict[str, np.ndarray]:
         """Vectors (M, P) -> dict of the five LDS parameters, each (M, D)."""
         vectors = np.asarray(vectors, dtype=float)
-        width, n_dims = self.width, self.n_dims
-        # Column of each (parameter, dimension) in the vector: coupled spaces repeat one.
-        columns = (np.arange(len(self.names))[:, None] * width
-                   + (np.arange(n_dims) if self.decoupled else np.zeros(n_dims, int)))
-        blocks = vectors[:, columns]                       # (M, n_names, D)
+        n_dims, n_names = self.n_dims, len(self.names)
+        if vectors.ndim != 2 or vectors.shape[1] != self.n_params:
+            raise ValueError(f'vectors must have shape (M, {self.n_params}), '
+                             f'got {vectors.shape}')
+        # (M, n_names, D) views of the vectors: parameter-major blocks when decoupled, one
+        # value broadcast over the dimensions when coupled.
+        if self.decoupled:
+            blocks = vectors.reshape(len(vectors), n_names, n_dims)
+        else:
+            blocks = np.broadcast_to(vectors[:, :, None], (len(vectors), n_names, n_dims))
         out = {n: blocks[:, i] for i, n in enumerate(self.names)}
         full = blocks.shape[:1] + (n_dims,)
         if 'damping' not in out:
