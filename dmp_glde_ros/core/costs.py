@@ -29,7 +29,8 @@ import numpy as np
 from dmp_glde_ros.core import systems
 from dmp_glde_ros.core.dmp import Formulation, gating
 from dmp_glde_ros.core.fitting import extended_grid
-from dmp_glde_ros.core.integration import Integrator, SpringDamperGrid
+from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.spring_damper_grid import SpringDamperGrid
 from dmp_glde_ros.core.trajectory import Trajectory
 
 # Dead zone of the authors' goal term (m): goal errors below it cost nothing.
@@ -110,9 +111,9 @@ class DemoCost:
         a = systems.richards_asymptote(np.asarray(goal_rate, dtype=float), nu, ratio)[..., None]
         nu = nu[..., None]
         rate_nu = rate * nu
-        u = rate_nu * ratio[..., None] - rate_nu * self._t_over_tau
+        # nu exp(x) as exp(x + log nu): one array operation fewer.
+        u = (rate_nu * ratio[..., None] + np.log(nu)) - rate_nu * self._t_over_tau
         np.exp(u, out=u)
-        u *= nu
         u += 1.0
         np.log(u, out=u)
         u *= -1.0 / nu

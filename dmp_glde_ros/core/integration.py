@@ -9,8 +9,8 @@ even time grid is therefore a discrete convolution of the input with powers of t
 transition matrix. All powers of a 2x2 matrix P are alpha_m I + beta_m (P - tr(P)/2 I)
 (``transition_sequence``, built by doubling), so a whole rollout is two scalar sequences and
 an FFT convolution: no Python loop over time or samples. ``simulate`` does this for any batch
-shape; ``SpringDamperGrid`` is the optimizer's variant for one fixed grid called many times
-(time-last layout, closed-form discretization, one FFT call per batch). Two integrators:
+shape; ``spring_damper_grid.SpringDamperGrid`` is the optimizer's variant for one fixed grid
+called many times (time-last layout, closed-form discretization). Two integrators:
 
 - ``Integrator.EXACT``: the exact transition for an input that is linear between samples
   (first-order hold): x[n+1] = Phi x[n] + G0 u[n] + G1 u[n+1].
@@ -162,6 +162,12 @@ def transition_sequence(sigma, q, count: int):
 
     Shapes: sigma, q (...) -> two arrays (..., count), time last.
     """
+    seq = _pair_sequence(sigma, q, count)
+    return seq[..., 0], seq[..., 1]
+
+
+def _pair_sequence(sigma, q, count: int) -> np.ndarray:
+    """(alpha_m, beta_m) of ``transition_sequence`` as one (..., count, 2) array."""
     sigma = np.asarray(sigma, dtype=float)
     q = np.asarray(q, dtype=float)
     lead = np.broadcast(sigma, q).shape
@@ -175,9 +181,10 @@ def transition_sequence(sigma, q, count: int):
         m = np.arange(count, dtype=float)
         e2 = eps2[..., None]
         power = np.exp(np.log(sigma)[..., None] * (m - 1.0))
-        beta = power * m * (1.0 + ((m - 1.0) * (m - 2.0) / 6.0) * e2)
-        alpha = power * sigma[..., None] * (1.0 + (m * (m - 1.0) / 2.0) * e2)
-        return alpha, beta
+        seq = np.empty(lead + (count, 2))
+        seq[..., 1] = power * m * (1.0 + ((m - 1.0) * (m - 2.0) / 6.0) * e2)
+        seq[..., 0] = power * sigma[..., None] * (1.0 + (m * (m - 1.0) / 2.0) * e2)
+        return seq
     # Row vectors (alpha_m, beta_m) of P^(c+m) = (alpha_m, beta_m) C_c, C_c = [[a_c, b_c],
     # [q b_c, a_c]]: one small batched matmul per doubling step, written straight into the
     # sequence. Time before the (alpha, beta) pair keeps every block read and written
@@ -197,7 +204,7 @@ def transition_sequence(sigma, q, count: int):
         filled += new
         if filled < count:
             step = step @ step
-    return seq[..., 0], seq[..., 1]
+    return seq
 
 
 def _sigma_q(phi):
@@ -213,224 +220,6 @@ def _powers_from_sequence(phi, alpha, beta, axis: int):
     b_half = beta * half_diff
     return (alpha + b_half, beta * np.expand_dims(phi[..., 0, 1], axis),
             beta * np.expand_dims(phi[..., 1, 0], axis), alpha - b_half)
-
-
-class SpringDamperGrid:
-    """Fast repeated integration of the spring-damper from rest at 0 on one fixed grid.
-
-    For the optimizer: the grid (tau, step, length) and the integrator are fixed, the
-    parameters and inputs change per call. Parameters (..., D) with inputs (..., D, N):
-    time is the LAST axis here, which keeps the FFTs contiguous.
-
-    Parameters
-    ----------
-    tau : s
-    h : grid step, s
-    n : number of grid points
-    integrator : Integrator
-    """
-
-    def __init__(self, tau: float, h: float, n: int, integrator: Integrator) -> None:
-        if not h > 0.0:
-            raise ValueError(f'step h must be positive, got {h!r}')
-        if int(n) != n or n < 2:
-            raise ValueError(f'the grid needs at least 2 points, got {n!r}')
-        self.tau = float(tau)
-        self.h = float(h)
-        self.n = int(n)
-        self.integrator = Integrator(integrator)
-        # A power of two: pocketfft is markedly faster there than at other 'fast' lengths.
-        self._size = 1 << int(np.ceil(np.log2(2 * self.n + 1)))
-        self._buffers = {}       # zero-padded FFT buffers per batch shape (tails stay 0)
-        self._toeplitz = {}      # gather indices of tail_positions' short convolution
-
-    def simulate(self, spring_constant, damping, inputs, velocities: bool = True):
-        """y and z (z = tau dy/dt) from y = z = 0, each (..., D, N); z is None if not asked.
-
-        inputs : (..., D, N), u = k g_hat + v f in tau dz/dt = u - k y - d z.
-        """
-        k = np.asarray(spring_constant, dtype=float)
-        d = np.asarray(damping, dtype=float)
-        n, r = self.n, self.h / self.tau
-        inputs = np.asarray(inputs, dtype=float)
-        if self.integrator is Integrator.EULER:
-            # Phi = I + h A; y[j+1] = sum_{i<=j} (Phi^(j-i))_01 h/tau u[i], (Phi^m)_01 = U_m h/tau.
-            _, beta = transition_sequence(1.0 - 0.5 * r * d, (r * r) * (0.25 * d * d - k), n)
-            (full,) = self._convolve([beta], inputs)
-            y = np.empty(full.shape[:-1] + (n + 1,))
-            y[..., 1:] = full[..., :n]
-            y *= r * r
-            y[..., :2] = 0.0      # exact values at rest (the FFT leaves rounding noise)
-            if not velocities:
-                return y[..., :n], None
-            return y[..., :n], (y[..., 1:] - y[..., :n]) * (1.0 / r)
-        # Exact (first-order hold): x[j+1] = Phi x[j] + g0 u[j] + g1 u[j+1], so
-        # x[j] = (K * u)[j] - c1[j] u[0] with c1[m] = Phi^m g1 and K[0] = g1,
-        # K[m] = Phi^m g1 + Phi^(m-1) g0 = Phi^(m-1) w (m >= 1), w = Phi g1 + g0.
-        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
-        sigma = 0.5 * (phi00 + phi11)
-        half = 0.5 * (phi00 - phi11)
-        alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, n)
-        w = (phi00 * g1[0] + phi01 * g1[1] + g0[0], phi10 * g1[0] + phi11 * g1[1] + g0[1])
-        # Row y of Phi^m v = alpha_m v_y + beta_m (half v_y + phi01 v_z); row z likewise:
-        # (first value, alpha and beta coefficients of c1, of K[1:]) per row.
-        rows = [(g1[0], g1[0] * half + g1[1] * phi01, w[0], w[0] * half + w[1] * phi01)]
-        if velocities:
-            rows.append((g1[1], g1[0] * phi10 - g1[1] * half,
-                         w[1], w[0] * phi10 - w[1] * half))
-        buffer = self._buffer(len(rows) + 1, inputs.shape[:-1])
-        for i, (first, _, a_w, b_w) in enumerate(rows):
-            kernel = buffer[i, ..., 1:n]
-            np.multiply(alpha[..., :n - 1], a_w[..., None], out=kernel)
-            kernel += beta[..., :n - 1] * b_w[..., None]
-            buffer[i, ..., 0] = first
-        buffer[-1, ..., :n] = inputs
-        u_first = inputs[..., 0]
-        out = []
-        for (a_1, b_1, _, _), full in zip(rows, self._transform(buffer)):
-            x = alpha * (a_1 * u_first)[..., None]
-            x += beta * (b_1 * u_first)[..., None]
-            np.subtract(full[..., :n], x, out=x)
-            x[..., 0] = 0.0       # exact value at rest (the FFT leaves rounding noise)
-            out.append(x)
-        return out[0], (out[1] if velocities else None)
-
-    def tail_positions(self, spring_constant, damping, inputs, start: int) -> np.ndarray:
-        """y[start:] from y = z = 0 (EXACT integrator), (..., D, N - start), without an FFT.
-
-        For costs that need the positions only after ``start`` (the goal term over the
-        extension): the state at ``start`` is one dot product of the kernel with the
-        reversed input, x[s] = sum_l K[l] u[s - l] - c1[s] u[0], and from there
-        y[s + m] = (Phi^m x[s])_y + (K * v)[m] - c1[m] v[0] with v = u[s:], a short
-        convolution done as a product with Toeplitz windows of v. Same notation as
-        ``simulate``.
-
-        Raises
-        ------
-        ValueError
-            If the integrator is not EXACT or ``start`` is not in [0, N).
-        """
-        if self.integrator is not Integrator.EXACT:
-            raise ValueError('tail_positions needs the EXACT integrator')
-        n = self.n
-        start = int(start)
-        if not 0 <= start < n:
-            raise ValueError(f'start must be in [0, {n}), got {start}')
-        tail = n - start
-        k = np.asarray(spring_constant, dtype=float)
-        d = np.asarray(damping, dtype=float)
-        inputs = np.asarray(inputs, dtype=float)
-        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
-        sigma = 0.5 * (phi00 + phi11)
-        half = 0.5 * (phi00 - phi11)
-        count = max(start, tail)
-        alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, count + 1)
-        lead = alpha.shape[:-1]
-        # Rows y and z stacked (axis 0): K[0] = g1, K[m] = alpha_(m-1) a_w + beta_(m-1) b_w,
-        # c1[m] = alpha_m g1 + beta_m b_1.
-        coef = np.empty((3, 2) + lead + (1,))
-        w_y = phi00 * g1[0] + phi01 * g1[1] + g0[0]
-        w_z = phi10 * g1[0] + phi11 * g1[1] + g0[1]
-        coef[0, 0, ..., 0] = w_y
-        coef[0, 1, ..., 0] = w_z
-        coef[1, 0, ..., 0] = w_y * half + w_z * phi01
-        coef[1, 1, ..., 0] = w_y * phi10 - w_z * half
-        b_1y = g1[0] * half + g1[1] * phi01
-        coef[2, 0, ..., 0] = b_1y
-        coef[2, 1, ..., 0] = g1[0] * phi10 - g1[1] * half
-        kernel = np.empty((2,) + lead + (count + 1,))
-        kernel[0, ..., 0] = g1[0]
-        kernel[1, ..., 0] = g1[1]
-        np.multiply(alpha[..., :count], coef[0], out=kernel[..., 1:])
-        kernel[..., 1:] += beta[..., :count] * coef[1]
-        # State at start: dot products with the reversed input, minus c1[start] u[0].
-        x = np.matmul(kernel[..., None, :start + 1], inputs[..., start::-1, None])[..., 0, 0]
-        x -= (alpha[..., start] * np.stack(g1) + beta[..., start] * coef[2, ..., 0]) * (
-            inputs[..., 0])
-        # (K * v)[m] = sum_j K[m - j] v[j]: v gathered into Toeplitz windows (cached index).
-        windows = self._windows(inputs[..., start:], tail)
-        y = np.matmul(windows, kernel[0, ..., :tail, None])[..., 0]
-        v_first = inputs[..., start]
-        y += alpha[..., :tail] * (x[0] - g1[0] * v_first)[..., None]
-        y += beta[..., :tail] * (half * x[0] + phi01 * x[1] - b_1y * v_first)[..., None]
-        return y
-
-    def _windows(self, v: np.ndarray, length: int) -> np.ndarray:
-        """W[..., m, j] = v[..., m - j] for j <= m, else 0: (..., length, length)."""
-        index = self._toeplitz.get(length)
-        if index is None:
-            m, j = np.meshgrid(np.arange(length), np.arange(length), indexing='ij')
-            # Index length (one past the end) points at an appended zero.
-            index = self._toeplitz[length] = np.where(j <= m, m - j, length)
-        padded = np.zeros(v.shape[:-1] + (length + 1,))
-        padded[..., :length] = v
-        return padded[..., index]
-
-    def _buffer(self, count: int, lead: tuple) -> np.ndarray:
-        """The zero-padded FFT buffer (count, *lead, size) for this batch shape (reused)."""
-        shape = (count,) + tuple(lead) + (self._size,)
-        buffer = self._buffers.get(shape)
-        if buffer is None:
-            buffer = self._buffers[shape] = np.zeros(shape)
-        return buffer
-
-    def _transform(self, buffer: np.ndarray):
-        """Circular convolutions of buffer[:-1] (kernels) with buffer[-1] (signal), full length.
-
-        One FFT call for all rows: at these sizes the per-call overhead, not the arithmetic,
-        is what costs. The tails past n stay zero, so the first n values are causal
-        convolutions.
-        """
-        spectra = sp_fft.rfft(buffer)
-        products = spectra[:-1]
-        products *= spectra[-1]
-        return list(sp_fft.irfft(products, self._size))
-
-    def _convolve(self, kernels, signal):
-        """Causal convolutions of each kernel with ``signal`` (..., N), full FFT length."""
-        buffer = self._buffer(len(kernels) + 1, signal.shape[:-1])
-        n = self.n
-        for i, kernel in enumerate(kernels):
-            buffer[i, ..., :n] = kernel
-        buffer[-1, ..., :n] = signal
-        return self._transform(buffer)
-
-
-def _exact_foh(tau, k, d, h):
-    """Entries of Phi = exp(A h) and the first-order-hold input vectors g0, g1, elementwise.
-
-    A = [[0, 1/tau], [-k/tau, -d/tau]], input vector b = [0, 1/tau]. Written out for 2x2
-    matrices (exp(A h) = a I + b (A - sigma I) with entire functions of q h^2) because the
-    optimizer calls it for every batch: far fewer array operations than ``discretize``.
-    Common factors are computed once; the order of operations is kept, so the values are
-    the same to the last bit as the plain transcription.
-    """
-    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
-    x = (0.25 * d * d - k) * (h * h / (tau * tau))          # q h^2
-    root = np.sqrt(np.abs(x))
-    over = x > 0.0
-    even = np.where(over, np.cosh(root), np.cos(root))      # x = 0 gives cos(0) = 1
-    odd = np.where(over, np.sinh(root), np.sin(root))
-    odd = np.where(root > 0.0, odd / np.where(root > 0.0, root, 1.0), 1.0)
-    decay = np.exp(-half * h)
-    a = decay * even
-    b = decay * odd * h                                      # so that Phi = a I + b N
-    b_half = b * half
-    phi00 = a + b_half
-    phi01 = b / tau
-    phi10 = -b * k / tau
-    phi11 = a - b_half
-    # A^-1 = [[-d tau / k, -tau / k], [tau, 0]]; only second columns are needed (b = e2 / tau).
-    m00 = -d * tau / k
-    m01 = tau / k
-    i1_0 = m00 * phi01 - m01 * (phi11 - 1.0)                 # A^-1 (Phi - I) e2
-    i1_1 = tau * phi01
-    r0 = phi01 - i1_0 / h                                    # (Phi - phi1 / h) e2
-    t0 = m00 * r0 - m01 * (phi11 - i1_1 / h)                 # phi_t e2
-    t1 = tau * r0
-    g0 = (t0 / tau, t1 / tau)
-    g1 = ((i1_0 - t0) / tau, (i1_1 - t1) / tau)
-    return phi00, phi01, phi10, phi11, g0, g1
 
 
 def _fir_response(p00, p01, p10, p11, g0, g1, inputs, n, size, axis, velocities=True):

@@ -90,7 +90,10 @@ def _sample(mean, factor, diagonal: bool, lower, upper, rng, n_samples: int,
     else:
         out[...] = out @ factor.T
     out += mean
-    return np.clip(out, lower, upper, out=out)
+    # clip(x, lower, upper) = min(max(x, lower), upper), as bare ufuncs (np.clip's wrapper
+    # costs more than the arithmetic at these sizes).
+    np.maximum(out, lower, out=out)
+    return np.minimum(out, upper, out=out)
 
 
 def _factor(covariance: np.ndarray):
@@ -121,9 +124,10 @@ def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
     """
     costs = np.asarray(costs, dtype=float)
     if costs.ndim == 2:
-        c_min = costs.min(axis=0)
-        spread = costs.max(axis=0) - c_min
-        if (spread > 0.0).all() and (spread < np.inf).all():   # the usual case, vectorized
+        c_min = np.minimum.reduce(costs, axis=0)
+        spread = np.maximum.reduce(costs, axis=0) - c_min
+        # The usual case (all finite, no ties), vectorized; NaN fails both tests.
+        if np.minimum.reduce(spread) > 0.0 and np.maximum.reduce(spread) < np.inf:
             weights = costs - c_min
             weights *= -eliteness / spread
             np.exp(weights, out=weights)

@@ -12,9 +12,10 @@ Coupled: one value per parameter shared by all dimensions, weighted by the total
 decoupled: one per dimension (parameter-major layout: k_1..k_D, d_1..d_D, ...), and each
 dimension's parameters are weighted by that dimension's own cost (``DemoCost.per_dimension``,
 summed over the demonstrations), which makes a decoupled optimization D independent PI^BB
-runs on one batched rollout per update, as the paper advises (Section IV-B). Initial mean k = 100, d = 20, KUL
-alpha_g = 15, SCT alpha_g = 10, t*/tau = 0.3, nu = 1; initial std a quarter of each value
-(t*/tau: 0.25); bounds 0.1x to 2x the initial value, nu in [1, 8], t*/tau in [0, 0.9].
+runs on one batched rollout per update, as the paper advises (Section IV-B). Initial mean
+k = 100, d = 20, KUL alpha_g = 15, SCT alpha_g = 10, t*/tau = 0.3, nu = 1; initial std a
+quarter of each value (t*/tau: 0.25); bounds 0.1x to 2x the initial value, nu in [1, 8],
+t*/tau in [0, 0.9].
 
 Both costs roll the DMP out without forcing term on the demonstration's grid continued at
 the same dt up to 1.25 tau (``fitting.extended_grid``):

@@ -282,3 +282,25 @@ def test_per_dimension_costs_are_one_dimensional_costs(demos):
                 rtol=1e-10)
         if cost is Cost.ACCELERATION:
             np.testing.assert_allclose(per_dim.mean(axis=1), total, rtol=1e-13)
+
+
+@pytest.mark.parametrize('n, start', [(124, 100), (124, 0), (124, 1), (124, 123), (300, 60),
+                                      (50, 45)])
+def test_tail_positions_equal_the_full_rollout(n, start):
+    """The FFT-free tail of the optimizer's forcing-target cost against the full
+    convolution, in every damping regime (a critically damped row included)."""
+    from dmp_glde_ros.core.spring_damper_grid import SpringDamperGrid
+    rng = np.random.default_rng(n + start)
+    grid = SpringDamperGrid(1.3, 1.3 / 99, n, Integrator.EXACT)
+    k = rng.uniform(10.0, 200.0, (11, 3))
+    d = rng.uniform(2.0, 40.0, (11, 3))
+    d[0] = 2.0 * np.sqrt(k[0])
+    inputs = np.cumsum(rng.standard_normal((11, 3, n)), axis=-1)
+    full, _ = grid.simulate(k, d, inputs, velocities=False)
+    tail = grid.tail_positions(k, d, inputs, start)
+    assert tail.shape == (11, 3, n - start)
+    np.testing.assert_allclose(tail, full[..., start:], rtol=0, atol=1e-13 * np.abs(full).max())
+    with pytest.raises(ValueError, match='start'):
+        grid.tail_positions(k, d, inputs, n)
+    with pytest.raises(ValueError, match='EXACT'):
+        SpringDamperGrid(1.3, 1.3 / 99, n, Integrator.EULER).tail_positions(k, d, inputs, 1)
