@@ -12,8 +12,10 @@ On stulp09compact/traj000 (3 dimensions, 100 steps), interleaved and repeated (m
   dimension, the package's DMP fit): the column is skipped with a message when the package
   is absent (it is a benchmark-only dependency: pip install movement-primitives==0.9.1).
 
-Then the whole ``dmp-glde reproduce fig3`` once as a subprocess (wall time, interpreter
-start included), unless --no-fig3. Ratios: the authors' stated times for their code on this
+Each case reports the median wall time and the median CPU time of the calling thread (on a
+shared machine the wall time includes time other processes held the core). Then the whole
+``dmp-glde reproduce fig3`` once as a subprocess (wall time, interpreter start included),
+unless --no-fig3. Ratios: the authors' stated times for their code on this
 machine (1.6 s per optimization, about 8 min for Fig. 3) over ours, and ours over
 movement_primitives' fit. Results go to bench/results/optimize.json.
 """
@@ -58,13 +60,15 @@ def _movement_primitives_fit(demo: Trajectory):
     return fit, getattr(movement_primitives, '__version__', 'unknown')
 
 
-def _median_seconds(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+def _timed(fn):
+    """(wall seconds, CPU seconds of this thread) of one call.
+
+    The CPU time is what the call itself costs; on a shared machine the wall time also
+    holds the time other processes took the core.
+    """
+    wall, cpu = time.perf_counter(), time.thread_time()
+    fn()
+    return time.perf_counter() - wall, time.thread_time() - cpu
 
 
 def main() -> int:
@@ -94,21 +98,25 @@ def main() -> int:
     samples = {label: [] for label in cases}
     for _ in range(args.repeats):      # interleaved, so load changes hit all cases alike
         for label, fn in cases.items():
-            samples[label].append(_median_seconds(fn, 1))
-    seconds = {label: float(np.median(v)) for label, v in samples.items()}
+            samples[label].append(_timed(fn))
+    seconds = {label: float(np.median([w for w, _ in v])) for label, v in samples.items()}
+    cpu = {label: float(np.median([c for _, c in v])) for label, v in samples.items()}
 
     mp_seconds = seconds.get('movement_primitives DMP.imitate')
     print(f'demo: stulp09compact/traj000, {demo.n_dims} dims, {demo.n_samples} steps; '
-          f'median of {args.repeats}')
-    print(f'{"case":36} {"ms":>8} {"authors 1.6 s / ours":>21} {"ours / mp fit":>14}')
+          f'median of {args.repeats}; ratios from wall times')
+    print(f'{"case":36} {"wall ms":>8} {"cpu ms":>8} {"authors 1.6 s / ours":>21} '
+          f'{"ours / mp fit":>14}')
     rows = {}
     for label, value in seconds.items():
         ratio_authors = AUTHORS_SECONDS_PER_OPTIMIZATION / value
         ratio_mp = value / mp_seconds if mp_seconds else None
-        rows[label] = {'ms': 1e3 * value, 'authors_ratio': ratio_authors,
+        rows[label] = {'ms': 1e3 * value, 'cpu_ms': 1e3 * cpu[label],
+                       'authors_ratio': ratio_authors,
                        'ratio_to_movement_primitives_fit': ratio_mp}
         mp_text = f'{ratio_mp:14.2f}' if ratio_mp is not None else f'{"-":>14}'
-        print(f'{label:36} {1e3 * value:8.2f} {ratio_authors:21.0f} {mp_text}')
+        print(f'{label:36} {1e3 * value:8.2f} {1e3 * cpu[label]:8.2f} {ratio_authors:21.0f} '
+              f'{mp_text}')
     if mp_fit is None:
         print('movement_primitives is not installed: its column is skipped '
               '(pip install movement-primitives==0.9.1)')

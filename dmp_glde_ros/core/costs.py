@@ -26,7 +26,6 @@ import enum
 
 import numpy as np
 
-from dmp_glde_ros.core import systems
 from dmp_glde_ros.core.dmp import Formulation, gating
 from dmp_glde_ros.core.fitting import extended_grid
 from dmp_glde_ros.core.integration import Integrator
@@ -102,24 +101,24 @@ class DemoCost:
         if self.formulation is Formulation.KUL:
             return -np.expm1(-rate * self._t_over_tau)
         # Generalized logistic (eqs. 9-10) in closed form: p = a + (1 - a) u,
-        # u = (1 + nu exp(alpha nu (t*/tau - t/tau)))^(-1/nu). Within the search bounds the
-        # exponent stays below ~150, so the direct form cannot overflow. log(1 + x) rather
-        # than log1p(x) (twice as fast here): where they differ (x < 1e-16) u = 1 to within
-        # 1e-16 either way.
-        nu = np.asarray(goal_shape, dtype=float)
-        ratio = np.asarray(inflection_ratio, dtype=float)
-        a = systems.richards_asymptote(np.asarray(goal_rate, dtype=float), nu, ratio)[..., None]
-        nu = nu[..., None]
+        # u = (1 + nu exp(alpha nu (t*/tau - t/tau)))^(-1/nu), with the virtual asymptote a
+        # such that p(0) = 0: p = (u - u(0)) / (1 - u(0)) (the grid starts at t = 0, and
+        # 1 - u(0) >= 0.24 within the search bounds). The exponent stays below ~150 there,
+        # so the direct form cannot overflow. log(1 + x) rather than log1p(x) (twice as
+        # fast here): where they differ (x < 1e-16) u = 1 to within 1e-16 either way.
+        nu = np.asarray(goal_shape, dtype=float)[..., None]
+        ratio = np.asarray(inflection_ratio, dtype=float)[..., None]
         rate_nu = rate * nu
         # nu exp(x) as exp(x + log nu): one array operation fewer.
-        u = (rate_nu * ratio[..., None] + np.log(nu)) - rate_nu * self._t_over_tau
+        u = (rate_nu * ratio + np.log(nu)) - rate_nu * self._t_over_tau
         np.exp(u, out=u)
         u += 1.0
         np.log(u, out=u)
         u *= -1.0 / nu
         np.exp(u, out=u)
-        u *= 1.0 - a
-        u += a
+        u_start = u[..., :1].copy()
+        u -= u_start
+        u *= 1.0 / (1.0 - u_start)
         return u
 
     def rollout(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape,
