@@ -62,6 +62,8 @@ class JointSetpointBuilder:
         self._velocities = _buffer_view(point.velocities)
         self._accelerations = _buffer_view(point.accelerations)
 
+        self._cdr: Optional[bytearray] = None
+
     def update(self, positions: np.ndarray, velocities: np.ndarray,
                accelerations: np.ndarray) -> Any:
         """Copy (D,) positions (rad or m), velocities (/s), accelerations (/s^2); return msg."""
@@ -69,6 +71,46 @@ class JointSetpointBuilder:
         np.copyto(self._velocities, velocities)
         np.copyto(self._accelerations, accelerations)
         return self.msg
+
+    def update_serialized(self, positions: np.ndarray, velocities: np.ndarray,
+                          accelerations: np.ndarray) -> bytes:
+        """The same setpoint as CDR bytes, for ``Publisher.publish(bytes)``.
+
+        Converting the Python message to C on every publish (names, nested points) costs more
+        than the DMP step; the serialized message has a fixed layout for a fixed number of
+        joints, so the numbers are written straight into a serialized template.
+        """
+        if self._cdr is None:
+            self._make_template()
+        np.copyto(self._cdr_fields[0], positions)
+        np.copyto(self._cdr_fields[1], velocities)
+        np.copyto(self._cdr_fields[2], accelerations)
+        return bytes(self._cdr)
+
+    def _make_template(self) -> None:
+        # rosbags' serializer, not rclpy's: rmw_serialize leaves uninitialized padding and
+        # 4 extra bytes at the end, which strict readers (rosbags) reject in a recorded bag.
+        from dmp_glde_ros.io.bag_writer import jazzy_typestore, to_rosbags
+
+        n = self.n_dims
+        # Distinct sentinels locate each field's doubles in the serialized bytes.
+        sentinels = [np.array([1.0e300 * (1.0 + 0.001 * (f * n + i)) for i in range(n)])
+                     for f in range(3)]
+        for view, values in zip((self._positions, self._velocities, self._accelerations),
+                                sentinels):
+            np.copyto(view, values)
+        template = bytearray(jazzy_typestore().serialize_cdr(
+            to_rosbags(self.msg), 'trajectory_msgs/msg/JointTrajectory'))
+        if template[:2] != b'\x00\x01':
+            raise ValueError('expected little-endian CDR from rclpy')
+        fields = []
+        for values in sentinels:
+            offset = bytes(template).find(values.astype('<f8').tobytes())
+            if offset < 0:
+                raise ValueError('could not locate a setpoint field in the serialized message')
+            fields.append(np.frombuffer(template, dtype='<f8', count=n, offset=offset))
+        self._cdr = template
+        self._cdr_fields = fields
 
 
 class PoseSetpointBuilder:

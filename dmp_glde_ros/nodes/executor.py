@@ -19,7 +19,7 @@ from rclpy.executors import SingleThreadedExecutor
 
 from dmp_glde_ros.nodes.executor_loop import EXECUTOR_TYPES, ExecutorNode, SCHEMA
 
-__all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor']
+__all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor', 'spin']
 
 
 def make_executor(kind: str, context=None):
@@ -41,6 +41,23 @@ def make_executor(kind: str, context=None):
     raise ValueError(f'executor_type must be one of {list(EXECUTOR_TYPES)}, got {kind!r}')
 
 
+def spin(executor, kind: str, context=None) -> None:
+    """Spin until shutdown.
+
+    rclpy 7.1.6's EventsExecutor never runs a callback from ``spin()`` or from
+    ``spin_until_future_complete`` without a timeout once a node has a service (it busy-loops;
+    measured here), while bounded calls work: so it is spun in bounded slices.
+    """
+    if kind != 'events':
+        executor.spin()
+        return
+    from rclpy.task import Future
+
+    never = Future()
+    while rclpy.ok(context=context):
+        executor.spin_until_future_complete(never, timeout_sec=0.5)
+
+
 def main(args=None) -> int:
     """Entry point of ``ros2 run dmp_glde_ros executor`` (console script ``executor``)."""
     rclpy.init(args=args)
@@ -55,7 +72,7 @@ def main(args=None) -> int:
             return code
         executor = make_executor(node.executor_type)
         executor.add_node(node)
-        executor.spin()
+        spin(executor, node.executor_type)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

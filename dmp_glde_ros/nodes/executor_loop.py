@@ -412,7 +412,7 @@ class ExecutorNode(Node):
             q = self.orientation.at(self.stepper.mean_progress)
             msg = self._builder.update(position, q, self.get_clock().now().nanoseconds)
         else:
-            msg = self._builder.update(position, velocity, acceleration)
+            msg = self._builder.update_serialized(position, velocity, acceleration)
         self._output_pub.publish(msg)
 
     def _hold(self) -> None:

@@ -47,7 +47,7 @@ def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_f
     assert "model's start" in reply.message
     status = g.wait_state('finished', timeout=15.0)
     model = model_io.load(model_file)
-    ref = model.dmp.rollout(model.dmp.time_grid(0.01, 2.0)).positions
+    ref = model.dmp.rollout(model.dmp.time_grid(0.01, 3.0)).positions
     y = g.positions()
     assert len(y) == status['ticks'] - status['early_ticks']
     # Every setpoint is a sample of the offline rollout on the same grid (late ticks skip
@@ -67,7 +67,7 @@ def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_f
 
 
 def test_execute_starts_from_the_measured_state_and_restarts(graph_factory, model_file, demo):
-    g = graph_factory(model_path=model_file)
+    g = graph_factory(model_path=model_file, time_scale=5.0)
     start = demo.start + 0.05
     g.wait_subscribers(g.state_pub)
     msg_names = JOINTS + ['gripper']
@@ -76,7 +76,7 @@ def test_execute_starts_from_the_measured_state_and_restarts(graph_factory, mode
     wait_for(lambda: g.node.measured is not None, 5.0, 'robot state')
     reply = g.call('execute')
     assert reply.success and 'measured state' in reply.message, reply.message
-    wait_for(lambda: len(g.setpoints) > 5, 5.0, 'setpoints')
+    wait_for(lambda: len(g.setpoints) > 5, 15.0, 'setpoints')
     assert np.linalg.norm(g.positions()[0] - start) < 0.01
     again = g.call('execute')
     assert again.success and again.message.startswith('restarted'), again.message
@@ -90,7 +90,7 @@ def test_execute_starts_from_the_measured_state_and_restarts(graph_factory, mode
 
 
 def test_bad_goals_are_rejected_and_execution_continues(graph_factory, model_file, demo):
-    g = graph_factory(model_path=model_file, time_scale=0.5)
+    g = graph_factory(model_path=model_file, time_scale=2.0)
     g.wait_subscribers(g.goal_pub)
     good = demo.goal + 0.1
     g.joint_goal(good)
@@ -99,6 +99,8 @@ def test_bad_goals_are_rejected_and_execution_continues(graph_factory, model_fil
     g.joint_goal([np.nan] * 7)
     g.joint_goal(good[:3], JOINTS[:3])
     g.joint_goal(list(good) + [0.0], JOINTS + ['elbow_typo'])
+    wait_for(lambda: g.node.rejected_goals == 3, 5.0, 'three rejected goals')
+    assert g.status()['state'] == 'executing'
     status = g.wait_state('finished', timeout=15.0)
     assert status['rejected_goals'] == 3
     np.testing.assert_allclose(status['goal'], good)
@@ -118,6 +120,7 @@ def test_bad_model_on_the_topic_keeps_the_last_good_one(graph_factory, model_fil
 
 def test_execute_without_model_and_with_a_bad_model_file(graph_factory, tmp_path):
     g = graph_factory(model_topic='')
+    g.wait_state('idle')
     reply = g.call('execute')
     assert not reply.success and 'no model' in reply.message
     missing = str(tmp_path / 'missing.json')

@@ -9,6 +9,7 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
+from dmp_glde_ros.core.stepper import slerp  # noqa: E402
 from executor_harness import (ExecutorGraph, cartesian_demos, cartesian_model,  # noqa: E402
                               wait_for, write_model)
 
@@ -27,6 +28,10 @@ def _pose(position, quaternion, frame):
     o = msg.pose.orientation
     o.x, o.y, o.z, o.w = map(float, quaternion)
     return msg
+
+
+def _angle(a, b):
+    return 2.0 * np.arccos(min(1.0, abs(float(np.dot(a, b)))))
 
 
 def _arrays(setpoints):
@@ -48,6 +53,7 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
         g.goal_pub.publish(_pose(goal + 1.0, q_goal, 'world'))       # wrong frame
         g.goal_pub.publish(_pose([np.nan, 0, 0], q_goal, 'base_link'))  # NaN
         g.goal_pub.publish(_pose(goal, [0, 0, 0, 0], 'base_link'))      # zero quaternion
+        wait_for(lambda: g.node.rejected_goals == 3, 5.0, 'three rejected goals')
         assert g.call('execute').success
         status = g.wait_state('finished', timeout=15.0)
         assert status['rejected_goals'] == 3
@@ -56,16 +62,20 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
         np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
         np.testing.assert_allclose(p[-1], goal, atol=2e-3)
         assert min(np.linalg.norm(q[-1] - q_goal), np.linalg.norm(q[-1] + q_goal)) < 1e-3
+        # The orientation moves along the geodesic from the start to the goal orientation,
+        # monotonically (late ticks may skip ahead, never back).
         start_q = demo.orientations[0]
-        assert min(np.linalg.norm(q[0] - start_q), np.linalg.norm(q[0] + start_q)) < 0.05
-        # Orientation and position share the progress: small steps per tick. A late tick
-        # integrates several periods at once; the header stamps say how many.
-        stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
-                           for m in g.setpoints])
-        periods = np.maximum(1.0, np.round(np.diff(stamps) / 0.01))
-        dq = np.linalg.norm(np.diff(q, axis=0), axis=1)
-        assert np.all(dq < 0.06 * periods), (dq / periods).max()
+        total = _angle(start_q, q_goal)
+        fraction = np.array([_angle(start_q, x) for x in q]) / total
+        assert np.all(np.diff(fraction) > -1e-9)
+        for f, x in zip(fraction, q):
+            expected = np.array(slerp(start_q, q_goal, f))
+            assert min(np.linalg.norm(x - expected), np.linalg.norm(x + expected)) < 1e-6
+        # The plan (preview) starts one period after the start orientation.
         preview = g.previews[-1]
+        o = preview.poses[0].pose.orientation
+        first = np.array([o.x, o.y, o.z, o.w])
+        assert min(np.linalg.norm(first - start_q), np.linalg.norm(first + start_q)) < 0.05
         assert preview.header.frame_id == 'base_link' and len(preview.poses) > 100
     finally:
         g.close()

@@ -17,7 +17,7 @@ import rclpy
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path as PathMsg
 from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -130,13 +130,18 @@ class ExecutorGraph:
         self.services = {name: self.client.create_client(Trigger, f'/executor/{name}')
                          for name in ('execute', 'stop')}
         self.services['train'] = self.client.create_client(Trigger, '/trainer/train')
+        # The executor node spins alone, as in its own process; the client (and trainer) on
+        # another executor thread, so their callbacks never queue in front of a tick.
+        self.node_executor = SingleThreadedExecutor(context=self.ctx)
+        self.node_executor.add_node(self.node)
         self.executor = MultiThreadedExecutor(num_threads=3, context=self.ctx)
-        self.executor.add_node(self.node)
         self.executor.add_node(self.client)
         if self.trainer is not None:
             self.executor.add_node(self.trainer)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        self.threads = [threading.Thread(target=ex.spin, daemon=True)
+                        for ex in (self.node_executor, self.executor)]
+        for thread in self.threads:
+            thread.start()
 
     def _on_setpoint(self, raw: bytes) -> None:
         now = time.monotonic_ns()
@@ -184,8 +189,10 @@ class ExecutorGraph:
         return np.array([list(m.points[0].positions) for m in self.setpoints])
 
     def close(self) -> Optional[Path]:
-        self.executor.shutdown(timeout_sec=2.0)
-        self.thread.join(timeout=5.0)
+        for ex in (self.executor, self.node_executor):
+            ex.shutdown(timeout_sec=2.0)
+        for thread in self.threads:
+            thread.join(timeout=5.0)
         path = None
         if self.bag is not None:
             with self._lock:

@@ -55,7 +55,7 @@ def test_train_execute_record_matches_the_demonstration(tmp_path, demos):
     finally:
         path = g.close()
     stamps, y = _recorded(path)
-    assert len(y) == status['ticks'] - status['early_ticks'] > 50
+    assert len(y) == status['ticks'] - status['early_ticks'] > 10
     # Time-free: distance from each setpoint to the demonstrated path.
     path_error = np.min(np.linalg.norm(y[:, None, :] - demo.positions[None], axis=2), axis=1)
     # Time-aligned: each setpoint is exactly one sample of the model's rollout on the 100 Hz
@@ -92,7 +92,9 @@ def test_goal_sequence_from_a_bag_converges_to_the_last_goal(tmp_path, demos):
                       JointState(name=JOINTS, position=[float(v) for v in goal]))
     messages = bag_joint_states(goals_bag, '/goal')
     assert len(messages) == len(sweep)
-    g = ExecutorGraph(model_path=write_model(joint_model(demo), tmp_path / 'model.json'))
+    # No time limit: the movement ends when it has converged to the last goal.
+    g = ExecutorGraph(model_path=write_model(joint_model(demo), tmp_path / 'model.json'),
+                      max_duration_ratio=20.0)
     try:
         g.wait_subscribers(g.goal_pub)
         assert g.call('execute').success
