@@ -192,12 +192,20 @@ def _pair_sequence(sigma, q, count: int) -> np.ndarray:
     seq = np.empty(lead + (count, 2))
     seq[..., 0, 0] = 1.0
     seq[..., 0, 1] = 0.0
+    if count == 1:
+        return seq
+    # P^1 = (sigma, 1) and P^2 = (sigma^2 + q, 2 sigma) written out; the doubling starts at
+    # P^(2+m) = P^m P^2 (two matmuls and a squaring fewer than from P^1).
+    seq[..., 1, 0] = sigma
+    seq[..., 1, 1] = 1.0
+    a2 = sigma * sigma + q
+    b2 = 2.0 * sigma
     step = np.empty(lead + (2, 2))
-    step[..., 0, 0] = sigma
-    step[..., 0, 1] = 1.0
-    step[..., 1, 0] = q
-    step[..., 1, 1] = sigma
-    filled = 1
+    step[..., 0, 0] = a2
+    step[..., 0, 1] = b2
+    step[..., 1, 0] = q * b2
+    step[..., 1, 1] = a2
+    filled = 2
     while filled < count:
         new = min(filled, count - filled)
         np.matmul(seq[..., :new, :], step, out=seq[..., filled:filled + new, :])

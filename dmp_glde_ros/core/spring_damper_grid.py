@@ -126,20 +126,19 @@ class SpringDamperGrid:
         phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
         sigma = 0.5 * (phi00 + phi11)
         half = 0.5 * (phi00 - phi11)
-        # (alpha_m, beta_m) pairs, m = 0..max(start, tail): Phi^m = alpha_m I + beta_m N.
-        seq = _pair_sequence(sigma, half * half + phi01 * phi10, max(start, tail) + 1)
+        # (alpha_m, beta_m) pairs, m = 0..max(start, tail): Phi^m = alpha_m I + beta_m N with
+        # N = Phi - sigma I, N^2 = q I.
+        q = half * half + phi01 * phi10
+        seq = _pair_sequence(sigma, q, max(start, tail) + 1)
         lead = seq.shape[:-2]
-        # K[0] = g1 and K[m] = Phi^(m-1) w (m >= 1), w = Phi g1 + g0; in rows y and z,
-        # Phi^m v = alpha_m v + beta_m (N v) with N v = (half v_y + phi01 v_z,
-        # phi10 v_y - half v_z).
+        # K[0] = g1 and K[m] = Phi^(m-1) w (m >= 1), w = Phi g1 + g0; Phi^m v = alpha_m v +
+        # beta_m N v with (N v)_y = half v_y + phi01 v_z.
         w_y = phi00 * g1[0] + phi01 * g1[1] + g0[0]
-        w_z = phi10 * g1[0] + phi11 * g1[1] + g0[1]
-        nw_y = w_y * half + w_z * phi01
-        nw_z = w_y * phi10 - w_z * half
+        nw_y = w_y * half + (phi10 * g1[0] + phi11 * g1[1] + g0[1]) * phi01
         n1_y = g1[0] * half + g1[1] * phi01
-        n1_z = g1[0] * phi10 - g1[1] * half
-        # State at start: x[s] = g1 u[s] + sum_m Phi^m w u[s-1-m] - Phi^s g1 u[0], the sum
-        # as one product of the reversed input with the (alpha, beta) pairs.
+        # State at start, x[s] = g1 u[s] + sum_m Phi^m w u[s-1-m] - Phi^s g1 u[0], through
+        # x_y and (N x)_y only (N commutes with Phi); the sum as one product of the reversed
+        # input with the (alpha, beta) pairs.
         reversed_input = inputs[..., :start][..., ::-1]
         sums = np.matmul(reversed_input[..., None, :], seq[..., :start, :])[..., 0, :]
         u_first = inputs[..., 0]
@@ -147,8 +146,8 @@ class SpringDamperGrid:
         a_s, b_s = seq[..., start, 0], seq[..., start, 1]
         x_y = (w_y * sums[..., 0] + nw_y * sums[..., 1] + g1[0] * u_start
                - (a_s * g1[0] + b_s * n1_y) * u_first)
-        x_z = (w_z * sums[..., 0] + nw_z * sums[..., 1] + g1[1] * u_start
-               - (a_s * g1[1] + b_s * n1_z) * u_first)
+        nx_y = (nw_y * sums[..., 0] + q * w_y * sums[..., 1] + n1_y * u_start
+                - (a_s * n1_y + b_s * q * g1[0]) * u_first)
         # y[s + m] = (K * v)[m] + (Phi^m x[s])_y - (Phi^m g1)_y v[0], v = u[s:]; the
         # convolution over Toeplitz windows of v, the rest one product with the pairs.
         pair = np.empty(lead + (2, 1))
@@ -160,7 +159,7 @@ class SpringDamperGrid:
             np.matmul(seq[..., :tail - 1, :], pair, out=kernel[..., 1:, :])
         y = np.matmul(self._windows(inputs[..., start:], tail), kernel)
         pair[..., 0, 0] = x_y - g1[0] * u_start
-        pair[..., 1, 0] = half * x_y + phi01 * x_z - n1_y * u_start
+        pair[..., 1, 0] = nx_y - n1_y * u_start
         y += np.matmul(seq[..., :tail, :], pair)
         return y[..., 0]
 
