@@ -62,7 +62,8 @@ class JointSetpointBuilder:
         self._velocities = _buffer_view(point.velocities)
         self._accelerations = _buffer_view(point.accelerations)
 
-        self._cdr: Optional[bytearray] = None
+        # Built now, not at the first tick: the rosbags type store takes ~0.2 s to load.
+        self._make_template()
 
     def update(self, positions: np.ndarray, velocities: np.ndarray,
                accelerations: np.ndarray) -> Any:
@@ -80,8 +81,6 @@ class JointSetpointBuilder:
         than the DMP step; the serialized message has a fixed layout for a fixed number of
         joints, so the numbers are written straight into a serialized template.
         """
-        if self._cdr is None:
-            self._make_template()
         np.copyto(self._cdr_fields[0], positions)
         np.copyto(self._cdr_fields[1], velocities)
         np.copyto(self._cdr_fields[2], accelerations)

@@ -116,6 +116,7 @@ class ExecutorNode(Node):
         self.rejected_goals = 0
         self._replan = False
         self._kind = ''
+        self._kind_of_model = ''
         self._output_pub = self._goal_sub = self._state_sub = None
         self._builder: Any = None
         self._limits: Optional[SetpointLimits] = None
@@ -208,14 +209,21 @@ class ExecutorNode(Node):
             self._state_sub = self.create_subscription(StateType, state_topic, self._on_state,
                                                        qos.SENSOR)
             self._kind = kind
+        same_robot = (self.model is not None and model.names == self.model.names
+                      and kind == self._kind_of_model)
         self.model = model
         self.model_source = source
+        self._kind_of_model = kind
         self.frame_id = cfg['frame_id'] or model.frame_id
+        self._builder = (PoseSetpointBuilder(self.frame_id) if kind == 'pose'
+                         else JointSetpointBuilder(model.names, self.period))
         self._selector = JointStateSelector(model.names) if kind == 'joint_trajectory' else None
+        # A new model brings its own goal; the robot's state stays valid for the same joints.
         self.goal = None
         self.goal_orientation = None
-        self.measured = None
-        self.measured_orientation = None
+        if not same_robot:
+            self.measured = None
+            self.measured_orientation = None
         self.message = f'model from {source}'
         self.get_logger().info(f'model from {source}: {model.dmp.formulation.value}, '
                                f'{model.dmp.n_dims} dimensions, tau {model.dmp.tau:.3g} s, '
@@ -328,12 +336,9 @@ class ExecutorNode(Node):
                 else model.goal_orientation
             orientation = OrientationFollower(q0, q0 if q1 is None else q1,
                                               stepper.filter_gain)
-            self._builder = PoseSetpointBuilder(self.frame_id)
-        else:
-            self._builder = JointSetpointBuilder(model.names, self.period)
         self._run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
                      'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
-        n_plan = int(math.ceil(self._run['end'] / self.period))
+        n_plan = int(math.ceil(self._run['end'] / self.period - 1e-9))
         plan = stepper.plan(n_plan)
         _, _, problem = self._limits.check_plan(plan[1], plan[2])
         if problem and limits.action.value == 'stop':
@@ -394,7 +399,7 @@ class ExecutorNode(Node):
             self._publish_setpoint(position, velocity, stepper.acceleration)
         elif self._replan:
             self._replan = False
-            remaining = int(math.ceil((self._run['end'] - stepper.time) / self.period))
+            remaining = int(math.ceil((self._run['end'] - stepper.time) / self.period - 1e-9))
             self._publish_plan(stepper.plan(max(remaining, 1)))
         t = stepper.time
         if t >= self._run['tau']:

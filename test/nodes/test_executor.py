@@ -61,7 +61,9 @@ def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_f
     assert point.time_from_start.nanosec == 10_000_000
     assert len(point.velocities) == len(point.accelerations) == 7
     preview = g.previews[-1]
-    assert len(preview.points) >= status['steps']
+    planned = np.array([list(p.positions) for p in preview.points])
+    assert len(planned) == int(np.ceil(2.0 * model.dmp.tau / 0.01 - 1e-9))
+    np.testing.assert_allclose(planned, ref[1:len(planned) + 1], atol=1e-9)
     for key in ('phase', 'time', 'late_ticks', 'achieved_rate_hz', 'tick_error_p99_us'):
         assert key in status
 
