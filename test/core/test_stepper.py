@@ -213,3 +213,29 @@ def test_orientation_follows_goal_changes_continuously():
     np.testing.assert_allclose(previous, [0, 0, np.sin(0.375), np.cos(0.375)], atol=1e-9)
     with pytest.raises(ValueError, match='goal orientation'):
         follower.set_goal([0, 0, 0, 0])
+
+
+def test_the_tick_path_does_not_allocate(dmps):
+    """Stepping and writing the setpoint into its serialized template keep no memory."""
+    import tracemalloc
+
+    from msg_adapters.setpoints import JointSetpointBuilder
+
+    dmp = dmps[Formulation.SCT]
+    stepper = OnlineStepper(dmp, 0.002, 0.05)
+    stepper.reset(dmp.start, dmp.goal)
+    stepper.set_goal(dmp.goal + 0.1)
+    builder = JointSetpointBuilder([f'j{i}' for i in range(7)], 0.002)
+    for _ in range(10):
+        stepper.step()
+        builder.update_serialized(stepper.position, stepper.velocity, stepper.acceleration)
+    tracemalloc.start()
+    before, _ = tracemalloc.get_traced_memory()
+    for _ in range(500):
+        stepper.step()
+        builder.update_serialized(stepper.position, stepper.velocity, stepper.acceleration)
+    after, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert after - before < 2000
+    # The only transient per tick is the bytes object handed to publish (~300 bytes).
+    assert peak - before < 4000

@@ -1,18 +1,25 @@
 """The executor node with real rclpy: execute, stream, stop, preview, limits, bad input."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 import sys
+import threading
 
 import numpy as np
 import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
 from executor_harness import (ExecutorGraph, JOINTS, joint_demos, joint_model,  # noqa: E402
                               wait_for, write_model)
 
 from dmp_glde_ros.core import model_io  # noqa: E402
+from dmp_glde_ros.nodes.qos import LATCHED  # noqa: E402
 
 
 @pytest.fixture(scope='module')
@@ -126,7 +133,7 @@ def test_execute_without_model_and_with_a_bad_model_file(graph_factory, tmp_path
     reply = g.call('execute')
     assert not reply.success and 'no model' in reply.message
     missing = str(tmp_path / 'missing.json')
-    g.node.set_parameters([__import__('rclpy').parameter.Parameter('model_path', value=missing)])
+    g.node.set_parameters([rclpy.parameter.Parameter('model_path', value=missing)])
     reply = g.call('execute')
     assert not reply.success and 'missing.json' in reply.message
     assert g.status()['state'] == 'idle'
@@ -175,3 +182,47 @@ def test_config_errors_exit_non_zero(tmp_path):
         assert result.returncode != 0
         assert 'Traceback' not in result.stderr, result.stderr
         assert 'rate_hz' in result.stderr or 'limit_action' in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize('executor_type', ['events', 'multi_threaded'])
+def test_installed_executor_runs_with_each_executor_type(executor_type, model_file, tmp_path):
+    """The console script spins with the chosen rclpy executor and answers ~/execute
+    (rclpy 7.1.6's EventsExecutor needs bounded spinning: see nodes/executor.py)."""
+    import subprocess
+
+    exe = Path(sys.executable).with_name('executor')
+    if not exe.exists():
+        pytest.skip('console script executor not installed in this environment')
+    proc = subprocess.Popen([str(exe), '--ros-args', '-p', f'executor_type:={executor_type}',
+                             '-p', f'model_path:={model_file}', '-p', 'rate_hz:=500.0'],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    ctx = Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('executor_type_client', context=ctx)
+    statuses = []
+    node.create_subscription(String, '/executor/status',
+                             lambda m: statuses.append(json.loads(m.data)), LATCHED)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    thread = threading.Thread(target=ex.spin, daemon=True)
+    thread.start()
+    try:
+        client = node.create_client(Trigger, '/executor/execute')
+        assert client.wait_for_service(timeout_sec=20.0), proc.stderr.read() if \
+            proc.poll() is not None else 'no ~/execute'
+        future = client.call_async(Trigger.Request())
+        wait_for(future.done, 10.0, '~/execute reply')
+        assert future.result().success, future.result().message
+        status = wait_for(lambda: statuses and statuses[-1]['state'] == 'finished'
+                          and statuses[-1], 15.0, 'finished')
+        assert status['rate_hz'] == 500.0 and status['steps'] > 500
+    finally:
+        ex.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+        proc.terminate()
+        try:
+            assert proc.wait(timeout=10) is not None
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            pytest.fail(f'executor ({executor_type}) ignored SIGTERM')
