@@ -31,7 +31,7 @@ node), so the online sequence stays on the grid of ``Dmp.rollout(dmp.time_grid(d
 from __future__ import annotations
 
 import math
-from typing import Optional, Tuple
+from typing import Tuple
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""The executor with a Cartesian model: PoseStamped setpoints, slerped orientation, Path preview."""
+"""The executor with a Cartesian model: PoseStamped setpoints, slerped orientation, Path."""
 from __future__ import annotations
 
 from pathlib import Path

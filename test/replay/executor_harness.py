@@ -19,6 +19,7 @@ from nav_msgs.msg import Path as PathMsg
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -99,6 +100,7 @@ class ExecutorGraph:
             Parameter(k, KINDS[k], v) for k, v in overrides.items()])
         self.client = rclpy.create_node('executor_test_client', context=self.ctx)
         self._raw: List[bytes] = []
+        self.receive_ns: List[int] = []
         self._decoded: List[Any] = []
         self.statuses: List[dict] = []
         self.previews: List[Any] = []
@@ -114,8 +116,10 @@ class ExecutorGraph:
         self.output_type = output_type
         # Raw CDR: the recorder writes the bytes as they came over the wire, and the callback
         # stays cheap enough not to disturb the executor's ticks.
-        self.client.create_subscription(output_type, output_topic, self._on_setpoint, RELIABLE,
-                                        raw=True)
+        # A recorder must not drop: keep up to 10000 unread setpoints (as rosbag2 does).
+        record_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        self.client.create_subscription(output_type, output_topic, self._on_setpoint,
+                                        record_qos, raw=True)
         self.client.create_subscription(String, '/executor/status', self._on_status, LATCHED)
         preview_type = JointTrajectory if output_type is JointTrajectory else PathMsg
         self.client.create_subscription(preview_type, '/executor/preview',
@@ -130,16 +134,16 @@ class ExecutorGraph:
         self.services = {name: self.client.create_client(Trigger, f'/executor/{name}')
                          for name in ('execute', 'stop')}
         self.services['train'] = self.client.create_client(Trigger, '/trainer/train')
-        # The executor node spins alone, as in its own process; the client (and trainer) on
-        # another executor thread, so their callbacks never queue in front of a tick.
-        self.node_executor = SingleThreadedExecutor(context=self.ctx)
-        self.node_executor.add_node(self.node)
-        self.executor = MultiThreadedExecutor(num_threads=3, context=self.ctx)
-        self.executor.add_node(self.client)
+        # Each node spins on its own executor thread, as in separate processes, so a slow
+        # callback of one (training, decoding) never queues in front of another's.
+        self.executors = [SingleThreadedExecutor(context=self.ctx),
+                          SingleThreadedExecutor(context=self.ctx)]
+        self.executors[0].add_node(self.node)
+        self.executors[1].add_node(self.client)
         if self.trainer is not None:
-            self.executor.add_node(self.trainer)
-        self.threads = [threading.Thread(target=ex.spin, daemon=True)
-                        for ex in (self.node_executor, self.executor)]
+            self.executors.append(MultiThreadedExecutor(num_threads=2, context=self.ctx))
+            self.executors[2].add_node(self.trainer)
+        self.threads = [threading.Thread(target=ex.spin, daemon=True) for ex in self.executors]
         for thread in self.threads:
             thread.start()
 
@@ -147,6 +151,7 @@ class ExecutorGraph:
         now = time.monotonic_ns()
         with self._lock:
             self._raw.append(raw)
+            self.receive_ns.append(now)
             if self.bag is not None:
                 self.bag.write(self.output_topic, now, raw)
 
@@ -185,11 +190,16 @@ class ExecutorGraph:
         msg = JointState(name=list(names), position=[float(v) for v in values])
         self.goal_pub.publish(msg)
 
+    def wait_setpoints(self, count: int, timeout: float = 5.0) -> None:
+        """Wait until ``count`` setpoints have arrived (the status can overtake the last)."""
+        wait_for(lambda: len(self._raw) >= count, timeout, f'{count} setpoints '
+                 f'(have {len(self._raw)})')
+
     def positions(self) -> np.ndarray:
         return np.array([list(m.points[0].positions) for m in self.setpoints])
 
     def close(self) -> Optional[Path]:
-        for ex in (self.executor, self.node_executor):
+        for ex in self.executors:
             ex.shutdown(timeout_sec=2.0)
         for thread in self.threads:
             thread.join(timeout=5.0)

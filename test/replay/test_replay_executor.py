@@ -52,6 +52,7 @@ def test_train_execute_record_matches_the_demonstration(tmp_path, demos):
         wait_for(lambda: g.node.model is not None, 10.0, 'the trained model on /trainer/model')
         assert g.call('execute').success
         status = g.wait_state('finished', timeout=15.0)
+        g.wait_setpoints(status['ticks'] - status['early_ticks'])
     finally:
         path = g.close()
     stamps, y = _recorded(path)
@@ -92,23 +93,32 @@ def test_goal_sequence_from_a_bag_converges_to_the_last_goal(tmp_path, demos):
                       JointState(name=JOINTS, position=[float(v) for v in goal]))
     messages = bag_joint_states(goals_bag, '/goal')
     assert len(messages) == len(sweep)
-    # No time limit: the movement ends when it has converged to the last goal.
+    # Slowed down (time_scale 3) so that the whole sequence arrives during the movement, and
+    # no time limit: the movement ends when it has converged to the last goal.
     g = ExecutorGraph(model_path=write_model(joint_model(demo), tmp_path / 'model.json'),
-                      max_duration_ratio=20.0)
+                      max_duration_ratio=20.0, time_scale=3.0)
     try:
         g.wait_subscribers(g.goal_pub)
         assert g.call('execute').success
-        wait_for(lambda: len(g.setpoints) > 20, 10.0, 'setpoints')
+        g.wait_state('executing')
         replay(g.goal_pub, messages)
-        status = g.wait_state('finished', timeout=15.0)
+        wait_for(lambda: np.array_equal(g.node.goal, sweep[-1]), 5.0, 'the last goal')
+        assert g.status()['state'] == 'executing'
+        status = g.wait_state('finished', timeout=20.0)
+        g.wait_setpoints(status['ticks'] - status['early_ticks'])
         y = g.positions()
+        speed = np.abs(np.array([list(m.points[0].velocities) for m in g.setpoints]))
+        gaps = np.diff(np.array(g.receive_ns)) * 1e-9
     finally:
         g.close()
     assert np.all(np.isfinite(y))
     np.testing.assert_allclose(status['goal'], sweep[-1])
     assert np.linalg.norm(y[-1] - sweep[-1]) < 2e-3
-    steps = np.linalg.norm(np.diff(y, axis=0), axis=1)
-    assert steps.max() < 0.1, steps.max()
+    # Continuous: between two setpoints each joint moves no further than its speed allows
+    # in the time between them (a late tick integrates several periods at once).
+    steps = np.abs(np.diff(y, axis=0))
+    allowed = 1.5 * speed.max(axis=0) * (gaps[:, None] + 0.02)
+    assert np.all(steps <= allowed), (steps / allowed).max()
 
 
 def test_execute_starts_from_the_replayed_robot_state(tmp_path, demos):
