@@ -69,7 +69,8 @@ def run(args: argparse.Namespace) -> dict:
     import numpy as np
     import rclpy
     from rclpy.context import Context
-    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.parameter import Parameter
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import JointState
@@ -105,10 +106,12 @@ def run(args: argparse.Namespace) -> dict:
 
     ctx = Context()
     rclpy.init(context=ctx)
+    trainer_values = {'bag_paths': [str(bag)], 'topic': '/joint_states',
+                      'model_path': str(model_path), 'report': False}
+    if segments:  # empty (all) is the default; rclpy cannot type an empty list override
+        trainer_values['segments'] = segments
     trainer = trainer_node.TrainerNode(context=ctx, parameter_overrides=typed(
-        trainer_node.SCHEMA, {'bag_paths': [str(bag)], 'topic': '/joint_states',
-                              'model_path': str(model_path), 'report': False,
-                              'segments': segments}))
+        trainer_node.SCHEMA, trainer_values))
     executor = executor_node.ExecutorNode(context=ctx, parameter_overrides=typed(
         executor_node.SCHEMA, {'rate_hz': float(args.rate)}))
     client = rclpy.create_node('demo_client', context=ctx)
@@ -124,16 +127,23 @@ def run(args: argparse.Namespace) -> dict:
             raw.append((now, data))
             recorder.write(topic, now, data)
 
-    client.create_subscription(JointTrajectory, topic, on_setpoint, qos.RELIABLE, raw=True)
+    # A recorder must not drop setpoints: a deep reliable queue, as rosbag2 uses.
+    client.create_subscription(JointTrajectory, topic, on_setpoint,
+                               QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE),
+                               raw=True)
     statuses: List[dict] = []
     client.create_subscription(String, '/executor/status',
                                lambda m: statuses.append(json.loads(m.data)), qos.LATCHED)
     goal_pub = client.create_publisher(JointState, '/executor/goal', qos.RELIABLE)
-    spin = MultiThreadedExecutor(num_threads=4, context=ctx)
-    for node in (trainer, executor, client):
-        spin.add_node(node)
-    thread = threading.Thread(target=spin.spin, daemon=True)
-    thread.start()
+    # Each node on its own executor thread, as if in its own process: the executor's ticks
+    # never wait behind training or recording callbacks.
+    spinners = [SingleThreadedExecutor(context=ctx), SingleThreadedExecutor(context=ctx),
+                MultiThreadedExecutor(num_threads=2, context=ctx)]
+    for spinner, node in zip(spinners, (executor, client, trainer)):
+        spinner.add_node(node)
+    threads = [threading.Thread(target=x.spin, daemon=True) for x in spinners]
+    for thread in threads:
+        thread.start()
 
     def call(service: str, timeout: float) -> Trigger.Response:
         cli = client.create_client(Trigger, service)
@@ -184,9 +194,13 @@ def run(args: argparse.Namespace) -> dict:
         wait(lambda: statuses and statuses[-1]['state'] in ('finished', 'stopped'),
              4.0 * tau + 5.0, 'the end of the movement')
         status = statuses[-1]
+        # The status may overtake the last setpoints on their way.
+        wait(lambda: len(raw) >= status['ticks'] - status['early_ticks'], 5.0,
+             'the last setpoints')
     finally:
-        spin.shutdown(timeout_sec=2.0)
-        thread.join(timeout=5.0)
+        for spinner, thread in zip(spinners, threads):
+            spinner.shutdown(timeout_sec=2.0)
+            thread.join(timeout=5.0)
         with lock:
             recorder.close()
         for node in (trainer, executor, client):
