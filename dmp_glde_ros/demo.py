@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> dict:
 
     from dmp_glde_ros.io.bag_writer import BagRecorder
     from dmp_glde_ros.nodes import executor as executor_node, qos, trainer as trainer_node
-    from dmp_glde_ros.nodes.executor_loop import JOINT_OUTPUT_TOPIC
+    from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC
 
     if args.segments.strip() == 'all':
         segments = []

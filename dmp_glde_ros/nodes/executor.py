@@ -17,7 +17,8 @@ from rclpy.exceptions import InvalidParameterValueException, ParameterException
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.executors import SingleThreadedExecutor
 
-from dmp_glde_ros.nodes.executor_loop import EXECUTOR_TYPES, ExecutorNode, SCHEMA
+from dmp_glde_ros.nodes.executor_loop import ExecutorNode
+from dmp_glde_ros.nodes.executor_params import EXECUTOR_TYPES, SCHEMA
 
 __all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor', 'spin']
 

@@ -1,0 +1,62 @@
+"""The executor node's parameters: one schema, declared, validated and documented from here."""
+from __future__ import annotations
+
+from dmp_glde_ros.nodes.params import Kind, ParamSpec
+
+EXECUTOR_TYPES = ('single_threaded', 'events', 'multi_threaded')
+JOINT_OUTPUT_TOPIC = '/joint_trajectory_controller/joint_trajectory'
+POSE_OUTPUT_TOPIC = '~/pose_setpoint'
+JOINT_STATE_TOPIC = '/joint_states'
+POSE_STATE_TOPIC = '/current_pose'
+
+SCHEMA = (
+    ParamSpec('model_path', Kind.STRING, '', 'model file to play (JSON, from the trainer); '
+              're-read at ~/execute when it changed; empty: wait for model_topic'),
+    ParamSpec('model_topic', Kind.STRING, '/trainer/model', "the trainer's latched model "
+              'topic (std_msgs/String JSON); a new model replaces the current one when idle; '
+              'empty: none', read_only=True),
+    ParamSpec('rate_hz', Kind.DOUBLE, 100.0, 'control rate, Hz', 1.0, 5000.0,
+              read_only=True),
+    ParamSpec('output_kind', Kind.STRING, 'auto', 'setpoint message: auto follows the model '
+              '(joint: trajectory_msgs/JointTrajectory; cartesian: geometry_msgs/PoseStamped)',
+              choices=('auto', 'joint_trajectory', 'pose'), read_only=True),
+    ParamSpec('output_mode', Kind.STRING, 'stream', 'stream: one point per tick; trajectory: '
+              'the whole remaining plan at execute and at every goal change',
+              choices=('stream', 'trajectory')),
+    ParamSpec('output_topic', Kind.STRING, '', f'setpoint topic; empty: {JOINT_OUTPUT_TOPIC} '
+              f'for joint models, {POSE_OUTPUT_TOPIC} for Cartesian ones', read_only=True),
+    ParamSpec('goal_topic', Kind.STRING, '~/goal', 'live goals: sensor_msgs/JointState '
+              '(matched by name) for joint models, geometry_msgs/PoseStamped for Cartesian ones',
+              read_only=True),
+    ParamSpec('state_topic', Kind.STRING, '', 'robot state that ~/execute starts from; empty: '
+              f'{JOINT_STATE_TOPIC} (JointState) or {POSE_STATE_TOPIC} (PoseStamped)',
+              read_only=True),
+    ParamSpec('frame_id', Kind.STRING, '', "frame of Cartesian setpoints and goals; empty: "
+              "the model's", read_only=True),
+    ParamSpec('time_scale', Kind.DOUBLE, 1.0, 'multiplies the model duration tau (2: twice '
+              'as slow)', 0.05, 20.0),
+    ParamSpec('position_min', Kind.DOUBLE_ARRAY, [], 'lower position limits, one value or '
+              'one per dimension (rad or m); empty: none'),
+    ParamSpec('position_max', Kind.DOUBLE_ARRAY, [], 'upper position limits; empty: none'),
+    ParamSpec('velocity_max', Kind.DOUBLE_ARRAY, [], 'speed limits (rad/s or m/s); empty: none'),
+    ParamSpec('limit_action', Kind.STRING, 'clamp', 'a setpoint outside the limits is clamped '
+              '(with a warning) or stops the execution with an error',
+              choices=('clamp', 'stop')),
+    ParamSpec('goal_filter_time_constant', Kind.DOUBLE, 0.05, 'time constant of each stage of '
+              'the critically damped goal filter (SCT, IJS), s; 0: off', 0.0, 10.0),
+    ParamSpec('max_duration_ratio', Kind.DOUBLE, 2.0, 'a movement ends at the latest after '
+              'this many (scaled) tau', 1.0, 100.0),
+    ParamSpec('goal_tolerance', Kind.DOUBLE, 1e-3, 'after tau, the movement is finished once '
+              'within this distance of the goal and slower than this per second', 0.0, 1.0),
+    ParamSpec('status_rate_hz', Kind.DOUBLE, 10.0, 'how often ~/status is published while '
+              'executing, Hz', 0.1, 1000.0, read_only=True),
+    ParamSpec('executor_type', Kind.STRING, 'single_threaded', 'rclpy executor that spins the '
+              'node', choices=EXECUTOR_TYPES, read_only=True),
+    ParamSpec('task_parameter', Kind.DOUBLE_ARRAY, [], 'parametric models: task parameter '
+              'the DMP is generated for at ~/execute (a message on task_parameter_topic '
+              "overrides it); empty: the model's stored DMP"),
+    ParamSpec('task_parameter_topic', Kind.STRING, '~/task_parameter', 'task parameters '
+              '(std_msgs/Float64MultiArray), checked on arrival; empty: none', read_only=True),
+    ParamSpec('allow_extrapolation', Kind.BOOL, False, 'accept task parameters outside the '
+              'demonstrated range'),
+)
