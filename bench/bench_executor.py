@@ -169,7 +169,8 @@ t = np.array(ticks) - t0
 k = np.round(t / period)
 err = np.abs(t - k * period) * 1e-3
 steps = k[-1]
-print(json.dumps({'ticks': len(t), 'steps': int(steps), 'delivered': len(t) / steps,
+print(json.dumps({'ticks': len(t), 'steps': int(steps),
+                  'delivered': len(np.unique(k)) / steps,
                   'achieved_rate_hz': len(t) / (t[-1] * 1e-9),
                   'tick_error_p50_us': float(np.percentile(err, 50)),
                   'tick_error_p99_us': float(np.percentile(err, 99))}))

@@ -201,7 +201,8 @@ class TickSchedule:
             'ticks': self.ticks, 'steps': self.steps_done, 'late_ticks': self.late_ticks,
             'early_ticks': self.early_ticks,
             'achieved_rate_hz': self.ticks / elapsed if elapsed > 0 else 0.0,
-            'delivered': self.ticks / expected if expected else 1.0,
+            # Share of due steps that got a tick of their own (a late tick serves several).
+            'delivered': (self.ticks - self.early_ticks) / expected if expected else 1.0,
             'tick_error_p50_us': float(np.percentile(errors, 50)) if n else 0.0,
             'tick_error_p99_us': float(np.percentile(errors, 99)) if n else 0.0,
         }

@@ -414,6 +414,11 @@ class ExecutorNode(Node):
     def _publish_plan(self, plan) -> None:
         times, y, yd, ydd, prog = plan
         y, yd, _ = self._limits.check_plan(y, yd)
+        # The plan ends (practically) at rest; say so exactly: joint_trajectory_controller at
+        # its defaults rejects a trajectory whose last point has any velocity.
+        yd, ydd = yd.copy(), ydd.copy()
+        yd[-1] = 0.0
+        ydd[-1] = 0.0
         self._output_pub.publish(self._trajectory_msg((times, y, yd, ydd, prog)))
 
     def status(self) -> Dict[str, Any]:

@@ -161,6 +161,7 @@ def test_trajectory_mode_replans_when_the_goal_moves(graph_factory, model_file, 
     first = wait_for(lambda: list(g.setpoints), 5.0, 'planned trajectory')[0]
     assert len(first.points) > 100
     np.testing.assert_allclose(first.points[-1].positions, demo.goal, atol=0.01)
+    assert not any(first.points[-1].velocities) and not any(first.points[-1].accelerations)
     new_goal = demo.goal - 0.2
     g.joint_goal(new_goal)
     replan = wait_for(lambda: g.setpoints[1:], 5.0, 'replanned trajectory')[0]
