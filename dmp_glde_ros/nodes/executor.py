@@ -13,12 +13,12 @@ from __future__ import annotations
 import sys
 
 import rclpy
-from rclpy.exceptions import InvalidParameterValueException, ParameterException
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.executors import SingleThreadedExecutor
 
 from dmp_glde_ros.nodes.executor_loop import ExecutorNode
 from dmp_glde_ros.nodes.executor_params import EXECUTOR_TYPES, SCHEMA
+from dmp_glde_ros.nodes.runner import run_node
 
 __all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor', 'spin']
 
@@ -59,28 +59,15 @@ def spin(executor, kind: str, context=None) -> None:
         executor.spin_until_future_complete(never, timeout_sec=0.5)
 
 
+def _spin(node: ExecutorNode) -> None:
+    executor = make_executor(node.executor_type)
+    executor.add_node(node)
+    spin(executor, node.executor_type)
+
+
 def main(args=None) -> int:
     """Entry point of ``ros2 run dmp_glde_ros executor`` (console script ``executor``)."""
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        try:
-            node = ExecutorNode()
-        except (ValueError, ParameterException, InvalidParameterValueException) as exc:
-            rclpy.logging.get_logger('executor').fatal(f'configuration error: {exc}')
-            code = 2
-            return code
-        executor = make_executor(node.executor_type)
-        executor.add_node(node)
-        spin(executor, node.executor_type)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node('executor', ExecutorNode, _spin, args)
 
 
 if __name__ == '__main__':

@@ -27,7 +27,7 @@ from typing import Any, Dict, List, Optional
 
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -39,6 +39,7 @@ from dmp_glde_ros.io import training_job
 from dmp_glde_ros.nodes import params
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
+from dmp_glde_ros.nodes.runner import run_node
 
 NODE_NAME = 'trainer'
 RECORDABLE_TYPES = ('sensor_msgs/msg/JointState', 'geometry_msgs/msg/PoseStamped',
@@ -393,30 +394,15 @@ class TrainerNode(Node):
         super().destroy_node()
 
 
+def _spin(node: Node) -> None:
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    executor.spin()
+
+
 def main(args: Optional[List[str]] = None) -> int:
     """Entry point of the ``trainer`` executable; returns the exit code."""
-    try:
-        rclpy.init(args=args)
-    except Exception as exc:  # e.g. a --params-file that is not valid YAML
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'cannot start: {exc}')
-        return 1
-    node = None
-    code = 0
-    try:
-        node = TrainerNode()
-        executor = MultiThreadedExecutor(num_threads=4)
-        executor.add_node(node)
-        executor.spin()
-    except ValueError as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'configuration error: {exc}')
-        code = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(NODE_NAME, TrainerNode, _spin, args)
 
 
 if __name__ == '__main__':
