@@ -39,6 +39,8 @@ from dmp_glde_ros.core.integration import Integrator  # noqa: E402
 from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
 from dmp_glde_ros.core.training import OptimizationSettings, optimize_lds, train  # noqa: E402
 
+# The authors' code cannot run here (it is not ours to vendor); these are the timings issue 3
+# states were measured with it on this kind of machine. Ratios against them are labelled so.
 AUTHORS_SECONDS_PER_OPTIMIZATION = 1.6
 AUTHORS_SECONDS_FIG3 = 8 * 60.0
 
@@ -104,7 +106,8 @@ def main() -> int:
 
     mp_seconds = seconds.get('movement_primitives DMP.imitate')
     print(f'demo: stulp09compact/traj000, {demo.n_dims} dims, {demo.n_samples} steps; '
-          f'median of {args.repeats}; ratios from wall times')
+          f'median of {args.repeats}; ratios from wall times; the authors\' 1.6 s and 8 min '
+          'are the figures stated in issue 3, not measured in this run')
     print(f'{"case":36} {"wall ms":>8} {"cpu ms":>8} {"authors 1.6 s / ours":>21} '
           f'{"ours / mp fit":>14}')
     rows = {}

@@ -405,8 +405,10 @@ class Dmp:
         else:
             s_next = min(state.phase + dt / tau, 1.0)
             if f is Formulation.KUL:
-                v_next = float(systems.logistic_advance(state.gating, dt, tau, KUL_GATING_RATE,
-                                                        KUL_GATING_CAPACITY))
+                # The gating depends on time alone, and stepping the logistic from v near its
+                # capacity loses digits (K - v ~ 1e-6): evaluate the closed form at t_next.
+                v_next = float(systems.logistic_solution(t_next, tau, KUL_GATING_RATE,
+                                                         KUL_GATING_CAPACITY))
                 decay = np.exp(-lds.goal_rate * dt / tau)
                 p_next = 1.0 - (1.0 - state.progress) * decay
                 # KUL's delayed goal follows the goal exponentially: continuous under goal jumps.

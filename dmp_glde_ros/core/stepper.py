@@ -360,7 +360,8 @@ def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> Tuple[float, float
     if dot < 0.0:
         x1, y1, z1, w1, dot = -x1, -y1, -z1, -w1, -dot
     if dot > 0.9995:
-        # Nearly parallel: linear interpolation (then normalization) is exact to rounding.
+        # Nearly parallel (under 1.8 deg apart): normalized linear interpolation, within 1e-6 rad
+        # of slerp, avoids dividing by sin(theta) -> 0.
         a, b = 1.0 - fraction, fraction
     else:
         theta = math.acos(dot)

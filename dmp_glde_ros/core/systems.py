@@ -50,8 +50,14 @@ def logistic_rhs(x, tau, rate, capacity):
 
 
 def logistic_solution(t, tau, rate, capacity, x0=1.0):
-    """x(t) = K / (1 + (K/x0 - 1) exp(r t / tau)) for 0 < x0 < K: decays from x0 to 0."""
-    return capacity / (1.0 + (capacity / x0 - 1.0) * np.exp(rate * np.asarray(t) / tau))
+    """x(t) = K / (1 + (K/x0 - 1) exp(r t / tau)) for 0 < x0 < K: decays from x0 to 0.
+
+    Written as K x0 / (x0 + (K - x0) exp(r t / tau)): K/x0 - 1 is about 1e-6 for the KUL
+    gating, and forming it loses six digits, which repeated online steps would accumulate.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    growth = np.exp(rate * np.asarray(t) / tau)
+    return capacity * x0 / (x0 + (capacity - x0) * growth)
 
 
 def logistic_advance(x, dt, tau, rate, capacity):

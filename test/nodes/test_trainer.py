@@ -128,9 +128,9 @@ def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
     assert all(d['bag'] == JOINT_BAG for d in record['demonstrations'])
     assert record['segments'] == [0, 1, 2]
     assert len(record['position_rmse']) == 3
-    # Three different reaches (up to 1.3 rad) share one forcing term: a compromise, but a
-    # broken pipeline (wrong tau, start or goal) is off by much more.
-    assert max(record['position_rmse']) < 0.6
+    # Three different reaches (up to 1.3 rad) share one forcing term: a compromise (measured
+    # 0.04-0.07 rad), but a broken pipeline (wrong tau, start or goal) is off by much more.
+    assert max(record['position_rmse']) < 0.15
     assert record['optimization']['optimized'] is True
     assert ' -> ' in reply.message
     assert (tmp_path / 'model.report.png').stat().st_size > 10_000
