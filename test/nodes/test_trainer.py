@@ -112,7 +112,8 @@ def graph(tmp_path):
 
 
 def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
-    graph.set(report=True)
+    # The full default optimization (25 x 10): a few updates leave the LDS far from converged.
+    graph.set(report=True, n_updates=25, n_samples=10)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 3 demonstration(s)' in reply.message
