@@ -26,6 +26,10 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.xml')),
+    ] + [
+        # The sample bags, so the installed configs and the demo have something to train on.
+        (os.path.join('share', package_name, bag), glob(os.path.join(bag, '*')))
+        for bag in sorted(glob('bags/*_demos'))
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'rosbags'],
     zip_safe=True,

@@ -1,6 +1,8 @@
 # Parameters of the trainer node:  trainer --ros-args --params-file config/trainer.yaml
 # (installed: share/dmp_glde_ros/config/trainer.yaml). Paths are relative to the working
-# directory. Empty lists (joint_names, segments, windows) are left out: they mean "all".
+# directory: bags/joint_demos is the sample bag of the repository root; an install has it in
+# share/dmp_glde_ros/bags/joint_demos (-p "bag_paths:=[<that path>]").
+# Empty lists (joint_names, segments, windows) are left out: they mean "all".
 trainer:
   ros__parameters:
     bag_paths: [bags/joint_demos]

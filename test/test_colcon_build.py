@@ -30,6 +30,8 @@ def test_package_and_executables_resolve_like_ros2_run(colcon_install):
             path = os.path.join(lib, exe)
             assert os.path.isfile(path) and os.access(path, os.X_OK), path
         assert os.listdir(os.path.join(share, 'config')), 'config files are installed'
+        for bag in ('joint_demos', 'cartesian_demos'):
+            assert os.path.isfile(os.path.join(share, 'bags', bag, 'metadata.yaml')), bag
     finally:
         if old is None:
             os.environ.pop('AMENT_PREFIX_PATH', None)

@@ -89,7 +89,7 @@ def run_fit(args: argparse.Namespace) -> int:
                  f'{fit.cost_after:.4g}')
     print(f'wrote {args.out}: {formulation.value} {"decoupled" if args.decoupled else "coupled"}'
           f', {demo.n_dims} dims, tau {dmp.tau:.3f} s, position RMSE '
-          f'{report.position_rmse:.5f} m{extra}')
+          f'{report.position_rmse:.5f} {"rad" if model.space is Space.JOINT else "m"}{extra}')
     return 0
 
 

@@ -171,6 +171,9 @@ def load_demonstrations(config: TrainingConfig) -> Demonstrations:
 
     if not config.bag_paths:
         raise ValueError('bag_paths is empty; give at least one bag to train from')
+    empty = [i for i, path in enumerate(config.bag_paths) if not path.strip()]
+    if empty:
+        raise ValueError(f'bag_paths entry {empty[0]} is an empty string')
     args = config.bag_arguments()
     found: List[Trajectory] = []
     sources: List[Dict[str, Any]] = []

@@ -117,12 +117,29 @@ class ParamSpec:
 
 
 def declare(node: Node, schema: Sequence[ParamSpec]) -> None:
-    """Declare every parameter of ``schema`` on ``node`` (overrides from --params-file apply)."""
+    """Declare every parameter of ``schema`` on ``node`` (overrides from --params-file apply).
+
+    Overrides that name no parameter of the schema (a typo in a params file) are logged as a
+    warning rather than silently ignored.
+    """
     for spec in schema:
         empty_array = isinstance(spec.default, (list, tuple)) and len(spec.default) == 0
-        # An empty list has no type of its own in rclpy: declare the type, default in read().
-        value = spec.kind.value if empty_array else spec.default
-        node.declare_parameter(spec.name, value, spec.descriptor())
+        if not empty_array:
+            node.declare_parameter(spec.name, spec.default, spec.descriptor())
+            continue
+        # An empty list has no type of its own in rclpy: declare the type, then give it a typed
+        # empty value unless an override did, so that get/list/dump services can read it.
+        node.declare_parameter(spec.name, spec.kind.value, spec.descriptor())
+        try:
+            node.get_parameter(spec.name)
+        except ParameterUninitializedException:
+            node.set_parameters([Parameter(spec.name, spec.kind.value, [])])
+    names = {spec.name for spec in schema}
+    unknown = sorted(n for n in getattr(node, '_parameter_overrides', {})
+                     if n not in names and n != 'use_sim_time')
+    if unknown:
+        node.get_logger().warning(f'ignoring unknown parameter(s) {unknown}; known: '
+                                  f'{sorted(names)}')
 
 
 def read(node: Node, schema: Iterable[ParamSpec]) -> Dict[str, Any]:

@@ -42,6 +42,11 @@ def run_node(name: str, make_node: Callable[[], Node],
         return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # A SIGTERM shut the context down while the executor was inside a wait: rclpy then
+        # raises RCLError ('context is not valid') instead of ExternalShutdownException.
     finally:
         if node is not None:
             node.destroy_node()

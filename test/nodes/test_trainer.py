@@ -208,7 +208,8 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
 
 
 def test_second_train_while_one_runs_is_refused(graph):
-    graph.set(n_updates=30, n_samples=10)
+    # Long enough (about a second) that the second call surely lands while the first runs.
+    graph.set(n_updates=200, n_samples=60)
     events = []
     graph.client.create_subscription(String, '/trainer/progress',
                                      lambda m: events.append(json.loads(m.data)), RELIABLE)
@@ -228,7 +229,7 @@ def test_second_train_while_one_runs_is_refused(graph):
     stages = [e.get('stage') for e in events]
     assert stages[0] == 'loading' and stages[-1] == 'done'
     updates = [e for e in events if 'update' in e]
-    assert [e['update'] for e in updates] == list(range(31))  # 30 updates + final mean
+    assert [e['update'] for e in updates] == list(range(201))  # 200 updates + final mean
     assert all(np.isfinite(e['cost']) for e in updates)
 
 

@@ -1,0 +1,64 @@
+"""The parameter schema on a real node: empty-list defaults are readable, typos are reported,
+and nodes start without optional parameters (e.g. a trainer with no bags yet)."""
+from __future__ import annotations
+
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.parameter import Parameter
+
+from dmp_glde_ros.nodes import params
+from dmp_glde_ros.nodes.params import Kind, ParamSpec
+
+SCHEMA = [ParamSpec('names', Kind.STRING_ARRAY, [], 'names'),
+          ParamSpec('limits', Kind.DOUBLE_ARRAY, [], 'limits', minimum=0.0),
+          ParamSpec('rate_hz', Kind.DOUBLE, 100.0, 'rate', 1.0, 2000.0)]
+
+
+@pytest.fixture
+def context():
+    ctx = Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.shutdown(context=ctx)
+
+
+def test_empty_list_defaults_are_readable_by_the_parameter_services(context):
+    node = rclpy.create_node('params_test', context=context)
+    try:
+        params.declare(node, SCHEMA)
+        params.install_validation(node, SCHEMA)
+        # What `ros2 param get/dump` read: every declared parameter has a typed value.
+        values = {p.name: (p.type_, p.value) for p in node.get_parameters(['names', 'limits'])}
+        assert values == {'names': (Parameter.Type.STRING_ARRAY, []),
+                          'limits': (Parameter.Type.DOUBLE_ARRAY, [])}
+        assert params.read(node, SCHEMA) == {'names': [], 'limits': [], 'rate_hz': 100.0}
+        ok = node.set_parameters([Parameter('limits', Parameter.Type.DOUBLE_ARRAY, [1.5])])
+        assert ok[0].successful
+        bad = node.set_parameters([Parameter('limits', Parameter.Type.DOUBLE_ARRAY, [-1.0])])
+        assert not bad[0].successful and 'limits' in bad[0].reason
+    finally:
+        node.destroy_node()
+
+
+def test_overrides_win_and_unknown_ones_are_reported(context, capfd):
+    node = rclpy.create_node('params_test', context=context, parameter_overrides=[
+        Parameter('names', Parameter.Type.STRING_ARRAY, ['a', 'b']),
+        Parameter('rate_hzz', Parameter.Type.DOUBLE, 5.0)])
+    try:
+        params.declare(node, SCHEMA)
+        assert params.read(node, SCHEMA)['names'] == ['a', 'b']
+    finally:
+        node.destroy_node()
+    err = capfd.readouterr().err
+    assert 'unknown parameter' in err and 'rate_hzz' in err
+
+
+def test_trainer_starts_without_bags(context):
+    from dmp_glde_ros.nodes.trainer import TrainerNode
+
+    node = TrainerNode(context=context)
+    try:
+        assert node.get_parameter('bag_paths').value == []
+    finally:
+        node.destroy_node()
