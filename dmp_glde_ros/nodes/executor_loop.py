@@ -258,17 +258,27 @@ class ExecutorNode(Node):
         if self.measured is not None:
             start, origin, velocity = self.measured.copy(), 'the measured state', None
         elif restart:
-            start, origin = self.stepper.position.copy(), 'the current setpoint'
-            velocity = self.stepper.velocity.copy()
+            start, origin = self._limits.sent_position.copy(), 'the current setpoint'
+            velocity = self._limits.sent_velocity.copy()
         else:
             start, origin, velocity = source.start.copy(), "the model's start", None
             self.get_logger().warning(f'no robot state on {self._state_sub.topic_name} yet: '
                                       "starting from the model's start")
         goal = source.goal if self.goal is None else self.goal
+        new_limits = SetpointLimits(limits, n, model.names)
+        # Clamping would make the first setpoint jump to the bound (or aim at a goal it can
+        # never reach): refuse instead, whatever limit_action says.
+        for what, where, vector in (('start', origin, start), ('goal', '', goal)):
+            problem = new_limits.outside(vector)
+            if problem:
+                raise ValueError(f'the {what}{" (" + where + ")" if where else ""} is outside '
+                                 f'the position limits: {problem}; move it inside or widen '
+                                 'position_min/position_max')
         dmp = source.with_tau(source.tau * cfg['time_scale'])
         stepper = OnlineStepper(dmp, self.period, cfg['goal_filter_time_constant'])
         stepper.reset(start, goal, velocity)
-        self._limits = SetpointLimits(limits, n, model.names)
+        self._limits = new_limits
+        self._limits.reset(stepper.position, stepper.velocity)
         orientation = None
         if self._kind == 'pose':
             q0 = (self.measured_orientation if self.measured_orientation is not None
@@ -282,7 +292,7 @@ class ExecutorNode(Node):
                      'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
         n_plan = int(math.ceil(self._run['end'] / self.period - 1e-9))
         plan = stepper.plan(n_plan)
-        _, _, problem = self._limits.check_plan(plan[1], plan[2])
+        problem = self._limits.check_plan(plan[1], plan[2], plan[3], self.period)[3]
         if problem and limits.action.value == 'stop':
             raise ValueError(f'the planned movement violates the limits: {problem}')
         self.stepper, self.orientation = stepper, orientation
@@ -328,7 +338,8 @@ class ExecutorNode(Node):
             stepper.step()
             if orientation is not None:
                 orientation.step()
-        position, velocity, problem = self._limits.check(stepper.position, stepper.velocity)
+        position, velocity, acceleration, problem = self._limits.check(
+            stepper.position, stepper.velocity, stepper.acceleration, steps * self.period)
         if problem is not None:
             if self._limits.limits.action.value == 'stop':
                 self._finish('stopped', f'limit violated at t = {stepper.time:.3f} s: {problem}')
@@ -338,15 +349,16 @@ class ExecutorNode(Node):
             self.clamped_ticks += 1
             self.get_logger().warning(f'setpoint clamped: {problem}', throttle_duration_sec=1.0)
         if self._run['mode'] == 'stream':
-            self._publish_setpoint(position, velocity, stepper.acceleration)
+            self._publish_setpoint(position, velocity, acceleration)
         elif self._replan:
             self._replan = False
             remaining = int(math.ceil((self._run['end'] - stepper.time) / self.period - 1e-9))
             self._publish_plan(stepper.plan(max(remaining, 1)))
         t = stepper.time
         if t >= self._run['tau']:
-            error = float(np.linalg.norm(stepper.position - stepper.goal))
-            speed = float(np.linalg.norm(stepper.velocity))
+            # Judge what was sent (limits may hold it back from the DMP's state).
+            error = float(np.linalg.norm(self._limits.sent_position - stepper.goal))
+            speed = float(np.linalg.norm(self._limits.sent_velocity))
             if (error <= self._run['tol'] and speed <= self._run['tol']) \
                     or t >= self._run['end']:
                 self._finish('finished', f'finished at t = {t:.3f} s, {error:.3g} from the goal')
@@ -365,18 +377,19 @@ class ExecutorNode(Node):
     def _hold(self) -> None:
         """Command the current setpoint at rest (after ~/stop or a limit stop)."""
         zeros = np.zeros(self.stepper.n_dims)
+        held = self._limits.sent_position.copy()
         if self._kind == 'pose':
-            self._publish_setpoint(self.stepper.position, zeros, zeros)
+            self._publish_setpoint(held, zeros, zeros)
         else:
             self._output_pub.publish(build_joint_trajectory(
-                self.model.names, [self.period], self.stepper.position[None, :], zeros[None, :],
+                self.model.names, [self.period], held[None, :], zeros[None, :],
                 zeros[None, :]))
 
     def _finish(self, state: str, message: str) -> None:
         self._timer.cancel()
         self.state = state
         self.message = message
-        self.final_error = float(np.linalg.norm(self.stepper.position - self.stepper.goal))
+        self.final_error = float(np.linalg.norm(self._limits.sent_position - self.stepper.goal))
         self.get_logger().info(message)
         self._publish_status()
         if self.pending_model is not None:
@@ -413,7 +426,7 @@ class ExecutorNode(Node):
 
     def _publish_plan(self, plan) -> None:
         times, y, yd, ydd, prog = plan
-        y, yd, _ = self._limits.check_plan(y, yd)
+        y, yd, ydd, _ = self._limits.check_plan(y, yd, ydd, self.period)
         # The plan ends (practically) at rest; say so exactly: joint_trajectory_controller at
         # its defaults rejects a trajectory whose last point has any velocity.
         yd, ydd = yd.copy(), ydd.copy()
@@ -434,7 +447,8 @@ class ExecutorNode(Node):
         if st is not None:
             out.update({'time': st.time, 'phase': st.phase, 'tau': st.dmp.tau,
                         'progress': float(st.progress.mean()),
-                        'position': st.position.tolist(), 'goal': st.goal.tolist(),
+                        'position': self._limits.sent_position.tolist(),
+                        'goal': st.goal.tolist(),
                         'final_error': self.final_error})
             out.update(self.schedule.stats())
         return out

@@ -50,18 +50,69 @@ def test_limits_from_parameter_lists():
 def test_clamp_and_stop():
     names = ('a', 'b')
     clamp = SetpointLimits(Limits.from_lists([-1.0], [1.0], [0.5], 2, 'clamp'), 2, names)
-    y, yd, problem = clamp.check(np.array([1.5, 0.0]), np.array([0.1, -0.9]))
-    np.testing.assert_array_equal(y, [1.0, 0.0])
-    np.testing.assert_array_equal(yd, [0.1, -0.5])
+    clamp.reset(np.array([0.9, 0.0]), np.zeros(2))
+    acc = np.array([3.0, 4.0])
+    y, yd, ydd, problem = clamp.check(np.array([1.5, -0.09]), np.array([0.1, -0.9]), acc, 0.1)
+    # a: held at its bound after a step of 0.05 (<= 0.5 * 0.1); b: rate-limited to -0.05.
+    np.testing.assert_allclose(y, [0.95, -0.05])
+    np.testing.assert_allclose(yd, [0.5, -0.5])
+    np.testing.assert_allclose(ydd, [5.0, -5.0])
     assert 'a position 1.5' in problem and 'b velocity -0.9' in problem
-    inside = np.array([0.2, 0.3])
-    y, yd, problem = clamp.check(inside, inside)
-    assert problem is None and y is inside
+    y, yd, ydd, _ = clamp.check(np.array([1.5, -0.09]), np.array([0.1, -0.4]), acc, 0.1)
+    np.testing.assert_allclose(y, [1.0, -0.09])
+    np.testing.assert_allclose(yd, [0.5, -0.4])  # b caught up: the DMP's own state again
+    y, yd, ydd, _ = clamp.check(np.array([1.5, -0.1]), np.array([0.1, -0.1]), acc, 0.1)
+    np.testing.assert_allclose(y, [1.0, -0.1])
+    np.testing.assert_allclose(yd, [0.0, -0.1])  # a held at the bound: at rest there
+    np.testing.assert_allclose(ydd, [-5.0, 4.0])
+    np.testing.assert_allclose(clamp.sent_position, y)
+    inside = np.array([0.98, -0.1])
+    slow = np.array([-0.2, -0.1])
+    y, yd, ydd, problem = clamp.check(inside, slow, acc, 0.1)
+    # Back inside: a's step (from the bound, not the DMP's) sets its velocity once more.
+    assert problem is None
+    np.testing.assert_allclose(yd, [-0.2, -0.1])
+    y, yd, ydd, problem = clamp.check(inside, slow, acc, 0.1)
+    assert problem is None and y is inside and ydd is acc
+    assert clamp.outside([0.0, 1.2]) == 'b 1.2 outside [-1, 1]'
+    assert clamp.outside([0.0, 0.0]) is None
     stop = SetpointLimits(Limits.from_lists([-1.0], [1.0], [], 2, 'stop'), 2, names)
-    y, _, problem = stop.check(np.array([0.0, -2.0]), np.zeros(2))
+    y, _, _, problem = stop.check(np.array([0.0, -2.0]), np.zeros(2), acc, 0.1)
     assert 'b position -2' in problem
     np.testing.assert_array_equal(y, [0.0, -2.0])
     plan = np.zeros((5, 2))
     plan[3, 1] = 3.0
-    _, _, problem = stop.check_plan(plan, np.zeros((5, 2)))
+    _, _, _, problem = stop.check_plan(plan, np.zeros((5, 2)), np.zeros((5, 2)), 0.1)
     assert problem.startswith('planned point 3')
+
+
+def test_velocity_clamp_rate_limits_the_position():
+    """A fast ramp under velocity_max: every step is at most v_max dt, the velocity sent is
+    the step taken / dt, and the output catches up with the DMP once it stops."""
+    dt, vmax = 0.002, 0.1
+    lim = SetpointLimits(Limits.from_lists([], [], [vmax], 1, 'clamp'), 1)
+    lim.reset(np.zeros(1), np.zeros(1))
+    ramp = np.minimum(np.arange(1, 3001) * dt * 1.3, 0.2)[:, None]  # 1.3 rad/s up to 0.2
+    speed = np.where(ramp < 0.2, 1.3, 0.0)
+    sent, vel = [], []
+    for n, (y, v) in enumerate(zip(ramp, speed)):
+        steps = 3 if n % 50 == 0 else 1  # late ticks take several periods at once
+        out = lim.check(y, v, np.zeros(1), steps * dt)
+        sent.append(out[0][0])
+        vel.append(out[1][0] * steps * dt)
+    steps_taken = np.diff(np.concatenate([[0.0], sent]))
+    assert np.all(np.abs(steps_taken) <= vmax * 3 * dt + 1e-15)
+    np.testing.assert_allclose(steps_taken, vel, atol=1e-15)
+    assert sent[-1] == 0.2
+
+
+def test_limited_plan_is_rate_limited_too():
+    dt = 0.01
+    lim = SetpointLimits(Limits.from_lists([-1.0], [0.15], [1.0], 1, 'clamp'), 1)
+    lim.reset(np.zeros(1), np.zeros(1))
+    y = np.linspace(0.02, 0.4, 20)[:, None]
+    out_y, out_v, _, problem = lim.check_plan(y, np.full_like(y, 2.0), np.zeros_like(y), dt)
+    assert problem.startswith('planned point 0')
+    assert np.all(np.abs(np.diff(out_y[:, 0], prepend=0.0)) <= 1.0 * dt + 1e-15)
+    assert out_y.max() == 0.15 and out_v[-1, 0] == 0.0
+    np.testing.assert_array_equal(lim.sent_position, [0.0])

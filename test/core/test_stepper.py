@@ -219,6 +219,7 @@ def test_the_tick_path_does_not_allocate(dmps):
     """Stepping and writing the setpoint into its serialized template keep no memory."""
     import tracemalloc
 
+    from dmp_glde_ros.core.execution import Limits, SetpointLimits
     from msg_adapters.setpoints import JointSetpointBuilder
 
     dmp = dmps[Formulation.SCT]
@@ -226,14 +227,21 @@ def test_the_tick_path_does_not_allocate(dmps):
     stepper.reset(dmp.start, dmp.goal)
     stepper.set_goal(dmp.goal + 0.1)
     builder = JointSetpointBuilder([f'j{i}' for i in range(7)], 0.002)
-    for _ in range(10):
+    limits = SetpointLimits(Limits.from_lists([-50.0], [50.0], [100.0], 7, 'clamp'), 7)
+    limits.reset(stepper.position, stepper.velocity)
+
+    def tick():
         stepper.step()
-        builder.update_serialized(stepper.position, stepper.velocity, stepper.acceleration)
+        y, yd, ydd, _ = limits.check(stepper.position, stepper.velocity,
+                                     stepper.acceleration, 0.002)
+        builder.update_serialized(y, yd, ydd)
+
+    for _ in range(10):
+        tick()
     tracemalloc.start()
     before, _ = tracemalloc.get_traced_memory()
     for _ in range(500):
-        stepper.step()
-        builder.update_serialized(stepper.position, stepper.velocity, stepper.acceleration)
+        tick()
     after, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert after - before < 2000

@@ -140,18 +140,76 @@ def test_execute_without_model_and_with_a_bad_model_file(graph_factory, tmp_path
 
 
 def test_limits_clamp_or_stop(graph_factory, model_file, demo):
-    lo = float(np.min(demo.positions[:, 0])) + 0.1
-    g = graph_factory(model_path=model_file, position_min=[lo, -10.0, -10.0, -10.0, -10.0,
-                                                          -10.0, -10.0])
+    # The demonstration is monotone (start and goal bound it), so speed is what gets limited.
+    g = graph_factory(model_path=model_file, velocity_max=[1.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0])
     assert g.call('execute').success
     status = g.wait_state('finished', timeout=15.0)
     assert status['clamped_ticks'] > 0
-    assert g.positions()[:, 0].min() >= lo
+    assert np.abs(np.diff(g.positions()[:, 0])).max() <= 1.0 * 0.01 * 5 + 1e-9
     from rclpy.parameter import Parameter
     g.node.set_parameters([Parameter('limit_action', value='stop')])
     reply = g.call('execute')
     assert not reply.success and 'joint1' in reply.message
     assert g.status()['state'] == 'finished'
+
+
+def test_velocity_clamp_limits_the_motion_and_status_reports_what_was_sent(graph_factory,
+                                                                          model_file, demo):
+    """velocity_max 0.1 with clamp: positions move at most 0.1 rad/s (the demo: 1.3 rad/s),
+    the velocity sent is the step taken / dt, and ~/status judges the setpoints sent."""
+    g = graph_factory(model_path=model_file, velocity_max=[0.1], rate_hz=100.0)
+    assert g.call('execute').success
+    status = g.wait_state('finished', timeout=15.0)
+    g.wait_setpoints(status['ticks'] - status['early_ticks'])
+    y = g.positions()
+    v = np.array([list(m.points[0].velocities) for m in g.setpoints])
+    assert status['clamped_ticks'] > 0
+    assert np.abs(v).max() <= 0.1 + 1e-9
+    elapsed = status['steps'] * 0.01
+    travel = np.abs(np.diff(np.vstack([demo.start, y]), axis=0)).sum(axis=0)
+    assert np.all(travel <= 0.1 * elapsed + 1e-9), travel
+    # Each step is an exact whole number of periods at the velocity sent.
+    dy = np.diff(y, axis=0)[:, 0]
+    periods = dy / (v[1:, 0] * 0.01)
+    moving = np.abs(v[1:, 0]) >= 0.1 - 1e-12  # limited ticks
+    np.testing.assert_allclose(periods[moving], np.round(periods[moving]), atol=1e-6)
+    # Joint 1 needs 0.9 rad at <= 0.1 rad/s: the movement ends (max duration) far from the
+    # goal, and ~/status says so about what was sent.
+    np.testing.assert_allclose(status['position'], y[-1], atol=1e-12)
+    assert status['final_error'] > 0.5
+    assert float(status['message'].split(', ')[1].split()[0]) > 0.5
+
+
+def test_start_or_goal_outside_the_position_limits_is_refused(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file, position_min=[5.0], position_max=[6.0])
+    reply = g.call('execute')
+    assert not reply.success
+    assert 'start' in reply.message and 'joint1' in reply.message and 'outside' in reply.message
+    assert not g.setpoints and g.node.state == 'idle'
+    from rclpy.parameter import Parameter
+    lo = [float(v) - 0.01 for v in demo.start]
+    hi = [float(v) + 0.01 for v in demo.start]
+    g.node.set_parameters([Parameter('position_min', value=lo),
+                           Parameter('position_max', value=hi)])
+    reply = g.call('execute')
+    assert not reply.success and 'goal' in reply.message and 'joint1' in reply.message
+
+
+def test_a_joint_held_at_a_limit_is_not_reported_at_the_goal(graph_factory, model_file, demo):
+    """A live goal beyond a limit (clamp): the joint is held at the bound, and ~/status and
+    the finished message give the distance of what was sent, not of the DMP's state."""
+    hi = float(demo.goal[0]) + 0.05
+    g = graph_factory(model_path=model_file, time_scale=2.0,
+                      position_max=[hi] + [10.0] * 6)
+    g.wait_subscribers(g.goal_pub)
+    assert g.call('execute').success
+    goal = demo.goal.copy()
+    goal[0] = hi + 0.3
+    g.joint_goal(goal)
+    status = g.wait_state('finished', timeout=15.0)
+    assert status['position'][0] == hi
+    assert status['final_error'] == pytest.approx(0.3, abs=1e-3)
+    assert 'finished' in status['message'] and '0.3 from the goal' in status['message']
 
 
 def test_trajectory_mode_replans_when_the_goal_moves(graph_factory, model_file, demo):
