@@ -224,10 +224,13 @@ def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:
     ValueError
         If the frame differs, a value is NaN/inf, or the quaternion has zero norm.
     """
-    from msg_adapters.pose import pose_stamped_to_arrays
-
-    position, quaternion, frame = pose_stamped_to_arrays(msg)
-    frame = frame.lstrip('/')
+    # The fields are read here rather than through msg_adapters.pose, which imports
+    # core.preprocessing and scipy.signal: this runs in goal and state callbacks of the
+    # executor, where a first-time import would stall the control loop (~0.8 s measured).
+    p, o = msg.pose.position, msg.pose.orientation
+    position = np.array((p.x, p.y, p.z), dtype=float)
+    quaternion = np.array((o.x, o.y, o.z, o.w), dtype=float)
+    frame = str(msg.header.frame_id).lstrip('/')
     if frame and frame != frame_id.lstrip('/'):
         raise ValueError(f'goal is in frame {frame!r}, the model moves in {frame_id!r}')
     if not (np.all(np.isfinite(position)) and np.all(np.isfinite(quaternion))):

@@ -6,11 +6,18 @@ import math
 import time
 from typing import Any, Dict, Optional
 
+# Every message type a callback may touch is imported with the node, never in a callback:
+# a first import inside the tick, a goal or a state callback stalls the control loop.
+from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.stamps)
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
 import numpy as np
 from rclpy.clock import Clock, ClockType
+from sensor_msgs.msg import JointState
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory
 
 from dmp_glde_ros.core import model_io, parametric
 from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
@@ -135,12 +142,8 @@ class ExecutorNode(Node):
                 if handle is not None:
                     (self.destroy_publisher if handle is self._output_pub
                      else self.destroy_subscription)(handle)
-            if kind == 'pose':
-                from geometry_msgs.msg import PoseStamped as OutType
-                from geometry_msgs.msg import PoseStamped as StateType
-            else:
-                from sensor_msgs.msg import JointState as StateType
-                from trajectory_msgs.msg import JointTrajectory as OutType
+            OutType, StateType = ((PoseStamped, PoseStamped) if kind == 'pose'
+                                  else (JointTrajectory, JointState))
             out_topic = cfg['output_topic'] or (POSE_OUTPUT_TOPIC if kind == 'pose'
                                                 else JOINT_OUTPUT_TOPIC)
             state_topic = cfg['state_topic'] or (POSE_STATE_TOPIC if kind == 'pose'
@@ -151,6 +154,8 @@ class ExecutorNode(Node):
             self._state_sub = self.create_subscription(StateType, state_topic, self._on_state,
                                                        qos.SENSOR)
             self._kind = kind
+        # The preview publisher now: creating it loads its type support (a first import).
+        self._preview_pub(Path if kind == 'pose' else JointTrajectory)
         same_robot = (self.model is not None and model.names == self.model.names
                       and kind == self._kind_of_model)
         self.model = model
@@ -411,15 +416,11 @@ class ExecutorNode(Node):
 
     def _publish_preview(self, plan) -> None:
         if self._kind == 'pose':
-            from nav_msgs.msg import Path
-
             follower = self.orientation if self.orientation is not None else None
             times, y, _, _, prog = plan
             quats = None if follower is None else np.array([follower.at(p) for p in prog])
             self._preview_pub(Path).publish(build_path(y, quats, self.frame_id, times=times))
         else:
-            from trajectory_msgs.msg import JointTrajectory
-
             times, y, yd, ydd, _ = plan
             self._preview_pub(JointTrajectory).publish(
                 build_joint_trajectory(self.model.names, times, y, yd, ydd))

@@ -79,3 +79,56 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
         assert preview.header.frame_id == 'base_link' and len(preview.poses) > 100
     finally:
         g.close()
+
+
+_NO_IMPORTS_SCRIPT = r'''
+import sys
+sys.path.insert(0, sys.argv[2])
+import numpy as np
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rclpy.context import Context
+from rclpy.parameter import Parameter
+from std_srvs.srv import Trigger
+from dmp_glde_ros.nodes.executor import ExecutorNode
+
+ctx = Context()
+rclpy.init(context=ctx)
+node = ExecutorNode(context=ctx, parameter_overrides=[
+    Parameter('model_path', value=sys.argv[1]), Parameter('rate_hz', value=500.0)])
+msg = PoseStamped()
+msg.header.frame_id = node.frame_id
+start, goal = node.model.dmp.start, node.model.dmp.goal
+before = set(sys.modules)
+for target in (start, goal + 0.01):  # a state, execute, a goal, ticks (called directly)
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, target)
+    msg.pose.orientation.w = 1.0
+    if target is start:
+        node._on_state(msg)
+        reply = node._on_execute(Trigger.Request(), Trigger.Response())
+        assert reply.success, reply.message
+    else:
+        node._on_goal(msg)
+for _ in range(20):
+    node._tick()
+new = sorted(set(sys.modules) - before)
+assert node.rejected_goals == 0 and node.measured is not None
+print('NEW', ' '.join(new))
+node.destroy_node()
+rclpy.shutdown(context=ctx)
+'''
+
+
+def test_cartesian_callbacks_import_nothing(demo, tmp_path):
+    """The first state, goal and tick of a Cartesian model import no module: a first import
+    in a callback stalled the 500 Hz loop ~0.8 s (msg_adapters.pose -> scipy.signal), then
+    jumped. Run in a fresh interpreter so nothing is preloaded by other tests."""
+    import subprocess
+
+    path = write_model(cartesian_model(demo), tmp_path / 'cart.json')
+    repo = str(Path(__file__).resolve().parents[2])
+    result = subprocess.run([sys.executable, '-c', _NO_IMPORTS_SCRIPT, path, repo],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    line = [x for x in result.stdout.splitlines() if x.startswith('NEW')][-1]
+    assert line.split()[1:] == [], line
