@@ -65,3 +65,20 @@ def test_executor_yaml_matches_the_schema():
     for name, value in values.items():
         assert name in specs, f'executor.yaml sets undeclared parameter {name!r}'
         specs[name].check(value)
+
+
+def test_launch_file_keeps_the_auto_defaults_of_executor_yaml():
+    """An inline <param> must not replace a '' (follow the model) default of executor.yaml
+    with a fixed value: output_topic fixed to the joint controller sent Cartesian setpoints
+    there too."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, '..', 'config', 'executor.yaml'), encoding='utf-8') as f:
+        values = yaml.safe_load(f)['executor']['ros__parameters']
+    root = ET.parse(os.path.join(here, '..', 'launch', LAUNCH)).getroot()
+    args = {a.get('name'): a.get('default') for a in root.findall('arg')}
+    executor = [n for n in root.findall('node') if n.get('exec') == 'executor'][0]
+    for param in executor.findall('param'):
+        name = param.get('name')
+        if name and values.get(name) == '':
+            value = _resolve(param.get('value'), args, lambda pkg: '')
+            assert value == '', f'the launch file fixes {name} to {value!r}'
