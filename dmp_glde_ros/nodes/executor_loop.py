@@ -70,6 +70,7 @@ class ExecutorNode(Node):
         self._builder: Any = None
         self._limits: Optional[SetpointLimits] = None
         self._loaded_path = ''
+        self._model_error = ''  # why the last model offered was refused ('' if it was not)
         self._run: Dict[str, Any] = {}
         self.task_parameter: Optional[list] = None
         self.rejected_task_parameters = 0
@@ -100,6 +101,7 @@ class ExecutorNode(Node):
             self.get_logger().error(f'cannot use model_path: {exc}; keeping '
                                     f'{self.model_source or "no model"}')
             self.message = str(exc)
+            self._model_error = f'cannot use model_path {path}: {exc}'
             return False
         return True
 
@@ -110,6 +112,7 @@ class ExecutorNode(Node):
         except ValueError as exc:
             self.get_logger().warning(f'ignoring model from {self.config["model_topic"]}: '
                                       f'{exc}; keeping {self.model_source or "no model"}')
+            self._model_error = f'ignored the model from {self.config["model_topic"]}: {exc}'
             return
         if self.state == 'executing':
             self.pending_model = model
@@ -121,7 +124,12 @@ class ExecutorNode(Node):
     def _output_kind(self, model: Model) -> str:
         kind = self.config['output_kind']
         if kind == 'auto':
-            kind = 'pose' if model.space is Space.CARTESIAN else 'joint_trajectory'
+            # A generic 3-D model without joint names (fit on dataset files) is a position
+            # x, y, z: it is played as poses.
+            generic_xyz = (model.space is Space.GENERIC and not model.names
+                           and model.dmp.n_dims == 3)
+            kind = ('pose' if model.space is Space.CARTESIAN or generic_xyz
+                    else 'joint_trajectory')
         return kind
 
     def _check_model(self, model: Model) -> None:
@@ -130,7 +138,10 @@ class ExecutorNode(Node):
             raise ValueError(f'pose output needs a 3-D Cartesian model, this one has '
                              f'{model.dmp.n_dims} dimensions')
         if kind == 'joint_trajectory' and not model.names:
-            raise ValueError('joint_trajectory output needs joint names; the model has none')
+            raise ValueError(f'joint_trajectory output needs joint names; the model '
+                             f'({model.space.value}, {model.dmp.n_dims} dimensions) has none'
+                             + ('' if model.dmp.n_dims != 3 else
+                                ' (output_kind pose plays it as x, y, z)'))
 
     def _install(self, model: Model, source: str) -> None:
         """Make ``model`` current and (re)create the topics its kind needs."""
@@ -160,6 +171,7 @@ class ExecutorNode(Node):
                       and kind == self._kind_of_model)
         self.model = model
         self.model_source = source
+        self._model_error = ''
         self._kind_of_model = kind
         self.frame_id = cfg['frame_id'] or model.frame_id
         self._builder = (PoseSetpointBuilder(self.frame_id) if kind == 'pose'
@@ -224,9 +236,13 @@ class ExecutorNode(Node):
             self.rejected_task_parameters += 1
             self.get_logger().warning(f'rejected task parameter {list(msg.data)}: {exc}; '
                                       f'keeping {self.task_parameter}')
+            if self.state != 'executing':  # while executing, the next tick's status says it
+                self._publish_status()
             return
         self.task_parameter = list(msg.data)
         self.get_logger().info(f'task parameter {self.task_parameter} for the next ~/execute')
+        if self.state != 'executing':
+            self._publish_status()
 
     # ---------------------------------------------------------------- services
     def _on_execute(self, request, response):
@@ -250,10 +266,17 @@ class ExecutorNode(Node):
             self.pending_model = None
         model = self.model
         if model is None:
-            raise ValueError('no model: set model_path or publish one on '
+            raise ValueError(self._model_error or 'no model: set model_path or publish one on '
                              f'{cfg["model_topic"] or "a model topic"}')
         task_parameter = self.task_parameter or cfg['task_parameter'] or None
-        source = parametric.dmp_for_model(model, task_parameter, cfg['allow_extrapolation'])
+        try:
+            source = parametric.dmp_for_model(model, task_parameter,
+                                              cfg['allow_extrapolation'])
+        except ValueError:
+            if task_parameter is not None:
+                self.rejected_task_parameters += 1
+                self._publish_status()
+            raise
         n = model.dmp.n_dims
         limits = Limits.from_lists(cfg['position_min'], cfg['position_max'],
                                    cfg['velocity_max'], n, cfg['limit_action'])

@@ -285,3 +285,32 @@ def test_installed_executor_runs_with_each_executor_type(executor_type, model_fi
         except subprocess.TimeoutExpired:
             proc.kill()
             pytest.fail(f'executor ({executor_type}) ignored SIGTERM')
+
+
+def test_status_counts_refused_task_parameters(tmp_path):
+    """Refusals on the topic while idle and at ~/execute both show in ~/status."""
+    from std_msgs.msg import Float64MultiArray
+    from rclpy.parameter import Parameter
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from test_parametric_nodes import joint_parametric_model
+
+    from dmp_glde_ros.core import parametric as par
+
+    path = joint_parametric_model(tmp_path)
+    low, _ = par.from_model(model_io.load(path)).parameter_range
+    g = ExecutorGraph(model_path=path)
+    try:
+        g.wait_state('idle')
+        pub = g.client.create_publisher(Float64MultiArray, '/executor/task_parameter', 10)
+        g.wait_subscribers(pub)
+        pub.publish(Float64MultiArray(data=[float('nan')]))
+        pub.publish(Float64MultiArray(data=[1.0, 2.0]))
+        wait_for(lambda: g.status().get('rejected_task_parameters') == 2, 5.0,
+                 'two refusals in ~/status')
+        g.node.set_parameters([Parameter('task_parameter', value=[float(low[0]) - 1.0])])
+        assert not g.call('execute').success
+        wait_for(lambda: g.status().get('rejected_task_parameters') == 3, 5.0,
+                 'the ~/execute refusal in ~/status')
+    finally:
+        g.close()

@@ -132,3 +132,42 @@ def test_cartesian_callbacks_import_nothing(demo, tmp_path):
     assert result.returncode == 0, result.stderr
     line = [x for x in result.stdout.splitlines() if x.startswith('NEW')][-1]
     assert line.split()[1:] == [], line
+
+
+def _generic_model(demo, dims):
+    from dmp_glde_ros.core.fitting import fit_dmp
+    from dmp_glde_ros.core.model_io import Model, Space
+    from dmp_glde_ros.core.trajectory import Trajectory
+
+    # What `dmp-glde fit-parametric` makes of dataset files: space generic, no names.
+    traj = Trajectory.from_positions(demo.times, demo.positions[:, :dims])
+    return Model(fit_dmp('sct', traj), Space.GENERIC, ())
+
+
+def test_generic_3d_model_plays_as_poses(demo, tmp_path):
+    path = write_model(_generic_model(demo, 3), tmp_path / 'generic.json')
+    g = ExecutorGraph(output_type=PoseStamped, output_topic=POSE_TOPIC, model_path=path)
+    try:
+        reply = g.call('execute')
+        assert reply.success, reply.message
+        status = g.wait_state('finished', timeout=15.0)
+        assert status['output_kind'] == 'pose'
+        g.wait_setpoints(status['ticks'] - status['early_ticks'])
+        p, q = _arrays(g.setpoints)
+        np.testing.assert_allclose(p[-1], demo.goal, atol=2e-3)
+        np.testing.assert_allclose(q, np.tile([0.0, 0.0, 0.0, 1.0], (len(q), 1)))
+    finally:
+        g.close()
+
+
+def test_unplayable_generic_model_execute_says_why(demo, tmp_path):
+    path = write_model(_generic_model(demo, 2), tmp_path / 'generic2.json')
+    g = ExecutorGraph(output_type=PoseStamped, output_topic=POSE_TOPIC, model_path=path,
+                      model_topic='')
+    try:
+        reply = g.call('execute')
+        assert not reply.success
+        assert 'joint names' in reply.message and 'generic, 2 dimensions' in reply.message
+        assert 'generic2.json' in reply.message
+    finally:
+        g.close()
