@@ -61,6 +61,7 @@ class ExecutorNode(Node):
         self.measured: Optional[np.ndarray] = None
         self.measured_orientation: Optional[np.ndarray] = None
         self.final_error: Optional[float] = None
+        self.last_movement: Optional[Dict[str, Any]] = None  # how the last movement ended
         self.clamped_ticks = 0
         self.rejected_goals = 0
         self._replan = False
@@ -418,6 +419,11 @@ class ExecutorNode(Node):
         self.state = state
         self.message = message
         self.final_error = float(np.linalg.norm(self._limits.sent_position - self.stepper.goal))
+        # Kept apart from `message`, which a queued model installed just below replaces.
+        self.last_movement = {'state': state, 'message': message, 'time': self.stepper.time,
+                              'final_error': self.final_error,
+                              'position': self._limits.sent_position.tolist(),
+                              'goal': self.stepper.goal.tolist(), 'model': self.model_source}
         self.get_logger().info(message)
         self._publish_status()
         if self.pending_model is not None:
@@ -466,7 +472,8 @@ class ExecutorNode(Node):
                                'rejected_goals': self.rejected_goals,
                                'clamped_ticks': self.clamped_ticks,
                                'task_parameter': self.task_parameter,
-                               'rejected_task_parameters': self.rejected_task_parameters}
+                               'rejected_task_parameters': self.rejected_task_parameters,
+                               'last_movement': self.last_movement}
         st = self.stepper
         if st is not None:
             out.update({'time': st.time, 'phase': st.phase, 'tau': st.dmp.tau,

@@ -314,3 +314,17 @@ def test_status_counts_refused_task_parameters(tmp_path):
                  'the ~/execute refusal in ~/status')
     finally:
         g.close()
+
+
+def test_a_queued_model_keeps_the_finished_information(graph_factory, model_file, demo):
+    g = graph_factory(model_path=model_file)
+    g.wait_subscribers(g.model_pub)
+    assert g.call('execute').success
+    g.model_pub.publish(String(data=model_io.dumps(joint_model(demo, 'kul'))))
+    wait_for(lambda: g.node.pending_model is not None, 5.0, 'the queued model')
+    status = wait_for(lambda: g.status().get('model', '').startswith('topic') and g.status(),
+                      15.0, 'the queued model installed')
+    assert status['state'] == 'finished' and status['message'].startswith('model from topic')
+    last = status['last_movement']
+    assert last['state'] == 'finished' and last['message'].startswith('finished at t = ')
+    assert last['final_error'] < 2e-3 and last['model'].startswith('file ')
