@@ -10,6 +10,8 @@ executor:
     output_topic: ''                   # '': /joint_trajectory_controller/joint_trajectory (joints)
     goal_topic: ~/goal
     state_topic: ''                    # '': /joint_states (joints), /current_pose (Cartesian)
+    state_timeout: 0.0                 # restart from a state newer than this, s (0: 2 periods)
+    state_warn_age: 1.0                # warn when starting from a state older than this, s
     frame_id: ''
     time_scale: 1.0
     limit_action: clamp                # clamp | stop

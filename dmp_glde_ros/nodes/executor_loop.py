@@ -60,6 +60,7 @@ class ExecutorNode(Node):
         self.goal_orientation: Optional[np.ndarray] = None
         self.measured: Optional[np.ndarray] = None
         self.measured_orientation: Optional[np.ndarray] = None
+        self._measured_ns = 0  # monotonic receive time of the latest robot state
         self.final_error: Optional[float] = None
         self.last_movement: Optional[Dict[str, Any]] = None  # how the last movement ended
         self.clamped_ticks = 0
@@ -195,6 +196,7 @@ class ExecutorNode(Node):
         try:
             if self._kind == 'pose':
                 self.measured, self.measured_orientation = pose_goal(msg, self.frame_id)
+                self._measured_ns = time.monotonic_ns()
             else:
                 values = self._selector.select(msg)
                 if values is None:
@@ -202,6 +204,7 @@ class ExecutorNode(Node):
                 if not np.all(np.isfinite(values)):
                     raise ValueError(f'state contains NaN or inf: {values.tolist()}')
                 self.measured = values
+                self._measured_ns = time.monotonic_ns()
         except ValueError as exc:
             self.get_logger().warning(f'ignoring robot state: {exc}', throttle_duration_sec=1.0)
 
@@ -284,11 +287,23 @@ class ExecutorNode(Node):
         if cfg['output_mode'] == 'trajectory' and self._kind == 'pose':
             raise ValueError('output_mode trajectory needs joint_trajectory output')
         restart = self.state == 'executing'
-        if self.measured is not None:
+        age = (time.monotonic_ns() - self._measured_ns) * 1e-9
+        # While moving, a state older than state_timeout lags the robot: the setpoint being
+        # commanded is a better start than where the robot was then.
+        fresh = age <= (cfg['state_timeout'] or 2.0 * self.period)
+        use_measured = self.measured is not None and (fresh or not restart)
+        old = ''
+        if use_measured:
             start, origin, velocity = self.measured.copy(), 'the measured state', None
+            if age > cfg['state_warn_age']:
+                old = (f' (warning: the latest state on {self._state_sub.topic_name} is '
+                       f'{age:.2f} s old)')
+                self.get_logger().warning(f'starting from a robot state {age:.2f} s old')
         elif restart:
             start, origin = self._limits.sent_position.copy(), 'the current setpoint'
             velocity = self._limits.sent_velocity.copy()
+            if self.measured is not None:
+                origin += f' (the latest robot state is {age:.2f} s old)'
         else:
             start, origin, velocity = source.start.copy(), "the model's start", None
             self.get_logger().warning(f'no robot state on {self._state_sub.topic_name} yet: '
@@ -310,8 +325,12 @@ class ExecutorNode(Node):
         self._limits.reset(stepper.position, stepper.velocity)
         orientation = None
         if self._kind == 'pose':
-            q0 = (self.measured_orientation if self.measured_orientation is not None
-                  else model.start_orientation)
+            if use_measured and self.measured_orientation is not None:
+                q0 = self.measured_orientation
+            elif restart and self.orientation is not None:
+                q0 = np.array(self.orientation.at(self.stepper.mean_progress))
+            else:
+                q0 = model.start_orientation
             q0 = np.array([0.0, 0.0, 0.0, 1.0]) if q0 is None else q0
             q1 = self.goal_orientation if self.goal_orientation is not None \
                 else model.goal_orientation
@@ -336,7 +355,7 @@ class ExecutorNode(Node):
                         f'{np.round(goal, 4).tolist()} over tau {dmp.tau:.3g} s at '
                         f'{cfg["rate_hz"]:g} Hz'
                         + ('' if task_parameter is None else
-                           f' for task parameter {list(task_parameter)}'))
+                           f' for task parameter {list(task_parameter)}') + old)
         self.schedule.start(time.monotonic_ns())
         self._timer.reset()
         self.get_logger().info(self.message)

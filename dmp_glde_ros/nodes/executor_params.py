@@ -31,6 +31,11 @@ SCHEMA = (
     ParamSpec('state_topic', Kind.STRING, '', 'robot state that ~/execute starts from; empty: '
               f'{JOINT_STATE_TOPIC} (JointState) or {POSE_STATE_TOPIC} (PoseStamped)',
               read_only=True),
+    ParamSpec('state_timeout', Kind.DOUBLE, 0.0, 'a second ~/execute while executing '
+              'restarts from the robot state only if it arrived within this time, else from '
+              'the current setpoint, s; 0: two control periods', 0.0, 60.0),
+    ParamSpec('state_warn_age', Kind.DOUBLE, 1.0, '~/execute while idle starts from the '
+              'latest robot state, with a warning if it is older than this, s', 0.0, 3600.0),
     ParamSpec('frame_id', Kind.STRING, '', "frame of Cartesian setpoints and goals; empty: "
               "the model's", read_only=True),
     ParamSpec('time_scale', Kind.DOUBLE, 1.0, 'multiplies the model duration tau (2: twice '

@@ -328,3 +328,35 @@ def test_a_queued_model_keeps_the_finished_information(graph_factory, model_file
     last = status['last_movement']
     assert last['state'] == 'finished' and last['message'].startswith('finished at t = ')
     assert last['final_error'] < 2e-3 and last['model'].startswith('file ')
+
+
+def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_factory,
+                                                                     model_file, demo):
+    """A second ~/execute while moving restarts from the setpoint being commanded when the
+    robot state is old (it restarted 0.26 rad back from a 0.7 s old state), from the state
+    when one arrived within state_timeout; an old state at an idle ~/execute is warned of."""
+    from sensor_msgs.msg import JointState
+
+    g = graph_factory(model_path=model_file, time_scale=3.0, state_timeout=0.3,
+                      state_warn_age=0.2)
+    g.wait_subscribers(g.state_pub)
+    g.state_pub.publish(JointState(name=JOINTS, position=list(demo.start)))
+    wait_for(lambda: g.node.measured is not None, 5.0, 'robot state')
+    import time
+    time.sleep(0.5)
+    reply = g.call('execute')
+    assert reply.success and 'measured state' in reply.message and 's old' in reply.message
+    time.sleep(1.5)
+    n = len(g.setpoints)
+    reply = g.call('execute')
+    assert reply.success and 'current setpoint' in reply.message, reply.message
+    g.wait_setpoints(n + 5)
+    y = g.positions()
+    assert np.abs(y[n] - y[n - 1]).max() < 0.02, y[n] - y[n - 1]
+    assert np.abs(y[n - 1] - demo.start).max() > 0.1  # it had moved away from the state
+    fresh = demo.start + 0.01
+    g.state_pub.publish(JointState(name=JOINTS, position=list(fresh)))
+    wait_for(lambda: np.allclose(g.node.measured, fresh), 5.0, 'fresh robot state')
+    reply = g.call('execute')
+    assert reply.success and 'measured state' in reply.message, reply.message
+    assert 's old' not in reply.message
