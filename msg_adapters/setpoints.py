@@ -240,3 +240,117 @@ def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:
     if norm < 1e-9:
         raise ValueError('goal orientation is a zero quaternion')
     return position, quaternion / norm
+
+
+class TrajectorySerializer:
+    """Whole ``JointTrajectory`` messages (N points, fixed joints) as CDR bytes, from arrays.
+
+    Building N ``JointTrajectoryPoint`` objects and converting them for publishing costs
+    ~70 us per point (~90 ms for a 1200-point plan, measured here): too slow to replan inside
+    a 500 Hz loop. In CDR every point after the first has the same layout for D joints
+    (positions, velocities, accelerations, an empty effort, time_from_start), so the message
+    is a fixed prefix and N records, written here with strided numpy views into one reused
+    buffer. The layout is read from a 2-point template serialized by rosbags (exact, and
+    accepted by strict readers).
+
+    Parameters
+    ----------
+    names : the D joint names
+    frame_id : header frame
+    """
+
+    def __init__(self, names: Sequence[str], frame_id: str = '') -> None:
+        from msg_adapters.joint_trajectory import build_joint_trajectory
+        from dmp_glde_ros.io.bag_writer import jazzy_typestore, to_rosbags
+
+        names = [str(n) for n in names]
+        n = len(names)
+        if n == 0:
+            raise ValueError('a joint trajectory needs at least one joint name')
+        self.n_dims = n
+        sentinels = [np.array([[1.0e300 * (1.0 + 0.001 * (p * 3 * n + f * n + i))
+                                for i in range(n)] for p in range(2)]) for f in range(3)]
+        msg = build_joint_trajectory(names, np.array([0.5, 1.5]), *sentinels, frame_id=frame_id)
+        raw = bytes(jazzy_typestore().serialize_cdr(to_rosbags(msg),
+                                                    'trajectory_msgs/msg/JointTrajectory'))
+        if raw[:2] != b'\x00\x01':
+            raise ValueError('expected little-endian CDR')
+
+        def find(values: np.ndarray) -> int:
+            offset = raw.find(values.astype('<f8').tobytes())
+            if offset < 0:
+                raise ValueError('could not locate a trajectory field in the template')
+            return offset
+
+        # [point][field] offsets of the doubles; a point starts at its positions' length.
+        offs = [[find(sentinels[f][p]) for f in range(3)] for p in range(2)]
+        starts = []
+        for p in range(2):
+            o = offs[p][0]
+            length_at = o - 4 if int.from_bytes(raw[o - 4:o], 'little') == n else o - 8
+            if int.from_bytes(raw[length_at:length_at + 4], 'little') != n:
+                raise ValueError('unexpected JointTrajectory layout')
+            starts.append(length_at)
+        # Bytes of each point after the first (the first may carry 4 bytes of padding).
+        self._record = len(raw) - starts[1]
+        if self._record != 24 * n + 32:
+            raise ValueError('unexpected JointTrajectory record layout')
+        self._count_at = starts[0] - 4
+        self._first = raw[:starts[1]]
+        self._point = raw[starts[1]:]
+        self._first_fields = [o - starts[0] for o in offs[0]]
+        self._fields = [o - starts[1] for o in offs[1]]
+        self._capacity = 0
+        self._buffer = bytearray()
+
+    def _reserve(self, n_points: int) -> None:
+        if n_points <= self._capacity:
+            return
+        cap = max(n_points, 2 * self._capacity)
+        rest = np.frombuffer(self._point, dtype=np.uint8)
+        self._buffer = bytearray(self._first + np.tile(rest, cap - 1).tobytes())
+        self._capacity = cap
+
+    def serialize(self, stamp_ns: int, times: np.ndarray, positions: np.ndarray,
+                  velocities: np.ndarray, accelerations: np.ndarray) -> bytes:
+        """CDR bytes of the trajectory: ``times`` (N,) s after ``stamp_ns`` (ns, ROS time;
+        0: "start now"), (N, D) positions, velocities, accelerations.
+
+        Raises
+        ------
+        ValueError
+            If shapes disagree, N is 0, or times are negative or not increasing.
+        """
+        times = np.asarray(times, dtype=float)
+        m, n = times.size, self.n_dims
+        arrays = [np.asarray(a, dtype=float) for a in (positions, velocities, accelerations)]
+        if m == 0 or any(a.shape != (m, n) for a in arrays):
+            raise ValueError(f'a trajectory needs (N, {n}) arrays for N = {m} > 0 times')
+        if times[0] < 0.0 or np.any(np.diff(times) <= 0.0):
+            raise ValueError('times must be non-negative and increasing')
+        self._reserve(m)
+        buf = self._buffer
+        # header.stamp is the first field, after the 4-byte encapsulation header.
+        np.frombuffer(buf, dtype='<i4', count=2, offset=4)[:] = divmod(int(stamp_ns),
+                                                                       1_000_000_000)
+        np.frombuffer(buf, dtype='<u4', count=1, offset=self._count_at)[0] = m
+        ns = np.rint(times * 1e9).astype(np.int64)
+        base = self._count_at + 4
+        first_ns = divmod(int(ns[0]), 1_000_000_000)
+        for f in range(3):
+            np.frombuffer(buf, dtype='<f8', count=n,
+                          offset=base + self._first_fields[f])[:] = arrays[f][0]
+        rec = self._record
+        tail0 = len(self._first) - 8
+        np.frombuffer(buf, dtype='<i4', count=2, offset=tail0)[:] = first_ns
+        if m > 1:
+            region = np.frombuffer(buf, dtype=np.uint8, count=(m - 1) * rec,
+                                   offset=len(self._first)).reshape(m - 1, rec)
+            for f in range(3):
+                lo = self._fields[f]
+                region[:, lo:lo + 8 * n] = arrays[f][1:].astype('<f8').view(np.uint8) \
+                    .reshape(m - 1, 8 * n)
+            stamps = np.empty((m - 1, 2), dtype='<i4')
+            stamps[:, 0], stamps[:, 1] = np.divmod(ns[1:], 1_000_000_000)
+            region[:, rec - 8:] = stamps.view(np.uint8)
+        return bytes(memoryview(buf)[:len(self._first) + (m - 1) * rec])

@@ -327,6 +327,14 @@ class OnlineStepper:
                                           np.ndarray]:
         """The next ``n_steps`` states from the current one, without changing this stepper.
 
+        Vectorized (no Python loop over the steps): the goal filter's remaining response has
+        a closed form (two equal first-order stages: e2[m] = (1-a)^m (e2[0] + m a e1[0]) for
+        the stages' distances to the goal), so the goal input of every step is known, and the
+        recurrence s[k+1] = A s[k] + w[k] on s = [y, yd, u, g_hat] is an inclusive scan, done
+        in log2(n) batched products with A^1, A^2, A^4, ... (Hillis-Steele). Agrees with
+        stepping to ~1e-14 (the filter's snap to the goal, < 1e-13 of the step, is not
+        reproduced).
+
         Returns
         -------
         times (n,) s since the start, positions, velocities, accelerations (n, D), and the
@@ -335,18 +343,43 @@ class OnlineStepper:
         n_steps = int(n_steps)
         if n_steps < 0:
             raise ValueError(f'n_steps must be >= 0, got {n_steps}')
-        sim = self.copy()
-        out = [np.empty((n_steps, self.n_dims)) for _ in range(3)]
-        times = np.empty(n_steps)
-        prog = np.empty(n_steps)
-        for i in range(n_steps):
-            sim.step()
-            times[i] = sim.time
-            out[0][i] = sim.position
-            out[1][i] = sim.velocity
-            out[2][i] = sim.acceleration
-            prog[i] = sim.mean_progress
-        return times, out[0], out[1], out[2], prog
+        if not self._ready:
+            raise ValueError('reset() must be called before plan()')
+        n, big = self.n_dims, 4 * self.n_dims
+        if self._n + n_steps + 1 >= self._n_table:
+            self._extend_tables(max(2 * self._n_table, self._n + n_steps + 2))
+        idx = np.arange(self._n + 1, self._n + n_steps + 1)
+        first, second = self._goal_stage
+        if self._filter_steps >= 0:
+            a = self._alpha
+            m = np.arange(1, n_steps + 1, dtype=float)[:, None]
+            decay = (1.0 - a) ** m
+            goal_in = self._goal + decay * ((second - self._goal)
+                                            + m * a * (first - self._goal))
+        else:
+            goal_in = np.broadcast_to(second, (n_steps, n))
+        if self._sct:
+            goal_in = self._progress[idx] * goal_in
+        const = self._const[idx]
+        matrix = self._matrix
+        a_pow = matrix[:big, :big].copy()
+        states = np.empty((n_steps + 1, big))
+        states[0] = self._views[self._cur]['state'][:big]
+        states[1:] = goal_in @ matrix[:big, big:].T + const[:, :big]
+        d = 1
+        while d <= n_steps:
+            states[d:] += states[:-d] @ a_pow.T
+            a_pow = a_pow @ a_pow
+            d *= 2
+        acc = states[:-1] @ matrix[big:, :big].T + goal_in @ matrix[big:, big:].T \
+            + const[:, big:]
+        times = idx * self.dt
+        if self.formulation is Formulation.IJS:
+            prog = 1.0 - self._phase[idx]
+        else:
+            prog = self._progress[idx].mean(axis=1)
+        return (times, states[1:, :n].copy(), states[1:, n:2 * n].copy(), acc,
+                np.asarray(prog, dtype=float))
 
 
 def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> Tuple[float, float, float, float]:

@@ -28,7 +28,8 @@ from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_
                                                POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
 from msg_adapters.joint_state import JointStateSelector
 from msg_adapters.joint_trajectory import build_joint_trajectory
-from msg_adapters.setpoints import JointSetpointBuilder, PoseSetpointBuilder, build_path
+from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder,
+                                    TrajectorySerializer, build_path)
 from msg_adapters.setpoints import joint_goal, pose_goal
 
 class ExecutorNode(Node):
@@ -70,6 +71,7 @@ class ExecutorNode(Node):
         self._kind_of_model = ''
         self._output_pub = self._goal_sub = self._state_sub = None
         self._builder: Any = None
+        self._plan_writer: Optional[TrajectorySerializer] = None
         self._limits: Optional[SetpointLimits] = None
         self._loaded_path = ''
         self._model_error = ''  # why the last model offered was refused ('' if it was not)
@@ -179,6 +181,8 @@ class ExecutorNode(Node):
         self._builder = (PoseSetpointBuilder(self.frame_id) if kind == 'pose'
                          else JointSetpointBuilder(model.names, self.period))
         self._selector = JointStateSelector(model.names) if kind == 'joint_trajectory' else None
+        self._plan_writer = (TrajectorySerializer(model.names) if kind == 'joint_trajectory'
+                             else None)
         # A new model brings its own goal; the robot's state stays valid for the same joints.
         self.goal = None
         self.goal_orientation = None
@@ -345,8 +349,6 @@ class ExecutorNode(Node):
             raise ValueError(f'the planned movement violates the limits: {problem}')
         self.stepper, self.orientation = stepper, orientation
         self._publish_preview(plan)
-        if cfg['output_mode'] == 'trajectory':
-            self._publish_plan(plan)
         self.final_error = None
         self.clamped_ticks = 0
         self._replan = False
@@ -357,6 +359,8 @@ class ExecutorNode(Node):
                         + ('' if task_parameter is None else
                            f' for task parameter {list(task_parameter)}') + old)
         self.schedule.start(time.monotonic_ns())
+        if cfg['output_mode'] == 'trajectory':
+            self._publish_plan(plan, self._ros_time_of_step(0))
         self._timer.reset()
         self.get_logger().info(self.message)
         self._publish_status()
@@ -401,7 +405,8 @@ class ExecutorNode(Node):
         elif self._replan:
             self._replan = False
             remaining = int(math.ceil((self._run['end'] - stepper.time) / self.period - 1e-9))
-            self._publish_plan(stepper.plan(max(remaining, 1)))
+            self._publish_plan(stepper.plan(max(remaining, 1)),
+                               self._ros_time_of_step(stepper.step_index))
         t = stepper.time
         if t >= self._run['tau']:
             # Judge what was sent (limits may hold it back from the DMP's state).
@@ -457,10 +462,14 @@ class ExecutorNode(Node):
             self._preview_pubs[msg_type] = pub
         return pub
 
-    def _trajectory_msg(self, plan):
-        times, y, yd, ydd, _ = plan
-        t0 = self.stepper.time
-        return build_joint_trajectory(self.model.names, times - t0, y, yd, ydd)
+    def _ros_time_of_step(self, step_index: int) -> int:
+        """ROS time (ns) at which step ``step_index`` of the schedule was due: the stamp of a
+        plan whose t = 0 is that step's state, so a controller that receives it late still
+        plays it on time (joint_trajectory_controller starts a trajectory at header.stamp)."""
+        now_ros = self.get_clock().now().nanoseconds
+        late = time.monotonic_ns() - (self.schedule.t0_ns
+                                      + step_index * self.schedule.period_ns)
+        return now_ros - late
 
     def _publish_preview(self, plan) -> None:
         if self._kind == 'pose':
@@ -471,9 +480,11 @@ class ExecutorNode(Node):
         else:
             times, y, yd, ydd, _ = plan
             self._preview_pub(JointTrajectory).publish(
-                build_joint_trajectory(self.model.names, times, y, yd, ydd))
+                self._plan_writer.serialize(0, times, y, yd, ydd))
 
-    def _publish_plan(self, plan) -> None:
+    def _publish_plan(self, plan, stamp_ns: int) -> None:
+        """Publish ``plan`` (from `OnlineStepper.plan`) as one JointTrajectory whose t = 0
+        is the stepper's current state, stamped ``stamp_ns`` (ROS time of that state)."""
         times, y, yd, ydd, prog = plan
         y, yd, ydd, _ = self._limits.check_plan(y, yd, ydd, self.period)
         # The plan ends (practically) at rest; say so exactly: joint_trajectory_controller at
@@ -481,7 +492,8 @@ class ExecutorNode(Node):
         yd, ydd = yd.copy(), ydd.copy()
         yd[-1] = 0.0
         ydd[-1] = 0.0
-        self._output_pub.publish(self._trajectory_msg((times, y, yd, ydd, prog)))
+        self._output_pub.publish(self._plan_writer.serialize(
+            stamp_ns, times - self.stepper.time, y, yd, ydd))
 
     def status(self) -> Dict[str, Any]:
         """What ~/status publishes, as a dict."""

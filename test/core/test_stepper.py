@@ -139,20 +139,31 @@ def test_runs_past_its_tables_and_converges(dmps):
     assert np.all(np.isfinite(stepper.acceleration))
 
 
-def test_plan_does_not_move_the_stepper(dmps):
-    dmp = dmps[Formulation.SCT]
-    stepper = OnlineStepper(dmp, 0.01, 0.05)
+@pytest.mark.parametrize('formulation', FORMULATIONS)
+def test_plan_equals_stepping_and_does_not_move_the_stepper(dmps, formulation):
+    """The vectorized plan (closed-form filter, scan) equals the step sequence, also with
+    the goal filter in flight and past the stepper's tables."""
+    dmp = dmps[formulation]
+    stepper = OnlineStepper(dmp, 0.002, 0.05)
     stepper.reset(dmp.start, dmp.goal)
-    for _ in range(30):
+    for _ in range(150):
+        stepper.step()
+    stepper.set_goal(dmp.goal + 0.3)
+    for _ in range(3):
         stepper.step()
     before = stepper.position.copy()
-    times, y, _, _, prog = stepper.plan(40)
+    n_plan = 2000  # beyond the 2 tau table the stepper made at reset
+    times, y, yd, ydd, prog = stepper.plan(n_plan)
     np.testing.assert_array_equal(stepper.position, before)
-    for i in range(40):
+    for i in range(n_plan):
         stepper.step()
-        np.testing.assert_array_equal(stepper.position, y[i])
-    assert times[0] == pytest.approx(0.31)
-    assert np.all(np.diff(prog) >= 0)
+        np.testing.assert_allclose(y[i], stepper.position, rtol=0, atol=1e-11)
+        np.testing.assert_allclose(yd[i], stepper.velocity, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(ydd[i], stepper.acceleration, rtol=0, atol=1e-8)
+        assert prog[i] == pytest.approx(stepper.mean_progress, abs=1e-15)
+    assert times[0] == pytest.approx(0.308)
+    assert np.all(np.diff(prog) >= -1e-15)
+    assert stepper.plan(0)[1].shape == (0, 7)
 
 
 def test_restart_with_velocity():

@@ -227,6 +227,56 @@ def test_trajectory_mode_replans_when_the_goal_moves(graph_factory, model_file, 
     assert replan.points[0].time_from_start.nanosec > 0 or replan.points[0].time_from_start.sec
 
 
+def test_trajectory_mode_replan_is_stamped_with_the_time_of_its_start(graph_factory,
+                                                                      model_file, demo):
+    """At 500 Hz a replan is stamped with the ROS time its t = 0 refers to, so it joins the
+    old plan on time (it used to be stamped 0 and start ~40 ms in the past)."""
+    g = graph_factory(model_path=model_file, output_mode='trajectory', rate_hz=500.0,
+                      time_scale=2.0)
+    g.wait_subscribers(g.goal_pub)
+    assert g.call('execute').success
+    first = wait_for(lambda: list(g.setpoints), 5.0, 'planned trajectory')[0]
+    import time
+    time.sleep(0.5)
+    g.joint_goal(demo.goal - 0.2)
+    replan = wait_for(lambda: g.setpoints[1:], 5.0, 'replanned trajectory')[0]
+
+    def stamp(m):
+        return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+
+    assert stamp(first) > 0 and stamp(replan) > stamp(first)
+    offset = (stamp(replan) - stamp(first)) * 1e-9
+    assert 0.45 < offset < 1.5, offset
+    k = int(round(offset / 0.002))  # the old plan's point at the replan's first time
+    old = np.array(first.points[k].positions)
+    np.testing.assert_allclose(replan.points[0].positions, old, atol=2e-3)
+    assert replan.points[0].time_from_start.nanosec == 2_000_000
+    np.testing.assert_allclose(replan.points[-1].positions, demo.goal - 0.2, atol=0.01)
+
+
+def test_trajectory_serializer_equals_the_message_built_point_by_point():
+    from rclpy.serialization import deserialize_message
+    from trajectory_msgs.msg import JointTrajectory
+
+    from msg_adapters.joint_trajectory import build_joint_trajectory
+    from msg_adapters.setpoints import TrajectorySerializer
+
+    rng = np.random.default_rng(0)
+    for frame, n_dims in (('', 7), ('base_link', 1), ('ab', 3)):
+        names = [f'j{i}' for i in range(n_dims)]
+        writer = TrajectorySerializer(names, frame)
+        for n in (1, 2, 5, 1300, 3):  # grows and shrinks its reused buffer
+            t = 0.7 + 0.002 * np.arange(1, n + 1)
+            y, yd, ydd = (rng.normal(size=(n, n_dims)) for _ in range(3))
+            got = deserialize_message(writer.serialize(1_765_000_000_123_456_789, t, y, yd,
+                                                       ydd), JointTrajectory)
+            assert got == build_joint_trajectory(names, t, y, yd, ydd,
+                                                 stamp_ns=1_765_000_000_123_456_789,
+                                                 frame_id=frame)
+    with pytest.raises(ValueError, match='increasing'):
+        writer.serialize(0, np.array([0.2, 0.1]), y[:2], yd[:2], ydd[:2])
+
+
 def test_config_errors_exit_non_zero(tmp_path):
     import subprocess
 
