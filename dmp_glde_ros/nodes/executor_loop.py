@@ -1,7 +1,6 @@
 """`ExecutorNode`: parameters, model handling, services, the tick. See ``executor.py``."""
 from __future__ import annotations
 
-import json
 import math
 import time
 from typing import Any, Dict, Optional
@@ -13,8 +12,8 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 import numpy as np
 from rclpy.clock import Clock, ClockType
-from sensor_msgs.msg import JointState
 from rclpy.node import Node
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
@@ -24,15 +23,15 @@ from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower
 from dmp_glde_ros.nodes import params, qos
+from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
 from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
                                                POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
 from msg_adapters.joint_state import JointStateSelector
-from msg_adapters.joint_trajectory import build_joint_trajectory
 from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder,
-                                    TrajectorySerializer, build_path)
+                                    TrajectorySerializer)
 from msg_adapters.setpoints import joint_goal, pose_goal
 
-class ExecutorNode(Node):
+class ExecutorNode(ExecutorOutputs, Node):
     """Plays DMP models; see the module docstring of ``executor.py`` for the interface.
 
     Raises
@@ -419,25 +418,6 @@ class ExecutorNode(Node):
         if self.schedule.ticks % self._status_every == 0:
             self._publish_status()
 
-    def _publish_setpoint(self, position, velocity, acceleration) -> None:
-        if self._kind == 'pose':
-            q = self.orientation.at(self.stepper.mean_progress)
-            msg = self._builder.update(position, q, self.get_clock().now().nanoseconds)
-        else:
-            msg = self._builder.update_serialized(position, velocity, acceleration)
-        self._output_pub.publish(msg)
-
-    def _hold(self) -> None:
-        """Command the current setpoint at rest (after ~/stop or a limit stop)."""
-        zeros = np.zeros(self.stepper.n_dims)
-        held = self._limits.sent_position.copy()
-        if self._kind == 'pose':
-            self._publish_setpoint(held, zeros, zeros)
-        else:
-            self._output_pub.publish(build_joint_trajectory(
-                self.model.names, [self.period], held[None, :], zeros[None, :],
-                zeros[None, :]))
-
     def _finish(self, state: str, message: str) -> None:
         self._timer.cancel()
         self.state = state
@@ -453,67 +433,3 @@ class ExecutorNode(Node):
         if self.pending_model is not None:
             self._install(self.pending_model, f'topic {self.config["model_topic"]}')
             self.pending_model = None
-
-    # ---------------------------------------------------------------- plans and status
-    def _preview_pub(self, msg_type, name='~/preview'):
-        pub = self._preview_pubs.get(msg_type)
-        if pub is None:
-            pub = self.create_publisher(msg_type, name, qos.LATCHED)
-            self._preview_pubs[msg_type] = pub
-        return pub
-
-    def _ros_time_of_step(self, step_index: int) -> int:
-        """ROS time (ns) at which step ``step_index`` of the schedule was due: the stamp of a
-        plan whose t = 0 is that step's state, so a controller that receives it late still
-        plays it on time (joint_trajectory_controller starts a trajectory at header.stamp)."""
-        now_ros = self.get_clock().now().nanoseconds
-        late = time.monotonic_ns() - (self.schedule.t0_ns
-                                      + step_index * self.schedule.period_ns)
-        return now_ros - late
-
-    def _publish_preview(self, plan) -> None:
-        if self._kind == 'pose':
-            follower = self.orientation if self.orientation is not None else None
-            times, y, _, _, prog = plan
-            quats = None if follower is None else np.array([follower.at(p) for p in prog])
-            self._preview_pub(Path).publish(build_path(y, quats, self.frame_id, times=times))
-        else:
-            times, y, yd, ydd, _ = plan
-            self._preview_pub(JointTrajectory).publish(
-                self._plan_writer.serialize(0, times, y, yd, ydd))
-
-    def _publish_plan(self, plan, stamp_ns: int) -> None:
-        """Publish ``plan`` (from `OnlineStepper.plan`) as one JointTrajectory whose t = 0
-        is the stepper's current state, stamped ``stamp_ns`` (ROS time of that state)."""
-        times, y, yd, ydd, prog = plan
-        y, yd, ydd, _ = self._limits.check_plan(y, yd, ydd, self.period)
-        # The plan ends (practically) at rest; say so exactly: joint_trajectory_controller at
-        # its defaults rejects a trajectory whose last point has any velocity.
-        yd, ydd = yd.copy(), ydd.copy()
-        yd[-1] = 0.0
-        ydd[-1] = 0.0
-        self._output_pub.publish(self._plan_writer.serialize(
-            stamp_ns, times - self.stepper.time, y, yd, ydd))
-
-    def status(self) -> Dict[str, Any]:
-        """What ~/status publishes, as a dict."""
-        out: Dict[str, Any] = {'state': self.state, 'message': self.message,
-                               'model': self.model_source, 'output_kind': self._kind,
-                               'rate_hz': 1.0 / self.period,
-                               'rejected_goals': self.rejected_goals,
-                               'clamped_ticks': self.clamped_ticks,
-                               'task_parameter': self.task_parameter,
-                               'rejected_task_parameters': self.rejected_task_parameters,
-                               'last_movement': self.last_movement}
-        st = self.stepper
-        if st is not None:
-            out.update({'time': st.time, 'phase': st.phase, 'tau': st.dmp.tau,
-                        'progress': float(st.progress.mean()),
-                        'position': self._limits.sent_position.tolist(),
-                        'goal': st.goal.tolist(),
-                        'final_error': self.final_error})
-            out.update(self.schedule.stats())
-        return out
-
-    def _publish_status(self) -> None:
-        self._status_pub.publish(String(data=json.dumps(self.status())))

@@ -1,0 +1,103 @@
+"""What the executor node publishes besides its state machine: setpoints, holds, plans, the
+preview and ~/status (a mixin of `ExecutorNode`, which owns every attribute used here)."""
+from __future__ import annotations
+
+import json
+import time
+from typing import Any, Dict
+
+from nav_msgs.msg import Path
+import numpy as np
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
+
+from dmp_glde_ros.nodes import qos
+from msg_adapters.joint_trajectory import build_joint_trajectory
+from msg_adapters.setpoints import build_path
+
+
+class ExecutorOutputs:
+    """Publishing helpers of `ExecutorNode`."""
+
+    def _publish_setpoint(self, position, velocity, acceleration) -> None:
+        if self._kind == 'pose':
+            q = self.orientation.at(self.stepper.mean_progress)
+            msg = self._builder.update(position, q, self.get_clock().now().nanoseconds)
+        else:
+            msg = self._builder.update_serialized(position, velocity, acceleration)
+        self._output_pub.publish(msg)
+
+    def _hold(self) -> None:
+        """Command the current setpoint at rest (after ~/stop or a limit stop)."""
+        zeros = np.zeros(self.stepper.n_dims)
+        held = self._limits.sent_position.copy()
+        if self._kind == 'pose':
+            self._publish_setpoint(held, zeros, zeros)
+        else:
+            self._output_pub.publish(build_joint_trajectory(
+                self.model.names, [self.period], held[None, :], zeros[None, :],
+                zeros[None, :]))
+
+    # ---------------------------------------------------------------- plans and status
+    def _preview_pub(self, msg_type, name='~/preview'):
+        pub = self._preview_pubs.get(msg_type)
+        if pub is None:
+            pub = self.create_publisher(msg_type, name, qos.LATCHED)
+            self._preview_pubs[msg_type] = pub
+        return pub
+
+    def _ros_time_of_step(self, step_index: int) -> int:
+        """ROS time (ns) at which step ``step_index`` of the schedule was due: the stamp of a
+        plan whose t = 0 is that step's state, so a controller that receives it late still
+        plays it on time (joint_trajectory_controller starts a trajectory at header.stamp)."""
+        now_ros = self.get_clock().now().nanoseconds
+        late = time.monotonic_ns() - (self.schedule.t0_ns
+                                      + step_index * self.schedule.period_ns)
+        return now_ros - late
+
+    def _publish_preview(self, plan) -> None:
+        if self._kind == 'pose':
+            follower = self.orientation if self.orientation is not None else None
+            times, y, _, _, prog = plan
+            quats = None if follower is None else np.array([follower.at(p) for p in prog])
+            self._preview_pub(Path).publish(build_path(y, quats, self.frame_id, times=times))
+        else:
+            times, y, yd, ydd, _ = plan
+            self._preview_pub(JointTrajectory).publish(
+                self._plan_writer.serialize(0, times, y, yd, ydd))
+
+    def _publish_plan(self, plan, stamp_ns: int) -> None:
+        """Publish ``plan`` (from `OnlineStepper.plan`) as one JointTrajectory whose t = 0
+        is the stepper's current state, stamped ``stamp_ns`` (ROS time of that state)."""
+        times, y, yd, ydd, prog = plan
+        y, yd, ydd, _ = self._limits.check_plan(y, yd, ydd, self.period)
+        # The plan ends (practically) at rest; say so exactly: joint_trajectory_controller at
+        # its defaults rejects a trajectory whose last point has any velocity.
+        yd, ydd = yd.copy(), ydd.copy()
+        yd[-1] = 0.0
+        ydd[-1] = 0.0
+        self._output_pub.publish(self._plan_writer.serialize(
+            stamp_ns, times - self.stepper.time, y, yd, ydd))
+
+    def status(self) -> Dict[str, Any]:
+        """What ~/status publishes, as a dict."""
+        out: Dict[str, Any] = {'state': self.state, 'message': self.message,
+                               'model': self.model_source, 'output_kind': self._kind,
+                               'rate_hz': 1.0 / self.period,
+                               'rejected_goals': self.rejected_goals,
+                               'clamped_ticks': self.clamped_ticks,
+                               'task_parameter': self.task_parameter,
+                               'rejected_task_parameters': self.rejected_task_parameters,
+                               'last_movement': self.last_movement}
+        st = self.stepper
+        if st is not None:
+            out.update({'time': st.time, 'phase': st.phase, 'tau': st.dmp.tau,
+                        'progress': float(st.progress.mean()),
+                        'position': self._limits.sent_position.tolist(),
+                        'goal': st.goal.tolist(),
+                        'final_error': self.final_error})
+            out.update(self.schedule.stats())
+        return out
+
+    def _publish_status(self) -> None:
+        self._status_pub.publish(String(data=json.dumps(self.status())))
