@@ -85,6 +85,9 @@ class Limits:
                     and self.velocity_max is None)
 
 
+LIMITED = 'limited (not described)'
+
+
 class SetpointLimits:
     """Apply `Limits` to (D,) setpoints with preallocated buffers.
 
@@ -118,8 +121,10 @@ class SetpointLimits:
         self._step = np.zeros(n_dims)
         self._max_step = np.zeros(n_dims)
         self._neg_max_step = np.zeros(n_dims)
+        self._max_step_dt = 0.0  # dt that _max_step was computed for
         self._bad = np.zeros(n_dims, dtype=bool)
         self._bad2 = np.zeros(n_dims, dtype=bool)
+        self._good = np.zeros(n_dims, dtype=bool)
         self._lagging = np.zeros(n_dims, dtype=bool)  # sent position != the DMP's
 
     def reset(self, position: np.ndarray, velocity: np.ndarray) -> None:
@@ -147,9 +152,11 @@ class SetpointLimits:
                          f'[{self._lo[i]:.4g}, {self._hi[i]:.4g}]' for i in np.flatnonzero(bad))
 
     def check(self, position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray,
-              dt: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray, Optional[str]]:
+              dt: float, describe: bool = True
+              ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, Optional[str]]:
         """The setpoint to send after ``dt`` s (one tick) and a description of any violation
-        (None if none).
+        (None if none; with CLAMP and ``describe`` False just `LIMITED`, which saves formatting
+        the description on ticks whose warning would be throttled anyway).
 
         With CLAMP the returned arrays are the limited setpoint (see the class docstring);
         with STOP they are the input unchanged and the caller must not send it when a
@@ -170,8 +177,10 @@ class SetpointLimits:
             np.copyto(self._sent_velocity, velocity)
             return position, velocity, acceleration, problem
         # Limited where the DMP's position steps faster than velocity_max or leaves the bounds.
-        np.multiply(self._vmax, dt, out=self._max_step)
-        np.negative(self._max_step, out=self._neg_max_step)
+        if dt != self._max_step_dt:
+            np.multiply(self._vmax, dt, out=self._max_step)
+            np.negative(self._max_step, out=self._neg_max_step)
+            self._max_step_dt = dt
         np.subtract(position, self._sent_position, out=self._step)
         np.greater(np.abs(self._step, out=self._position), self._max_step, out=self._bad)
         # The DMP's velocity at the end of a step may exceed the limit when its mean doesn't.
@@ -185,21 +194,27 @@ class SetpointLimits:
             np.copyto(self._sent_position, position)
             np.copyto(self._sent_velocity, velocity)
             return position, velocity, acceleration, None
-        problem = self.describe(position, velocity, dt) if self._bad.any() else None
+        problem = None
+        if self._bad.any():
+            problem = self.describe(position, velocity, dt) if describe else LIMITED
         # A dimension that lagged behind the DMP takes its own step, not the DMP's, even when
         # that step is within the limit: its velocity is that step / dt too.
         self._bad |= self._lagging
-        np.clip(self._step, self._neg_max_step, self._max_step, out=self._step)
+        np.logical_not(self._bad, out=self._good)
+        # minimum/maximum, not np.clip: its Python wrapper keeps small caches (tracemalloc).
+        np.minimum(self._step, self._max_step, out=self._step)
+        np.maximum(self._step, self._neg_max_step, out=self._step)
         np.add(self._sent_position, self._step, out=self._position)
-        np.clip(self._position, self._lo, self._hi, out=self._position)
-        np.copyto(self._position, position, where=~self._bad)
+        np.minimum(self._position, self._hi, out=self._position)
+        np.maximum(self._position, self._lo, out=self._position)
+        np.copyto(self._position, position, where=self._good)
         # Velocity = the step actually taken / dt; acceleration = its change / dt.
         np.subtract(self._position, self._sent_position, out=self._velocity)
         self._velocity /= dt
-        np.copyto(self._velocity, velocity, where=~self._bad)
+        np.copyto(self._velocity, velocity, where=self._good)
         np.subtract(self._velocity, self._sent_velocity, out=self._acceleration)
         self._acceleration /= dt
-        np.copyto(self._acceleration, acceleration, where=~self._bad)
+        np.copyto(self._acceleration, acceleration, where=self._good)
         np.not_equal(self._position, position, out=self._lagging)
         np.copyto(self._sent_position, self._position)
         np.copyto(self._sent_velocity, self._velocity)

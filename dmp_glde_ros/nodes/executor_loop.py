@@ -64,6 +64,7 @@ class ExecutorNode(ExecutorOutputs, Node):
         self.final_error: Optional[float] = None
         self.last_movement: Optional[Dict[str, Any]] = None  # how the last movement ended
         self.clamped_ticks = 0
+        self._clamp_warned_ns = 0
         self.rejected_goals = 0
         self._replan = False
         self._kind = ''
@@ -389,8 +390,12 @@ class ExecutorNode(ExecutorOutputs, Node):
             stepper.step()
             if orientation is not None:
                 orientation.step()
+        # Describe a clamp only when its (1 s throttled) warning is due: formatting costs
+        # more than the rest of the tick.
+        describe = self.schedule.last_tick_ns - self._clamp_warned_ns >= 1_000_000_000
         position, velocity, acceleration, problem = self._limits.check(
-            stepper.position, stepper.velocity, stepper.acceleration, steps * self.period)
+            stepper.position, stepper.velocity, stepper.acceleration, steps * self.period,
+            describe)
         if problem is not None:
             if self._limits.limits.action.value == 'stop':
                 self._finish('stopped', f'limit violated at t = {stepper.time:.3f} s: {problem}')
@@ -398,7 +403,9 @@ class ExecutorNode(ExecutorOutputs, Node):
                 self._hold()
                 return
             self.clamped_ticks += 1
-            self.get_logger().warning(f'setpoint clamped: {problem}', throttle_duration_sec=1.0)
+            if describe:
+                self._clamp_warned_ns = self.schedule.last_tick_ns
+                self.get_logger().warning(f'setpoint clamped: {problem}')
         if self._run['mode'] == 'stream':
             self._publish_setpoint(position, velocity, acceleration)
         elif self._replan:

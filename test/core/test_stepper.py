@@ -238,13 +238,20 @@ def test_the_tick_path_does_not_allocate(dmps):
     stepper.reset(dmp.start, dmp.goal)
     stepper.set_goal(dmp.goal + 0.1)
     builder = JointSetpointBuilder([f'j{i}' for i in range(7)], 0.002)
+    # Limits that never bite, and a speed limit that bites on every tick (undescribed).
     limits = SetpointLimits(Limits.from_lists([-50.0], [50.0], [100.0], 7, 'clamp'), 7)
+    biting = SetpointLimits(Limits.from_lists([-50.0], [50.0], [1e-3], 7, 'clamp'), 7)
     limits.reset(stepper.position, stepper.velocity)
+    biting.reset(stepper.position, stepper.velocity)
 
     def tick():
         stepper.step()
         y, yd, ydd, _ = limits.check(stepper.position, stepper.velocity,
                                      stepper.acceleration, 0.002)
+        builder.update_serialized(y, yd, ydd)
+        y, yd, ydd, problem = biting.check(stepper.position, stepper.velocity,
+                                           stepper.acceleration, 0.002, describe=False)
+        assert problem is not None
         builder.update_serialized(y, yd, ydd)
 
     for _ in range(10):
