@@ -30,8 +30,6 @@ import json
 import os
 from pathlib import Path
 import platform
-import random
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -40,19 +38,8 @@ import time
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-_FLAG = 'DMP_GLDE_BENCH_NETNS'
 
-
-def _isolate() -> None:
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(150, 230)))
-    if os.environ.get(_FLAG) or os.geteuid() != 0 or shutil.which('unshare') is None:
-        return
-    if subprocess.run(['unshare', '-n', 'true'], capture_output=True).returncode != 0:
-        return
-    os.environ[_FLAG] = '1'
-    os.execvp('unshare', ['unshare', '-n', 'sh', '-c', 'ip link set lo up; exec "$@"', 'sh',
-                          sys.executable, *sys.argv])
+from dmp_glde_ros.loopback import confine_to_loopback  # noqa: E402
 
 
 def _stats(ns) -> dict:
@@ -379,7 +366,7 @@ def main() -> int:
     parser.add_argument('--quick', action='store_true', help='fewer calls, shorter runs')
     parser.add_argument('--calls', type=int, default=20000)
     args = parser.parse_args()
-    _isolate()
+    confine_to_loopback([sys.executable, *sys.argv])
     from dmp_glde_ros.core import model_io
     from dmp_glde_ros.core.fitting import fit_dmp
     from dmp_glde_ros.core.model_io import Model, Space

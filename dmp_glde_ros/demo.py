@@ -20,31 +20,16 @@ import argparse
 import json
 import os
 from pathlib import Path
-import random
 import shutil
-import subprocess
 import sys
 import threading
 import time
 from typing import List, Optional
 
+from dmp_glde_ros.loopback import LOOPBACK_FLAG, confine_to_loopback
+
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_BAG = REPO / 'bags' / 'joint_demos'
-_NETNS_FLAG = 'DMP_GLDE_DEMO_NETNS'
-
-
-def _isolate(argv: List[str]) -> None:
-    """Loopback-only ROS traffic; as root, re-exec inside ``unshare -n`` (lo up) if possible."""
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(150, 230)))
-    if os.environ.get(_NETNS_FLAG) or os.geteuid() != 0 or shutil.which('unshare') is None:
-        return
-    if subprocess.run(['unshare', '-n', 'true'], capture_output=True).returncode != 0:
-        return
-    os.environ[_NETNS_FLAG] = '1'
-    os.execvp('unshare', ['unshare', '-n', 'sh', '-c',
-                          'ip link set lo up 2>/dev/null || true; exec "$@"', 'sh',
-                          sys.executable, '-m', 'dmp_glde_ros.demo', *argv])
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -168,7 +153,7 @@ def run(args: argparse.Namespace) -> dict:
         t_start = time.monotonic()
         print(f'[demo] ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID")}, discovery '
               f'{os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")}, private network namespace: '
-              f'{"yes" if os.environ.get(_NETNS_FLAG) else "no"}')
+              f'{"yes" if os.environ.get(LOOPBACK_FLAG) else "no"}')
         print(f'[demo] training on {bag} through /trainer/train ...', flush=True)
         trained = call('/trainer/train', 45.0)
         if not trained.success:
@@ -261,7 +246,7 @@ def _plot(path: Path, times, y, model, new_goal, switch_time, bag) -> Optional[s
 def main(argv: Optional[List[str]] = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = _parser().parse_args(argv)
-    _isolate(argv)
+    confine_to_loopback([sys.executable, '-m', 'dmp_glde_ros.demo', *argv])
     try:
         summary = run(args)
     except ValueError as exc:

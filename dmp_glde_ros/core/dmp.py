@@ -240,7 +240,8 @@ class LdsRollout:
     gating: np.ndarray
 
 
-def _check_vector(value, n_dims: int, name: str) -> np.ndarray:
+def check_vector(value, n_dims: int, name: str) -> np.ndarray:
+    """``value`` as a float array of shape (n_dims,); ValueError naming ``name`` otherwise."""
     arr = np.asarray(value, dtype=float)
     if arr.shape != (n_dims,):
         raise ValueError(f'{name} must have shape ({n_dims},), got {arr.shape}')
@@ -316,7 +317,7 @@ class Dmp:
         if self.lds.spring_constant.shape != (n,):
             raise ValueError(f'lds must have shape (D,), got {self.lds.spring_constant.shape}')
         for name in ('start', 'goal'):
-            arr = _check_vector(getattr(self, name), n, name).copy()
+            arr = check_vector(getattr(self, name), n, name).copy()
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         if self.forcing is not None and self.forcing.n_dims != n:
@@ -337,8 +338,8 @@ class Dmp:
     def rollout(self, times: np.ndarray, start=None, goal=None,
                 integrator: Integrator = Integrator.EXACT) -> Trajectory:
         """Positions, velocities and accelerations on an even grid ``times`` (from 0), (N, D)."""
-        start = self.start if start is None else _check_vector(start, self.n_dims, 'start')
-        goal = self.goal if goal is None else _check_vector(goal, self.n_dims, 'goal')
+        start = self.start if start is None else check_vector(start, self.n_dims, 'start')
+        goal = self.goal if goal is None else check_vector(goal, self.n_dims, 'goal')
         out = rollout_batch(self.formulation, self.lds, self.tau, start, goal, times,
                             integrator, self.forcing)
         return Trajectory(out.times, out.positions, out.velocities, out.accelerations)
@@ -353,8 +354,8 @@ class Dmp:
     # -------------------------------------------------------------- online
     def initial_state(self, start=None, goal=None) -> DmpState:
         """State at t = 0 from ``start`` (default: the demonstration's start), at rest."""
-        start = self.start if start is None else _check_vector(start, self.n_dims, 'start')
-        goal = self.goal if goal is None else _check_vector(goal, self.n_dims, 'goal')
+        start = self.start if start is None else check_vector(start, self.n_dims, 'start')
+        goal = self.goal if goal is None else check_vector(goal, self.n_dims, 'goal')
         zeros = np.zeros(self.n_dims)
         p0 = zeros + 1.0 if self.formulation is Formulation.IJS else zeros
         goal_hat = start + p0 * (goal - start)

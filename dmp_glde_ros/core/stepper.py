@@ -35,20 +35,11 @@ from typing import Tuple
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, gating, goal_progress, phase
+from dmp_glde_ros.core.dmp import Dmp, Formulation, check_vector, gating, goal_progress, phase
 from dmp_glde_ros.core.integration import Integrator, discretize
 
 # Filter transients shorter than this fraction of the goal step are snapped to the goal.
 _FILTER_SNAP = 1e-13
-
-
-def _check(value, n: int, name: str) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    if arr.shape != (n,):
-        raise ValueError(f'{name} must have shape ({n},), got {arr.shape}')
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f'{name} contains NaN or inf: {arr.tolist()}')
-    return arr
 
 
 class OnlineStepper:
@@ -162,9 +153,9 @@ class OnlineStepper:
             If a vector has the wrong size or is not finite.
         """
         n = self.n_dims
-        start = _check(start, n, 'start')
-        goal = _check(goal, n, 'goal')
-        velocity = np.zeros(n) if velocity is None else _check(velocity, n, 'velocity')
+        start = check_vector(start, n, 'start')
+        goal = check_vector(goal, n, 'goal')
+        velocity = np.zeros(n) if velocity is None else check_vector(velocity, n, 'velocity')
         self._start = start.copy()
         self._extend_tables(max(self._n_table, int(math.ceil(2.0 * self.dmp.tau / self.dt)) + 2))
         self._n = 0
@@ -193,7 +184,7 @@ class OnlineStepper:
         ValueError
             If ``goal`` has the wrong size or is not finite.
         """
-        goal = _check(goal, self.n_dims, 'goal')
+        goal = check_vector(goal, self.n_dims, 'goal')
         self._goal[:] = goal
         self._filter_steps = 0 if self._filtered else -1
         if not self._filtered:
