@@ -24,13 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest='command', metavar='COMMAND')
     sub.required = True
     for name in _SUBCOMMANDS:
-        try:
-            module = importlib.import_module(f'{__name__}.{name}')
-        except ModuleNotFoundError as exc:
-            if exc.name == f'{__name__}.{name}':
-                continue
-            raise
-        module.register(sub)
+        importlib.import_module(f'{__name__}.{name}').register(sub)
     return parser
 
 

@@ -16,10 +16,4 @@ def register(sub: argparse._SubParsersAction) -> None:
     experiments = parser.add_subparsers(dest='experiment', metavar='EXPERIMENT')
     experiments.required = True
     for name in _EXPERIMENTS:
-        try:
-            module = importlib.import_module(f'dmp_glde_ros.experiments.{name}')
-        except ModuleNotFoundError as exc:
-            if exc.name == f'dmp_glde_ros.experiments.{name}':
-                continue
-            raise
-        module.register(experiments)
+        importlib.import_module(f'dmp_glde_ros.experiments.{name}').register(experiments)
