@@ -384,7 +384,14 @@ def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_facto
                                                                      model_file, demo):
     """A second ~/execute while moving restarts from the setpoint being commanded when the
     robot state is old (it restarted 0.26 rad back from a 0.7 s old state), from the state
-    when one arrived within state_timeout; an old state at an idle ~/execute is warned of."""
+    when one arrived within state_timeout; an old state at an idle ~/execute is warned of.
+
+    The restart is judged by where the new movement starts (its preview's first point is one
+    DMP step from a setpoint already sent), not by the step between two received setpoints,
+    which a late tick may widen.
+    """
+    import time
+
     from sensor_msgs.msg import JointState
 
     g = graph_factory(model_path=model_file, time_scale=3.0, state_timeout=0.3,
@@ -392,18 +399,25 @@ def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_facto
     g.wait_subscribers(g.state_pub)
     g.state_pub.publish(JointState(name=JOINTS, position=list(demo.start)))
     wait_for(lambda: g.node.measured is not None, 5.0, 'robot state')
-    import time
-    time.sleep(0.5)
+    time.sleep(0.5)  # at least 0.5 s: the state is older than state_warn_age
     reply = g.call('execute')
     assert reply.success and 'measured state' in reply.message and 's old' in reply.message
-    time.sleep(1.5)
-    n = len(g.setpoints)
+    # Far enough into the movement that the setpoint has left the (old) robot state.
+    wait_for(lambda: g.status().get('time', 0.0) > 1.5, 15.0, 'movement past t = 1.5 s')
+    previews = len(g.previews)
     reply = g.call('execute')
     assert reply.success and 'current setpoint' in reply.message, reply.message
-    g.wait_setpoints(n + 5)
-    y = g.positions()
-    assert np.abs(y[n] - y[n - 1]).max() < 0.02, y[n] - y[n - 1]
-    assert np.abs(y[n - 1] - demo.start).max() > 0.1  # it had moved away from the state
+    wait_for(lambda: len(g.previews) > previews, 5.0, 'the restarted movement\'s preview')
+    first = np.array(list(g.previews[-1].points[0].positions))
+    sent = g.positions()
+    # One DMP step at this time scale moves at most peak speed x period (+ margin).
+    model = model_io.load(model_file)
+    slow = model.dmp.with_tau(model.dmp.tau * 3.0)
+    step_bound = 1.5 * np.abs(slow.rollout(slow.time_grid(0.01, 2.0)).velocities).max() * 0.01
+    gap = np.abs(sent - first[None, :]).max(axis=1)
+    nearest = int(np.argmin(gap))
+    assert gap[nearest] <= step_bound, (gap[nearest], step_bound)
+    assert np.abs(sent[nearest] - demo.start).max() > 0.1  # it had moved away from the state
     fresh = demo.start + 0.01
     g.state_pub.publish(JointState(name=JOINTS, position=list(fresh)))
     wait_for(lambda: np.allclose(g.node.measured, fresh), 5.0, 'fresh robot state')
