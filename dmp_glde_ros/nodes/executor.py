@@ -18,9 +18,9 @@ from rclpy.executors import SingleThreadedExecutor
 
 from dmp_glde_ros.nodes.executor_loop import ExecutorNode
 from dmp_glde_ros.nodes.executor_params import EXECUTOR_TYPES, SCHEMA
-from dmp_glde_ros.nodes.runner import run_node
+from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
 
-__all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor', 'spin']
+__all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor']
 
 
 def make_executor(kind: str, context=None):
@@ -42,27 +42,10 @@ def make_executor(kind: str, context=None):
     raise ValueError(f'executor_type must be one of {list(EXECUTOR_TYPES)}, got {kind!r}')
 
 
-def spin(executor, kind: str, context=None) -> None:
-    """Spin until shutdown.
-
-    rclpy 7.1.6's EventsExecutor never runs a callback from ``spin()`` or from
-    ``spin_until_future_complete`` without a timeout once a node has a service (it busy-loops;
-    measured here), while bounded calls work: so it is spun in bounded slices.
-    """
-    if kind != 'events':
-        executor.spin()
-        return
-    from rclpy.task import Future
-
-    never = Future()
-    while rclpy.ok(context=context):
-        executor.spin_until_future_complete(never, timeout_sec=0.5)
-
-
 def _spin(node: ExecutorNode) -> None:
     executor = make_executor(node.executor_type)
     executor.add_node(node)
-    spin(executor, node.executor_type)
+    spin_until_shutdown(executor)
 
 
 def main(args=None) -> int:

@@ -11,10 +11,33 @@ from typing import Callable, List, Optional
 
 import rclpy
 from rclpy.exceptions import InvalidParameterValueException, ParameterException
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
 
 CONFIG_ERRORS = (ValueError, ParameterException, InvalidParameterValueException)
+SPIN_SLICE_S = 0.5
+
+
+def spin_until_shutdown(executor, context=None, slice_s: float = SPIN_SLICE_S) -> None:
+    """Spin ``executor`` until its context shuts down, in waits of at most ``slice_s``.
+
+    ``Executor.spin()`` waits without a timeout, and a SIGTERM that shuts the context down
+    while a ``MultiThreadedExecutor`` is inside that wait was missed now and then (the
+    process kept running for > 10 s in a few of ~25 stops): a bounded wait sees the shutdown
+    within one slice. rclpy 7.1.6's EventsExecutor never runs a callback from ``spin()`` or
+    from ``spin_until_future_complete`` without a timeout once a node has a service, while
+    bounded calls work, so it is spun in bounded slices too.
+    """
+    from rclpy.task import Future
+
+    # rclpy.experimental.EventsExecutor is a factory of a C++ class, not a Python subclass.
+    if not isinstance(executor, Executor):
+        never = Future()
+        while rclpy.ok(context=context):
+            executor.spin_until_future_complete(never, timeout_sec=slice_s)
+        return
+    while rclpy.ok(context=context):
+        executor.spin_once(timeout_sec=slice_s)
 
 
 def run_node(name: str, make_node: Callable[[], Node],

@@ -39,7 +39,7 @@ from dmp_glde_ros.io import training_job
 from dmp_glde_ros.nodes import params
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
-from dmp_glde_ros.nodes.runner import run_node
+from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
 
 NODE_NAME = 'trainer'
 RECORDABLE_TYPES = ('sensor_msgs/msg/JointState', 'geometry_msgs/msg/PoseStamped',
@@ -397,7 +397,7 @@ class TrainerNode(Node):
 def _spin(node: Node) -> None:
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)
-    executor.spin()
+    spin_until_shutdown(executor)
 
 
 def main(args: Optional[List[str]] = None) -> int:
