@@ -63,7 +63,7 @@ def tick_cost(n_calls: int) -> dict:
     from rclpy.context import Context
     from trajectory_msgs.msg import JointTrajectory
 
-    from dmp_glde_ros.core.fitting import fit_dmp
+    from dmp_glde_ros.core.learning.fitting import fit_dmp
     from dmp_glde_ros.core.stepper import OnlineStepper
     from msg_adapters.setpoints import JointSetpointBuilder
 
@@ -330,7 +330,7 @@ def goal_latency(tmp: Path, rate: float, kind: str, n_goals: int) -> dict:
 def goal_switch_jumps() -> list:
     import numpy as np
 
-    from dmp_glde_ros.core.fitting import fit_dmp
+    from dmp_glde_ros.core.learning.fitting import fit_dmp
     from dmp_glde_ros.core.stepper import OnlineStepper
 
     demo = _demo()
@@ -368,7 +368,7 @@ def main() -> int:
     args = parser.parse_args()
     confine_to_loopback([sys.executable, *sys.argv])
     from dmp_glde_ros.core import model_io
-    from dmp_glde_ros.core.fitting import fit_dmp
+    from dmp_glde_ros.core.learning.fitting import fit_dmp
     from dmp_glde_ros.core.model_io import Model, Space
 
     calls = 3000 if args.quick else args.calls

@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 from dmp_glde_ros.core.dmp import Formulation
-from dmp_glde_ros.core.fitting import evaluate, fit_dmp
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.trajectory import Trajectory
 
 HERE = os.path.dirname(os.path.abspath(__file__))

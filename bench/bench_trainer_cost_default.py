@@ -30,7 +30,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.core.fitting import evaluate  # noqa: E402
+from dmp_glde_ros.core.learning.fitting import evaluate  # noqa: E402
 from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
 from dmp_glde_ros.io.training_job import TrainingConfig, train  # noqa: E402
 

@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from dmp_glde_ros.core.fitting import demo_grid
+from dmp_glde_ros.core.learning.fitting import demo_grid
 from dmp_glde_ros.core.model_io import Model
 from dmp_glde_ros.core.trajectory import Trajectory
 

@@ -7,11 +7,11 @@ import numpy as np
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core.dmp import Formulation
-from dmp_glde_ros.core.fitting import evaluate, fit_dmp
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.training import Cost, OptimizationSettings, train
+from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
 from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
 
 

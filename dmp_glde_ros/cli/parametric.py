@@ -11,7 +11,7 @@ from dmp_glde_ros.cli.fit_evaluate import _space_of, parse_vector
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.dmp import Formulation
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
 
@@ -59,7 +59,7 @@ def run_fit(args: argparse.Namespace) -> int:
     formulation = Formulation.parse(args.formulation)
     settings = None
     if args.optimize:
-        from dmp_glde_ros.core.training import Cost, OptimizationSettings
+        from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings
         settings = OptimizationSettings(cost=Cost(args.cost), goal_weight=args.goal_weight,
                                         n_updates=args.n_updates, n_samples=args.n_samples,
                                         seed=args.seed, decoupled=args.decoupled)

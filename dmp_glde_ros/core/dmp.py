@@ -28,10 +28,10 @@ from typing import Dict, Optional
 
 import numpy as np
 
-from dmp_glde_ros.core import systems
+from dmp_glde_ros.core.dynamics import systems
 from dmp_glde_ros.core.forcing import ForcingTerm
-from dmp_glde_ros.core.integration import Discretization, Integrator, discretize, simulate
-from dmp_glde_ros.core.integration import is_even_grid
+from dmp_glde_ros.core.dynamics.integration import Discretization, Integrator, discretize, simulate
+from dmp_glde_ros.core.dynamics.integration import is_even_grid
 from dmp_glde_ros.core.trajectory import Trajectory
 
 

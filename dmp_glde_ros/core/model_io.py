@@ -54,7 +54,7 @@ class Model:
     frame_id : frame of Cartesian positions
     start_orientation, goal_orientation : unit quaternions (x, y, z, w) or None
     parametric : JSON-able description of a parametric model (task parameter -> weights),
-        or None; see ``dmp_glde_ros.core.parametric``
+        or None; see ``dmp_glde_ros.core.parametric.parametric_dmp``
     training : JSON-able record of how the model was trained (optimizer, costs, demos)
     """
 

@@ -36,7 +36,7 @@ from typing import Tuple
 import numpy as np
 
 from dmp_glde_ros.core.dmp import Dmp, Formulation, check_vector, gating, goal_progress, phase
-from dmp_glde_ros.core.integration import Integrator, discretize
+from dmp_glde_ros.core.dynamics.integration import Integrator, discretize
 
 # Filter transients shorter than this fraction of the goal step are snapped to the goal.
 _FILTER_SNAP = 1e-13

@@ -25,13 +25,13 @@ from typing import Dict, List
 
 import numpy as np
 
-from dmp_glde_ros.core.costs import Cost
+from dmp_glde_ros.core.learning.costs import Cost
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import fit_forcing_term
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.learning.fitting import fit_forcing_term
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.training import QUOTIENT_INTERSECTION, QUOTIENT_N_BASIS
-from dmp_glde_ros.core.training import OptimizationSettings, optimize_lds, quotient_weights
+from dmp_glde_ros.core.learning.training import QUOTIENT_INTERSECTION, QUOTIENT_N_BASIS
+from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, quotient_weights
 
 DATASETS = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
 N_TRAJECTORIES = 12

@@ -33,9 +33,9 @@ from typing import Dict, List, Sequence
 
 import numpy as np
 
-from dmp_glde_ros.core import optimize
+from dmp_glde_ros.core.learning import pibb
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.parametric import Endpoints, ForcingFit, fit_parametric
 from dmp_glde_ros.core.parametric import task_parameter_from_rule
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -124,8 +124,8 @@ def _sct_costs_shared_endpoints(demos: Sequence[Trajectory], space, u: float,
 def optimize_sct(demos: Sequence[Trajectory], settings: Table2Settings, seed: int,
                  shared_endpoints: bool) -> LdsParameters:
     """Decoupled SCT LDS parameters optimized jointly on the training demonstrations."""
-    from dmp_glde_ros.core.training import Cost, OptimizationSettings, SearchSpace
-    from dmp_glde_ros.core.training import optimize_lds
+    from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, SearchSpace
+    from dmp_glde_ros.core.learning.training import optimize_lds
     opt = OptimizationSettings(cost=Cost.FORCING_TARGETS, goal_weight=settings.goal_weight,
                                n_updates=settings.n_updates, n_samples=settings.n_samples,
                                covariance_decay=settings.covariance_decay, seed=seed,
@@ -134,8 +134,8 @@ def optimize_sct(demos: Sequence[Trajectory], settings: Table2Settings, seed: in
         return optimize_lds(Formulation.SCT, demos, opt).lds
     space = SearchSpace(Formulation.SCT, demos[0].n_dims, True)
     lower, upper = space.bounds()
-    state = optimize.initial_state(space.initial_mean(), space.initial_std(), lower, upper)
-    result = optimize.minimize(
+    state = pibb.initial_state(space.initial_mean(), space.initial_std(), lower, upper)
+    result = pibb.minimize(
         _sct_costs_shared_endpoints(demos, space, settings.goal_weight, settings.integrator),
         state, np.random.default_rng(seed), settings.n_updates, settings.n_samples,
         opt.eliteness, settings.covariance_decay)

@@ -4,7 +4,7 @@
 parameters with `TrainingConfig.from_mapping`); `load_demonstrations` reads, cleans and
 segments the bags (`dmp_glde_ros.io.demos`, `dmp_glde_ros.core.preprocessing`); `train`
 optimizes the LDS parameters on the sum of the per-demonstration costs and fits one forcing
-term to all demonstrations stacked in phase (`dmp_glde_ros.core.fitting`); `run` does both and
+term to all demonstrations stacked in phase (`dmp_glde_ros.core.learning.fitting`); `run` does both and
 writes the model atomically. Every problem raises ValueError with one sentence naming it.
 
 Several demonstrations, one model: the LDS parameters are the ones that best explain all of
@@ -22,10 +22,10 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import evaluate, fit_forcing_term
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.model_io import Model, Space, save
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.training import Cost, OptimizationSettings, optimize_lds
+from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
 
 COSTS = tuple(c.value for c in Cost)
 TIME_BASES = ('header', 'receive')

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import evaluate, fit_dmp
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 
 DATASETS = pathlib.Path(__file__).resolve().parents[3] / 'shared' / 'datasets'

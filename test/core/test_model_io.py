@@ -8,7 +8,7 @@ import pytest
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core.dmp import Formulation
-from dmp_glde_ros.core.fitting import fit_dmp
+from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 

@@ -199,7 +199,7 @@ def test_task_parameters_from_a_list_or_a_rule(demos):
 
 
 def test_train_parametric_model_optimizes_the_shared_lds(demos):
-    from dmp_glde_ros.core.training import OptimizationSettings
+    from dmp_glde_ros.core.learning.training import OptimizationSettings
 
     q = par.resolve_task_parameters(demos, rule='x_at_max_z')
     updates = []

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import fit_dmp
+from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower, slerp
 from dmp_glde_ros.core.trajectory import Trajectory
 

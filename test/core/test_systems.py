@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dmp_glde_ros.core import systems
-from dmp_glde_ros.core.integration import Integrator, simulate
+from dmp_glde_ros.core.dynamics import systems
+from dmp_glde_ros.core.dynamics.integration import Integrator, simulate
 
 TAU = 1.5
 

@@ -5,14 +5,14 @@ import os
 import numpy as np
 import pytest
 
-from dmp_glde_ros.core import optimize
-from dmp_glde_ros.core.costs import Cost, DemoCost
+from dmp_glde_ros.core.learning import pibb
+from dmp_glde_ros.core.learning.costs import Cost, DemoCost
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
-from dmp_glde_ros.core.fitting import extended_grid
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.learning.fitting import extended_grid
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.training import OptimizationSettings, SearchSpace, lds_cost
-from dmp_glde_ros.core.training import optimize_lds, quotient_weights, train
+from dmp_glde_ros.core.learning.training import OptimizationSettings, SearchSpace, lds_cost
+from dmp_glde_ros.core.learning.training import optimize_lds, quotient_weights, train
 
 DATASET = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'shared', 'datasets',
                        'stulp09compact')
@@ -202,8 +202,8 @@ def test_cli_fit_optimize_then_evaluate_json(tmp_path, capsys):
 def test_transition_sequence_equals_repeated_2x2_products(integrator):
     """The (alpha, beta) doubling behind the fast rollouts, against plain matrix products,
     in every damping regime (critical included) and over long grids."""
-    from dmp_glde_ros.core.integration import discretize, matrix_powers, transition_sequence
-    from dmp_glde_ros.core.integration import _powers_from_sequence, _sigma_q
+    from dmp_glde_ros.core.dynamics.integration import discretize, matrix_powers, transition_sequence
+    from dmp_glde_ros.core.dynamics.integration import _powers_from_sequence, _sigma_q
     rng = np.random.default_rng(2)
     k = rng.uniform(10.0, 200.0, 200)
     d = np.concatenate([rng.uniform(2.0, 40.0, 100), 2.0 * np.sqrt(k[100:])])
@@ -245,7 +245,7 @@ def test_decoupled_equals_independent_one_dimensional_runs(demos, n_demos):
         for draws in noise:
             samples = np.clip(mean + draws[:, columns] * std, lower, upper)
             costs = sum(e.costs(**space1.arrays(samples)) for e in evaluators)
-            mean = optimize.pibb_weights(costs, settings.eliteness) @ samples
+            mean = pibb.pibb_weights(costs, settings.eliteness) @ samples
             std = std * settings.covariance_decay
         alone = space1.lds(mean)
         for field in FIELDS:
@@ -254,9 +254,9 @@ def test_decoupled_equals_independent_one_dimensional_runs(demos, n_demos):
     evaluators = [DemoCost(Formulation.SCT, demo, Cost.FORCING_TARGETS, 1000.0,
                            settings.integrator) for demo in train_demos]
     lower3, upper3 = space3.bounds()
-    joint = optimize.minimize(
+    joint = pibb.minimize(
         lambda v: sum(e.costs(**space3.arrays(v)) for e in evaluators),
-        optimize.initial_state(space3.initial_mean(), space3.initial_std(), lower3, upper3),
+        pibb.initial_state(space3.initial_mean(), space3.initial_std(), lower3, upper3),
         np.random.default_rng(settings.seed), settings.n_updates, k)
     assert not np.allclose(space3.lds(joint.mean).spring_constant, fit.lds.spring_constant,
                            rtol=1e-3)
@@ -289,7 +289,7 @@ def test_per_dimension_costs_are_one_dimensional_costs(demos):
 def test_tail_positions_equal_the_full_rollout(n, start):
     """The FFT-free tail of the optimizer's forcing-target cost against the full
     convolution, in every damping regime (a critically damped row included)."""
-    from dmp_glde_ros.core.spring_damper_grid import SpringDamperGrid
+    from dmp_glde_ros.core.dynamics.spring_damper_grid import SpringDamperGrid
     rng = np.random.default_rng(n + start)
     grid = SpringDamperGrid(1.3, 1.3 / 99, n, Integrator.EXACT)
     k = rng.uniform(10.0, 200.0, (11, 3))

@@ -135,7 +135,7 @@ def test_cartesian_callbacks_import_nothing(demo, tmp_path):
 
 
 def _generic_model(demo, dims):
-    from dmp_glde_ros.core.fitting import fit_dmp
+    from dmp_glde_ros.core.learning.fitting import fit_dmp
     from dmp_glde_ros.core.model_io import Model, Space
     from dmp_glde_ros.core.trajectory import Trajectory
 

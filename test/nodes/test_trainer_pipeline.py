@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core.fitting import evaluate, fit_forcing_term
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.dmp import LdsParameters
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import training_job as tj

@@ -26,7 +26,7 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core.fitting import fit_dmp
+from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from dmp_glde_ros.nodes.executor import SCHEMA, ExecutorNode

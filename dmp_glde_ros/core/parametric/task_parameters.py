@@ -11,7 +11,7 @@ from typing import Sequence
 
 import numpy as np
 
-from dmp_glde_ros.core.gaussian_process import as_task_parameters
+from dmp_glde_ros.core.parametric.gaussian_process import as_task_parameters
 from dmp_glde_ros.core.trajectory import Trajectory
 
 _AXES = {'x': 0, 'y': 1, 'z': 2}

@@ -17,7 +17,7 @@ from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters, gating, goal_
 from dmp_glde_ros.core.dmp import phase, phase_range, rollout_batch
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
 from dmp_glde_ros.core.forcing import RbfBasis, fit_weights
-from dmp_glde_ros.core.integration import Integrator, is_even_grid
+from dmp_glde_ros.core.dynamics.integration import Integrator, is_even_grid
 from dmp_glde_ros.core.trajectory import Trajectory
 
 # Rollouts for the goal cost run this far past tau (eq. 13).

@@ -19,13 +19,13 @@ from typing import Any, Dict, Optional, Sequence
 import numpy as np
 
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import check_demonstration, default_basis, forcing_targets
+from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis, forcing_targets
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
 from dmp_glde_ros.core.forcing import RbfBasis, fit_weights, fit_weights_on_quotient
-from dmp_glde_ros.core.gaussian_process import DEFAULT_LENGTH_SCALE, DEFAULT_MAX_COVARIANCE
-from dmp_glde_ros.core.gaussian_process import GaussianProcess, as_task_parameters
-from dmp_glde_ros.core.task_parameters import RULE_HELP, resolve_task_parameters
-from dmp_glde_ros.core.task_parameters import task_parameter_from_rule
+from dmp_glde_ros.core.parametric.gaussian_process import DEFAULT_LENGTH_SCALE, DEFAULT_MAX_COVARIANCE
+from dmp_glde_ros.core.parametric.gaussian_process import GaussianProcess, as_task_parameters
+from dmp_glde_ros.core.parametric.task_parameters import RULE_HELP, resolve_task_parameters
+from dmp_glde_ros.core.parametric.task_parameters import task_parameter_from_rule
 from dmp_glde_ros.core.trajectory import Trajectory
 
 __all__ = ['GaussianProcess', 'as_task_parameters', 'ForcingFit', 'Endpoints', 'ParametricDmp',
@@ -307,7 +307,7 @@ def train_parametric_model(formulation, demos: Sequence[Trajectory], task_parame
     record: Dict[str, Any] = {'optimized': False}
     lds = None
     if settings is not None:
-        from dmp_glde_ros.core.training import optimize_lds
+        from dmp_glde_ros.core.learning.training import optimize_lds
         fit = optimize_lds(formulation, list(demos), settings, progress)
         lds, record = fit.lds, dict(fit.as_record(), optimized=True)
     pdmp = fit_parametric(formulation, demos, task_parameters, lds, n_basis, intersection_height,

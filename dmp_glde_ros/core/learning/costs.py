@@ -27,9 +27,9 @@ import enum
 import numpy as np
 
 from dmp_glde_ros.core.dmp import Formulation, gating
-from dmp_glde_ros.core.fitting import extended_grid
-from dmp_glde_ros.core.integration import Integrator
-from dmp_glde_ros.core.spring_damper_grid import SpringDamperGrid
+from dmp_glde_ros.core.learning.fitting import extended_grid
+from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.dynamics.spring_damper_grid import SpringDamperGrid
 from dmp_glde_ros.core.trajectory import Trajectory
 
 # Dead zone of the authors' goal term (m): goal errors below it cost nothing.

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import fft as sp_fft
 
-from dmp_glde_ros.core.integration import Integrator, _pair_sequence, transition_sequence
+from dmp_glde_ros.core.dynamics.integration import Integrator, _pair_sequence, transition_sequence
 
 __all__ = ['SpringDamperGrid']
 

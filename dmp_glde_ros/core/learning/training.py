@@ -37,14 +37,14 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from dmp_glde_ros.core import optimize
-from dmp_glde_ros.core.costs import Cost, DemoCost, default_goal_weight
+from dmp_glde_ros.core.learning import pibb
+from dmp_glde_ros.core.learning.costs import Cost, DemoCost, default_goal_weight
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.fitting import check_demonstration, default_basis, fit_forcing_term
-from dmp_glde_ros.core.fitting import forcing_targets
+from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis, fit_forcing_term
+from dmp_glde_ros.core.learning.fitting import forcing_targets
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS
 from dmp_glde_ros.core.forcing import fit_weights_on_quotient
-from dmp_glde_ros.core.integration import Integrator
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 
 __all__ = ['Cost', 'OptimizationSettings', 'LdsFit', 'SearchSpace', 'optimize_lds', 'train',
@@ -289,18 +289,18 @@ def optimize_lds(formulation, demos: Sequence[Trajectory], settings: Optimizatio
         return total, per_dim
 
     lower, upper = space.bounds()
-    state = optimize.initial_state(space.initial_mean(), space.initial_std(), lower, upper)
+    state = pibb.initial_state(space.initial_mean(), space.initial_std(), lower, upper)
     rng = np.random.default_rng(settings.seed)
     if space.decoupled:
         # One independent PI^BB run per dimension (paper, Section IV-B), all sharing each
         # update's batched rollout: dimension d's parameters move by the weights of its own
         # cost, summed over the demonstrations.
-        result = optimize.minimize(dimension_costs_of, state, rng, settings.n_updates,
+        result = pibb.minimize(dimension_costs_of, state, rng, settings.n_updates,
                                    settings.n_samples, settings.eliteness,
                                    settings.covariance_decay, progress,
                                    groups=space.dimension_of_parameter())
     else:
-        result = optimize.minimize(costs_of, state, rng, settings.n_updates, settings.n_samples,
+        result = pibb.minimize(costs_of, state, rng, settings.n_updates, settings.n_samples,
                                    settings.eliteness, settings.covariance_decay, progress)
     curve = [float(c) for c in result.learning_curve]
     return LdsFit(space.lds(result.mean), curve[0], curve[-1], curve, settings, result.means)

@@ -1,0 +1,1 @@
+"""Linear dynamical systems of a DMP: closed forms, exact discretization, batched rollouts."""

@@ -1,0 +1,1 @@
+"""Learning a DMP from demonstrations: costs, PI^BB, forcing-term fit, two-phase training."""
