@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+Leave-one-out: DTW alignment before the forcing-term fit of several demonstrations.
+
+    python bench/bench_alignment.py [--optimize] [--out bench/results/bench_alignment.json]
+
+For each dataset of ../shared/datasets (traj000..traj011), each trajectory in turn is held
+out; one model is trained on the other 11 with `dmp_glde_ros.io.training_job.train` (the
+trainer's pipeline: LDS parameters, then one forcing term fitted to all demonstrations
+stacked in phase after scaling each onto the mean start and goal) and evaluated on the
+held-out one (`dmp_glde_ros.core.learning.fitting.evaluate`: rollout from its start to its
+goal over its duration; position RMSE). Variants:
+
+- ``phase``: the 11 demonstrations as they are (today's behaviour);
+- ``dtw``: first warped onto the time base of the one of median duration with
+  `dmp_glde_ros.core.preprocessing.align` (the library's DTW, used nowhere else today).
+
+The library has no option for the second variant, so it is built here: align, then call
+`train` on the aligned demonstrations. What the library should expose instead: a
+``TrainingConfig.alignment`` ('none' | 'dtw', default 'none'), applied in `train` to the
+scaled ``fit_demos`` only (after `scale_to`, before `fit_forcing_term`; the LDS cost keeps
+the unwarped demonstrations) with the reference chosen as the median-duration demonstration,
+and the same switch as ``--align`` for the CLI.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import sys
+import time
+
+from dmp_glde_ros.core.learning.fitting import evaluate
+from dmp_glde_ros.core.preprocessing import align
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io.training_job import train, TrainingConfig
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+DATASETS = HERE.parent.parent / 'shared' / 'datasets'
+NAMES = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
+
+
+def median_duration_index(demos) -> int:
+    """Index of the demonstration whose duration is the median (the lower one if even)."""
+    order = np.argsort([d.duration for d in demos], kind='stable')
+    return int(order[(len(demos) - 1) // 2])
+
+
+def leave_one_out(demos, config: TrainingConfig, aligned: bool) -> list:
+    """Held-out position RMSE for every demonstration, m."""
+    out = []
+    for k in range(len(demos)):
+        train_set = [d for i, d in enumerate(demos) if i != k]
+        if aligned:
+            train_set = align(train_set, reference=median_duration_index(train_set))
+        result = train(config, train_set)
+        out.append(evaluate(result.model.dmp, demos[k]).position_rmse)
+    return out
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument('--optimize', action='store_true', help='optimize the LDS parameters '
+                        '(the trainer node default; slower) instead of the default parameters')
+    parser.add_argument('--out', default=str(HERE / 'results' / 'bench_alignment.json'))
+    args = parser.parse_args(argv)
+    config = TrainingConfig(bag_paths=(), model_path='unused.json', optimize_lds=args.optimize,
+                            report=False)
+    results = {'optimize_lds': args.optimize, 'decoupled': config.decoupled,
+               'n_basis': config.n_basis, 'forcing_scaling': config.forcing_scaling,
+               'datasets': {}}
+    print(f'LDS {"optimized (trainer defaults)" if args.optimize else "default parameters"}, '
+          f'{config.n_basis} basis functions; held-out position RMSE, mm')
+    print(f'{"dataset":<22} {"phase mean":>10} {"dtw mean":>9} {"phase max":>10} '
+          f'{"dtw max":>8} {"dtw better":>10} {"s":>6}')
+    for name in NAMES:
+        files = [DATASETS / name / f'traj{i:03d}.txt' for i in range(12)]
+        demos = [Trajectory.load_text(f) for f in files]
+        t0 = time.perf_counter()
+        phase = leave_one_out(demos, config, aligned=False)
+        dtw = leave_one_out(demos, config, aligned=True)
+        elapsed = time.perf_counter() - t0
+        p, d = np.array(phase) * 1e3, np.array(dtw) * 1e3
+        results['datasets'][name] = {'phase_rmse_m': phase, 'dtw_rmse_m': dtw,
+                                     'phase_mean_mm': float(p.mean()),
+                                     'dtw_mean_mm': float(d.mean()),
+                                     'dtw_better': int(np.sum(d < p)), 'seconds': elapsed}
+        print(f'{name:<22} {p.mean():>10.2f} {d.mean():>9.2f} {p.max():>10.2f} {d.max():>8.2f} '
+              f'{int(np.sum(d < p)):>7}/12 {elapsed:>6.1f}')
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    with open(args.out, 'w') as f:
+        json.dump(results, f, indent=1)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,358 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+Issue 13's "Must show" on the recording corpus (bags/make_recording_corpus.py).
+
+The corpus is generated into a temporary folder once per module (< 1 s) and every check
+goes through the ``dmp-glde`` command (``segments --json``, ``fit``, ``evaluate --json``),
+whose options and JSON keys are stable while the package is restructured. Checks of
+behaviour issue 13 has not built yet are strict xfails: the phase that builds it flips them.
+Tolerances are the issue's: boundaries within 2 sample periods, a model fitted from a bag
+within 5 % (or 0.2 mm / 0.2 mrad) of the model fitted to the same samples as an array.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+import re
+import shutil
+import subprocess
+import sys
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+GENERATOR = REPO / 'bags' / 'make_recording_corpus.py'
+MAX_BAG_BYTES = 300 * 1024
+RMSE_REL, RMSE_ABS = 0.05, 2e-4
+CLEAN = ('fast_reach_pose', 'slow_reach_joints', 'jittered_pose', 'sim_time_pose', 'tf_chain',
+         'tf_chain_db3')
+SEGMENTED = CLEAN + ('gaps_joints',)
+JUMPS = ('loop_replay_joints', 'sim_clock_reset_pose')
+
+
+def xfail(why: str):
+    """Mark for behaviour issue 13 asks for and the package does not have yet."""
+    return pytest.mark.xfail(reason=f'issue 13: {why}', strict=True)
+
+
+def _load_generator():
+    spec = importlib.util.spec_from_file_location('make_recording_corpus', GENERATOR)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope='module')
+def corpus(tmp_path_factory) -> Dict[str, Any]:
+    """Generate the corpus once: ``{'dir': Path, 'entries': {name: manifest entry}}``."""
+    out = tmp_path_factory.mktemp('corpus') / 'corpus'
+    manifest = _load_generator().generate(out)
+    return {'dir': out, 'entries': {e['name']: e for e in manifest['recordings']}}
+
+
+def _command() -> List[str]:
+    script = Path(sys.executable).parent / 'dmp-glde'
+    if script.exists():
+        return [str(script)]
+    return [sys.executable, '-m', 'dmp_glde_ros.cli']
+
+
+def dmp_glde(*args: str) -> subprocess.CompletedProcess:
+    """Run ``dmp-glde ARGS`` and return the finished process (text output)."""
+    return subprocess.run(_command() + [str(a) for a in args], capture_output=True, text=True,
+                          timeout=300)
+
+
+def segments(corpus, name: str, *extra: str) -> subprocess.CompletedProcess:
+    """``dmp-glde segments BAG --json`` with the recording's own topic options."""
+    e = corpus['entries'][name]
+    return dmp_glde('segments', corpus['dir'] / e['bag'], '--json', *e['cli_args'], *extra)
+
+
+def rows_of(proc: subprocess.CompletedProcess) -> List[Dict[str, Any]]:
+    """Return the demonstrations of ``segments --json`` (a list, or a dict's 'segments')."""
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    return out['segments'] if isinstance(out, dict) else out
+
+
+def gaps_of(proc: subprocess.CompletedProcess) -> Optional[List[Dict[str, Any]]]:
+    """Return the gaps ``segments --json`` reports, or None when it reports none at all."""
+    out = json.loads(proc.stdout)
+    return out.get('gaps') if isinstance(out, dict) else None
+
+
+def assert_boundaries(found, truth, period: float, what: str = '') -> None:
+    """Check the count, and every start and end within 2 sample periods of the truth."""
+    got = [(r['start_time'], r['end_time']) for r in found]
+    want = [(s['start_time'], s['end_time']) for s in truth]
+    assert len(got) == len(want), f'{what}: found {got}, truth {want}'
+    for (a, b), (ta, tb) in zip(got, want):
+        assert abs(a - ta) <= 2 * period and abs(b - tb) <= 2 * period, (
+            f'{what}: found {got}, truth {want}, tolerance {2 * period:.4g} s')
+
+
+# ------------------------------------------------------------------ the corpus itself
+def test_corpus_is_deterministic_small_and_complete(corpus, tmp_path):
+    again = _load_generator().generate(tmp_path / 'again')
+    entries = corpus['entries']
+    assert [e['name'] for e in again['recordings']] == list(entries)
+    for e in again['recordings']:
+        first = entries[e['name']]
+        assert {k: v for k, v in e.items() if k != 'size_bytes'} == {
+            k: v for k, v in first.items() if k != 'size_bytes'}
+        a = np.load(corpus['dir'] / e['samples'])
+        b = np.load(tmp_path / 'again' / e['samples'])
+        for key in a.files:
+            np.testing.assert_array_equal(a[key], b[key])
+        assert e['size_bytes'] < MAX_BAG_BYTES, e['name']
+    fast, slow = entries['fast_reach_pose'], entries['slow_reach_joints']
+    assert fast['segments'][0]['duration'] <= 0.3 and fast['rate_hz'] >= 400
+    assert slow['segments'][0]['duration'] >= 3.0 and slow['rate_hz'] == 1000
+    assert len(slow['joint_names']) == 7
+    assert entries['jittered_pose']['n_out_of_order_in_bag'] > 0
+    gaps = entries['gaps_joints']['gaps']
+    assert any(g['inside_demonstration'] for g in gaps)
+    assert any(not g['inside_demonstration'] for g in gaps)
+    assert entries['loop_replay_joints']['time_jumps'][0]['jump'] < 0
+    assert entries['sim_clock_reset_pose']['time_jumps'][0]['kind'] == 'clock reset'
+    storages = {e['storage'] for e in entries.values()}
+    assert storages == {'sqlite3', 'mcap'}
+    for name in CLEAN:
+        e = entries[name]
+        assert len(e['references']) == len(e['segments'])
+        samples = np.load(corpus['dir'] / e['samples'])
+        assert samples['times'].size == samples['positions'].shape[0]
+
+
+# ------------------------------------------------------------------ segmentation
+@pytest.mark.parametrize('name', [
+    pytest.param('fast_reach_pose', marks=xfail('resampled at 0.01 s and low-passed at 10 Hz, '
+                                                'the 0.241 s reach comes out 0.30 s long')),
+    pytest.param('slow_reach_joints', marks=xfail('trimming at 1/4 of 5 % of the peak speed '
+                                                  'cuts 90 ms off each end')),
+    pytest.param('jittered_pose', marks=xfail('trimming cuts ~20 ms off each end')),
+    pytest.param('sim_time_pose', marks=xfail('a first header stamp of 0 (sim time) makes '
+                                              'the reader fall back to wall receive time')),
+    pytest.param('tf_chain', marks=xfail('samples before the mid-bag /tf_static are lost')),
+    pytest.param('tf_chain_db3', marks=xfail('samples before the mid-bag /tf_static are lost')),
+])
+def test_segment_boundaries(corpus, name):
+    e = corpus['entries'][name]
+    assert_boundaries(rows_of(segments(corpus, name)), e['segments'], e['period_s'], name)
+
+
+@pytest.mark.parametrize('name', [
+    pytest.param('fast_reach_pose', marks=xfail('dt defaults to 0.01 s, not the native '
+                                                '2.43 ms')),
+    pytest.param('slow_reach_joints', marks=xfail('dt defaults to 0.01 s, not the native '
+                                                  '1 ms')),
+])
+def test_native_rate_by_default(corpus, name):
+    e = corpus['entries'][name]
+    for row, truth in zip(rows_of(segments(corpus, name)), e['segments']):
+        expected = truth['duration'] / e['period_s'] + 1
+        assert abs(row['n_samples'] - expected) <= 2 + 0.03 * expected, (row, expected)
+
+
+@xfail('the resampler interpolates across gaps; rest detection then finds 5 movements')
+def test_gaps_split_not_bridged(corpus):
+    e = corpus['entries']['gaps_joints']
+    found = rows_of(segments(corpus, 'gaps_joints'))
+    for r in found:
+        for g in e['gaps']:
+            assert not (r['start_time'] < g['start_time'] and r['end_time'] > g['end_time']), (
+                f'segment {r["start_time"]}-{r["end_time"]} s spans the gap {g}')
+    # The two complete reaches are found; pieces of the reach cut by a gap may be listed
+    # after them but never as one stitched demonstration.
+    cut = e['cut_segments'][0]
+    complete = [r for r in found if r['end_time'] <= cut['start_time'] - 2 * e['period_s']]
+    assert_boundaries(complete, e['segments'], e['period_s'], 'gaps_joints')
+    assert len(found) <= len(e['segments']) + 2
+
+
+@xfail('gaps are not reported (segments --json is a list of demonstrations only)')
+def test_gaps_reported(corpus):
+    e = corpus['entries']['gaps_joints']
+    gaps = gaps_of(segments(corpus, 'gaps_joints'))
+    assert gaps is not None and len(gaps) == len(e['gaps'])
+    for got, want in zip(gaps, e['gaps']):
+        assert abs(got['start_time'] - want['start_time']) <= 2 * e['period_s']
+        assert abs(got['end_time'] - want['end_time']) <= 2 * e['period_s']
+
+
+def _numbers(text: str) -> List[float]:
+    return [float(x) for x in re.findall(r'-?\d+(?:\.\d+)?(?:e-?\d+)?', text)]
+
+
+@pytest.mark.parametrize('name', [
+    'loop_replay_joints',
+    pytest.param('sim_clock_reset_pose', marks=xfail(
+        'first stamp 0 selects receive time, and the clock reset is stitched across the '
+        'pause into an invented third movement')),
+])
+def test_time_jump_split_or_refused(corpus, name):
+    e = corpus['entries'][name]
+    jump = e['time_jumps'][0]
+    proc = segments(corpus, name)
+    if proc.returncode != 0:
+        message = proc.stderr.strip()
+        assert '\n' not in message and proc.returncode == 2, message
+        assert 'time' in message and 'back' in message, message
+        near = [x for x in _numbers(message)
+                if min(abs(x - jump['before']), abs(x - jump['receive_time'])) <= 0.05]
+        assert near, f'the refusal does not name the time of the jump {jump}: {message}'
+        return
+    found = rows_of(proc)
+    assert len(found) == len(e['segments']), found
+    for r, s in zip(found, e['segments']):
+        assert abs(r['duration'] - s['duration']) <= 2 * e['period_s'], (r, s)
+
+
+# ------------------------------------------------------------------ TF
+def _read_tf(corpus, name):
+    from dmp_glde_ros.io.bags import read_streams
+
+    e = corpus['entries'][name]
+    return e, read_streams(corpus['dir'] / e['bag'], '/tf', parent_frame=e['parent_frame'],
+                           child_frame=e['child_frame'])[0]
+
+
+@pytest.mark.parametrize('name', [
+    pytest.param('tf_chain', marks=xfail('no sample until /tf_static arrives')),
+    pytest.param('tf_chain_db3', marks=xfail('no sample until /tf_static arrives')),
+])
+def test_tf_static_honoured_anywhere(corpus, name):
+    e, stream = _read_tf(corpus, name)
+    truth = np.load(corpus['dir'] / e['samples'])
+    assert stream.times.size >= truth['times'].size
+    assert stream.times.min() <= 2 * e['period_s']
+
+
+@pytest.mark.parametrize('name', [
+    pytest.param('tf_chain', marks=xfail('the slow world->base edge is held, not '
+                                         'interpolated, and adds samples of its own')),
+    pytest.param('tf_chain_db3', marks=xfail('the slow world->base edge is held, not '
+                                             'interpolated, and adds samples of its own')),
+])
+def test_tf_interpolated_at_moving_stamps(corpus, name):
+    e, stream = _read_tf(corpus, name)
+    truth = np.load(corpus['dir'] / e['samples'])
+    order = np.argsort(stream.times, kind='stable')
+    times = stream.times[order] - stream.times.min()
+    np.testing.assert_allclose(times, truth['times'] - truth['times'][0], atol=1e-6)
+    np.testing.assert_allclose(stream.positions[order], truth['positions'], atol=1e-6)
+    dots = np.abs(np.sum(stream.orientations[order] * truth['orientations'], axis=1))
+    np.testing.assert_allclose(dots, 1.0, atol=1e-9)
+
+
+# ------------------------------------------------------------------ bag model vs array model
+def _rmse(model: Path, reference: Path) -> float:
+    proc = dmp_glde('evaluate', model, reference, '--json')
+    assert proc.returncode == 0, proc.stderr
+    return float(json.loads(proc.stdout)['position_rmse'])
+
+
+FIT_CASES = [
+    pytest.param('fast_reach_pose', 0, marks=xfail('0.01 s / 10 Hz defaults smear the reach')),
+    pytest.param('slow_reach_joints', 0, marks=xfail('trimming shortens the reach by 6 %')),
+    pytest.param('jittered_pose', 0, marks=xfail('multi-demonstration bag; trimming')),
+    pytest.param('jittered_pose', 1, marks=xfail('multi-demonstration bag; trimming')),
+    pytest.param('sim_time_pose', 0, marks=xfail('receive (wall) time used: tau doubled')),
+    pytest.param('tf_chain', 0, marks=xfail('TF samples lost before /tf_static')),
+    pytest.param('tf_chain_db3', 0, marks=xfail('TF samples lost before /tf_static')),
+]
+
+
+@pytest.mark.parametrize('name,k', FIT_CASES)
+def test_fit_from_bag_matches_fit_from_array(corpus, tmp_path, name, k):
+    e = corpus['entries'][name]
+    reference = corpus['dir'] / e['references'][k]
+    array_model, bag_model = tmp_path / 'array.json', tmp_path / 'bag.json'
+    proc = dmp_glde('fit', reference, '--out', array_model)
+    assert proc.returncode == 0, proc.stderr
+    select = ['--segment', str(k)] if len(e['segments']) > 1 else []
+    proc = dmp_glde('fit', corpus['dir'] / e['bag'], *e['cli_args'], *select, '--out',
+                    bag_model)
+    assert proc.returncode == 0, proc.stderr
+    from_array, from_bag = _rmse(array_model, reference), _rmse(bag_model, reference)
+    allowed = max(RMSE_REL * from_array, RMSE_ABS)
+    assert abs(from_bag - from_array) <= allowed, (
+        f'{name}[{k}]: RMSE from the bag {from_bag:.6g}, from the array {from_array:.6g}')
+
+
+# ------------------------------------------------------------------ filtering
+FILTER_CASES = [
+    pytest.param('fast_reach_pose', marks=xfail('the 10 Hz low-pass widens the 0.24 s reach')),
+    'slow_reach_joints',
+    'jittered_pose',
+    'sim_time_pose',
+    pytest.param('tf_chain', marks=xfail('the low-pass moves the trimmed ends')),
+    pytest.param('tf_chain_db3', marks=xfail('the low-pass moves the trimmed ends')),
+]
+
+
+@pytest.mark.parametrize('name', FILTER_CASES)
+def test_filter_keeps_timing(corpus, name):
+    e = corpus['entries'][name]
+    filtered = rows_of(segments(corpus, name))
+    raw = rows_of(segments(corpus, name, '--cutoff-hz', '0'))
+    assert len(filtered) == len(raw)
+    for f, r in zip(filtered, raw):
+        assert abs(f['start_time'] - r['start_time']) <= 2 * e['period_s'], (f, r)
+        assert abs(f['end_time'] - r['end_time']) <= 2 * e['period_s'], (f, r)
+        assert abs(f['duration'] - r['duration']) <= 0.03 * r['duration'], (f, r)
+
+
+# ------------------------------------------------------------------ options and bad input
+@xfail("--segment's help says 'default: all' while fit refuses a multi-demonstration bag")
+def test_segment_default_agrees_with_help(corpus, tmp_path):
+    e = corpus['entries']['jittered_pose']
+    helptext = dmp_glde('fit', '--help').stdout
+    proc = dmp_glde('fit', corpus['dir'] / e['bag'], *e['cli_args'], '--out',
+                    tmp_path / 'm.json')
+    says_all = 'default: all' in ' '.join(helptext.split())
+    assert says_all == (proc.returncode == 0), proc.stderr
+
+
+def test_bad_input_on_corpus_bags(corpus, tmp_path):
+    e = corpus['entries']['sim_time_pose']
+    bag = corpus['dir'] / e['bag']
+    proc = dmp_glde('segments', bag, '--topic', '/nope')
+    assert proc.returncode == 2 and '/clock (rosgraph_msgs/msg/Clock)' in proc.stderr
+    proc = dmp_glde('segments', bag, '--topic', '/clock')
+    assert proc.returncode == 2 and 'cannot be a demonstration' in proc.stderr
+    damaged = tmp_path / 'damaged'
+    shutil.copytree(bag, damaged)
+    storage = next(damaged.glob('*.mcap'))
+    with open(storage, 'r+b') as f:
+        f.truncate(storage.stat().st_size // 2)
+    model = tmp_path / 'm.json'
+    proc = dmp_glde('fit', damaged, *e['cli_args'], '--out', model)
+    message = proc.stderr.strip()
+    assert proc.returncode == 2 and '\n' not in message, message
+    assert re.search('truncated|corrupted', message), message
+    assert not model.exists() and not list(tmp_path.glob('m.json*'))
