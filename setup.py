@@ -63,6 +63,7 @@ setup(
             'dmp-glde = dmp_glde_ros.cli:main',
             'trainer = dmp_glde_ros.nodes.trainer:main',
             'executor = dmp_glde_ros.nodes.executor:main',
+            'mock_robot = dmp_glde_ros.nodes.mock_robot:main',
         ],
     },
 )

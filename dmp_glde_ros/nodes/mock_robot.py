@@ -1,0 +1,302 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+The mock_robot node: a simulated arm to play setpoints on.
+
+It is ros2_control's mock hardware with a joint_trajectory_controller in front of it.
+``space: joint`` subscribes to ``trajectory_msgs/JointTrajectory`` commands (a streamed point
+per tick, or a whole plan stamped with the ROS time of its t = 0) and publishes
+``sensor_msgs/JointState``; ``space: cartesian`` follows ``geometry_msgs/PoseStamped``
+setpoints and publishes the measured pose as ``PoseStamped``. The motion (reference, lag,
+limits, held joints) is `dmp_glde_ros.core.tracking`; this node only converts and times it.
+A malformed command is refused with a throttled warning and the robot keeps following the last
+good one; without commands it stands still. The state is published at ``rate_hz`` either way.
+"""
+from __future__ import annotations
+
+import math
+import sys
+from typing import Any, Dict, List, Optional
+
+from dmp_glde_ros.core.tracking import Follower, FollowerLimits, OrientationTracker
+from dmp_glde_ros.nodes import params, qos
+from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC
+from dmp_glde_ros.nodes.executor_params import POSE_STATE_TOPIC
+from dmp_glde_ros.nodes.params import Kind, ParamSpec
+from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
+from geometry_msgs.msg import PoseStamped
+from msg_adapters.robot_commands import JointCommandReader, JointStateWriter
+from msg_adapters.setpoints import pose_goal, PoseSetpointBuilder
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+__all__ = ['MockRobotNode', 'SCHEMA', 'main', 'POSE_COMMAND_TOPIC', 'CARTESIAN_AXES']
+
+#: The executor's Cartesian setpoints (its ``~/pose_setpoint`` for the node name executor).
+POSE_COMMAND_TOPIC = '/executor/pose_setpoint'
+#: Names of the Cartesian dimensions, for ``held_joints`` in ``space: cartesian``.
+CARTESIAN_AXES = ('x', 'y', 'z')
+ORIENTATION = 'orientation'
+SPACES = ('joint', 'cartesian')
+EXECUTOR_TYPES = ('single_threaded', 'events')
+
+SCHEMA = (
+    ParamSpec('space', Kind.STRING, 'joint', 'joint: follow JointTrajectory, publish '
+              'JointState; cartesian: follow PoseStamped, publish PoseStamped',
+              choices=SPACES, read_only=True),
+    ParamSpec('joint_names', Kind.STRING_ARRAY, [], "the robot's joints (space joint, "
+              'required); commands must name exactly these', read_only=True),
+    ParamSpec('initial_positions', Kind.DOUBLE_ARRAY, [], 'where the robot starts, one value '
+              'per joint (rad or m; cartesian: x y z); empty: zeros', read_only=True),
+    ParamSpec('initial_orientation', Kind.DOUBLE_ARRAY, [0.0, 0.0, 0.0, 1.0], 'cartesian: '
+              'starting orientation, quaternion x y z w', read_only=True),
+    ParamSpec('command_topic', Kind.STRING, '', f'setpoints to follow; empty: '
+              f'{JOINT_OUTPUT_TOPIC} (joint), {POSE_COMMAND_TOPIC} (cartesian)',
+              read_only=True),
+    ParamSpec('state_topic', Kind.STRING, '', f'measured state; empty: {JOINT_STATE_TOPIC} '
+              f'(JointState) or {POSE_STATE_TOPIC} (PoseStamped)', read_only=True),
+    ParamSpec('rate_hz', Kind.DOUBLE, 100.0, 'simulation and state publishing rate, Hz',
+              100.0, 1000.0, read_only=True),
+    ParamSpec('held_joints', Kind.STRING_ARRAY, [], 'joints that stay where they are while '
+              'listed (a simulated contact; cartesian: x, y, z, orientation); [] releases '
+              'them'),
+    ParamSpec('velocity_max', Kind.DOUBLE_ARRAY, [], 'speed limits, one value or one per '
+              'joint (rad/s or m/s; cartesian: one value, on the speed); empty: none',
+              read_only=True),
+    ParamSpec('acceleration_max', Kind.DOUBLE_ARRAY, [], 'acceleration limits, one value or '
+              'one per joint (per s^2; cartesian: one value); empty: none', read_only=True),
+    ParamSpec('position_min', Kind.DOUBLE_ARRAY, [], 'lower position limits (hard stops), '
+              'one value or one per joint; empty: none', read_only=True),
+    ParamSpec('position_max', Kind.DOUBLE_ARRAY, [], 'upper position limits; empty: none',
+              read_only=True),
+    ParamSpec('lag_time_constant', Kind.DOUBLE, 0.0, 'first-order lag of the drive behind '
+              "the controller's reference, s; 0: none", 0.0, 10.0, read_only=True),
+    ParamSpec('angular_velocity_max', Kind.DOUBLE, 0.0, 'cartesian: turning speed limit, '
+              'rad/s; 0: none', 0.0, 1000.0, read_only=True),
+    ParamSpec('frame_id', Kind.STRING, 'base_link', 'cartesian: frame of the setpoints '
+              '(others are refused; empty frame_id in a setpoint means this one) and of the '
+              'published pose', read_only=True),
+    ParamSpec('setpoint_period', Kind.DOUBLE, 0.01, 'cartesian: a PoseStamped setpoint is '
+              'reached this long after it arrives (one period of the executor), s', 0.0, 1.0,
+              read_only=True),
+    ParamSpec('executor_type', Kind.STRING, 'single_threaded', 'rclpy executor that spins '
+              'the node (events holds 1 kHz better)', choices=EXECUTOR_TYPES, read_only=True),
+)
+
+
+class MockRobotNode(Node):
+    """
+    The simulated robot; see the module docstring for the interface.
+
+    Attributes
+    ----------
+    accepted_commands, rejected_commands : int, counts of commands followed and refused.
+    last_rejection : str, why the last command was refused ('' if none was).
+    held_joints : tuple of the names held now.
+    held_changed_ns : ROS time (ns) when ``held_joints`` last changed: states stamped later
+        were computed with the new set.
+
+    Raises
+    ------
+    ValueError
+        At construction, for invalid parameters (the caller logs it and exits non-zero).
+
+    """
+
+    def __init__(self, node_name: str = 'mock_robot', **kwargs) -> None:
+        super().__init__(node_name, **kwargs)
+        params.declare(self, SCHEMA)
+        cfg = params.read(self, SCHEMA)
+        self.config = cfg
+        params.install_validation(self, SCHEMA)
+        self.space = cfg['space']
+        cartesian = self.space == 'cartesian'
+        if cartesian:
+            self.names = CARTESIAN_AXES
+            holdable = CARTESIAN_AXES + (ORIENTATION,)
+        else:
+            self.names = tuple(cfg['joint_names'])
+            if not self.names:
+                raise ValueError("parameter joint_names is empty: name the robot's joints, "
+                                 'e.g. -p joint_names:="[joint1, joint2]"')
+            holdable = self.names
+        self._holdable = holdable
+        n = len(self.names)
+        initial = cfg['initial_positions'] or [0.0] * n
+        if len(initial) != n:
+            raise ValueError(f'parameter initial_positions has {len(initial)} values for '
+                             f'{n} {"axes" if cartesian else "joints"} {list(self.names)}')
+        limits = FollowerLimits.create(
+            n, cfg['velocity_max'], cfg['acceleration_max'], cfg['position_min'],
+            cfg['position_max'], cfg['lag_time_constant'], norm=cartesian)
+        self.period = 1.0 / cfg['rate_hz']
+        self._epoch_ns = self.get_clock().now().nanoseconds
+        self.follower = Follower(initial, limits, 0.0)
+        self.orientation: Optional[OrientationTracker] = None
+        self.accepted_commands = 0
+        self.rejected_commands = 0
+        self.last_rejection = ''
+        self._check_held(cfg['held_joints'])
+        if cartesian:
+            turn = cfg['angular_velocity_max'] or math.inf
+            self.orientation = OrientationTracker(cfg['initial_orientation'],
+                                                  cfg['lag_time_constant'], turn, 0.0)
+            self.frame_id = cfg['frame_id']
+            self._writer = PoseSetpointBuilder(self.frame_id)
+            command_type, state_type = PoseStamped, PoseStamped
+            on_command = self._on_pose
+            default_command, default_state = POSE_COMMAND_TOPIC, POSE_STATE_TOPIC
+        else:
+            self.frame_id = ''
+            self._reader = JointCommandReader(self.names)
+            self._writer = JointStateWriter(self.names)
+            command_type, state_type = JointTrajectory, JointState
+            on_command = self._on_joint_command
+            default_command, default_state = JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC
+        self._apply_held(cfg['held_joints'])
+        self.add_on_set_parameters_callback(self._validate_held)
+        self.add_post_set_parameters_callback(self._on_parameters_set)
+        self._state_pub = self.create_publisher(state_type, cfg['state_topic'] or default_state,
+                                                qos.SENSOR)
+        self._command_sub = self.create_subscription(
+            command_type, cfg['command_topic'] or default_command, on_command, qos.RELIABLE)
+        self._timer = self.create_timer(self.period, self._tick)
+        self.get_logger().info(
+            f'{self.space} robot {list(self.names)} at {initial}: following '
+            f'{self._command_sub.topic_name}, publishing {self._state_pub.topic_name} at '
+            f'{cfg["rate_hz"]:g} Hz')
+
+    # ---------------------------------------------------------------- time
+    def _seconds(self, ros_ns: int) -> float:
+        """ROS time (ns) as seconds since the node started (what the follower counts in)."""
+        return (ros_ns - self._epoch_ns) * 1e-9
+
+    # ---------------------------------------------------------------- held joints
+    def _check_held(self, names: List[str]) -> None:
+        unknown = [n for n in names if n not in self._holdable]
+        if unknown:
+            raise ValueError(f'parameter held_joints names unknown joint(s) {unknown}; the '
+                             f'robot has {list(self._holdable)}')
+
+    def _validate_held(self, parameters) -> SetParametersResult:
+        for param in parameters:
+            if param.name == 'held_joints':
+                try:
+                    self._check_held(list(param.value or []))
+                except ValueError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def _on_parameters_set(self, parameters) -> None:
+        for param in parameters:
+            if param.name == 'held_joints':
+                self._apply_held(list(param.value or []))
+
+    def _apply_held(self, names: List[str]) -> None:
+        self.held_joints = tuple(names)
+        self.held_changed_ns = self.get_clock().now().nanoseconds
+        self.follower.set_held([n in names for n in self.names])
+        if self.orientation is not None:
+            self.orientation.held = ORIENTATION in names
+        if names:
+            self.get_logger().info(f'holding {list(names)} where they are')
+
+    # ---------------------------------------------------------------- commands
+    def _refuse(self, exc: Exception) -> None:
+        self.rejected_commands += 1
+        self.last_rejection = str(exc)
+        self.get_logger().warning(f'ignoring command: {exc}', throttle_duration_sec=1.0)
+
+    def _on_joint_command(self, msg: JointTrajectory) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        try:
+            stamp_ns, times, positions, velocities = self._reader.read(msg)
+            # joint_trajectory_controller: stamp 0 means "start now"; a trajectory that has
+            # already ended is refused rather than jumped to.
+            start_ns = stamp_ns or now_ns
+            due = self._seconds(start_ns) + times
+            now = self._seconds(now_ns)
+            if stamp_ns and due[-1] < now:
+                raise ValueError(f'trajectory ended {now - due[-1]:.3f} s ago (header.stamp '
+                                 f'{stamp_ns * 1e-9:.3f} s + {times[-1]:.3f} s)')
+            self.follower.command(now, due, positions, velocities)
+        except ValueError as exc:
+            self._refuse(exc)
+            return
+        self.accepted_commands += 1
+
+    def _on_pose(self, msg: PoseStamped) -> None:
+        now = self._seconds(self.get_clock().now().nanoseconds)
+        try:
+            position, quaternion = pose_goal(msg, self.frame_id)
+            due = now + self.config['setpoint_period']
+            self.follower.command(now, [due], position[None, :])
+            self.orientation.command(now, due, quaternion)
+        except ValueError as exc:
+            self._refuse(exc)
+            return
+        self.accepted_commands += 1
+
+    # ---------------------------------------------------------------- the tick
+    def _tick(self) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        now = self._seconds(now_ns)
+        position, velocity = self.follower.step(now)
+        if self.orientation is None:
+            msg = self._writer.update(now_ns, position, velocity)
+        else:
+            msg = self._writer.update(position, self.orientation.step(now), now_ns)
+        self._state_pub.publish(msg)
+
+    def state(self) -> Dict[str, Any]:
+        """Return the current measured state, as plain Python values (for logs and tests)."""
+        out = {'names': list(self.names), 'position': self.follower.position.tolist(),
+               'velocity': self.follower.velocity.tolist(), 'held': list(self.held_joints),
+               'accepted_commands': self.accepted_commands,
+               'rejected_commands': self.rejected_commands}
+        if self.orientation is not None:
+            out['orientation'] = list(self.orientation.orientation)
+        return out
+
+
+def _spin(node: MockRobotNode) -> None:
+    if node.config['executor_type'] == 'events':
+        from rclpy.experimental import EventsExecutor
+
+        executor = EventsExecutor()
+    else:
+        from rclpy.executors import SingleThreadedExecutor
+
+        executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spin_until_shutdown(executor)
+
+
+def main(args=None) -> int:
+    """Entry point of ``ros2 run dmp_glde_ros mock_robot`` (console script ``mock_robot``)."""
+    return run_node('mock_robot', MockRobotNode, _spin, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,555 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+The mock_robot node with real rclpy.
+
+Following, limits, held joints, bad commands, and the executor playing a model on it. Every
+check waits on a condition (messages received, a state stamp reached) and judges the robot by
+the stamps of its own states, so a loaded machine delays the tests but does not
+change what they measure.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+import re
+import subprocess
+import sys
+import threading
+import time
+from typing import Any, Callable, List
+
+from builtin_interfaces.msg import Duration
+from dmp_glde_ros.nodes.mock_robot import MockRobotNode, SCHEMA
+from dmp_glde_ros.nodes.params import schema_table
+from dmp_glde_ros.nodes.qos import RELIABLE
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+import pytest
+from rcl_interfaces.msg import Log
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+REPO = Path(__file__).resolve().parents[2]
+KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
+COMMANDS = '/joint_trajectory_controller/joint_trajectory'
+JOINTS = [f'joint{i}' for i in range(1, 8)]
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float = 10.0, what: str = 'condition'):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.005)
+    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+
+def point(positions, velocities=None, tfs: float = 0.01) -> JointTrajectoryPoint:
+    p = JointTrajectoryPoint(positions=[float(v) for v in positions])
+    if velocities is not None:
+        p.velocities = [float(v) for v in velocities]
+    p.time_from_start = Duration(sec=int(tfs), nanosec=int(round((tfs % 1.0) * 1e9)))
+    return p
+
+
+def trajectory(names, points, stamp_ns: int = 0) -> JointTrajectory:
+    msg = JointTrajectory(joint_names=list(names), points=list(points))
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    return msg
+
+
+class RobotGraph:
+    """A mock_robot (plus, optionally, an executor) and a client, each on its own thread."""
+
+    def __init__(self, executor_params=None, **robot_params) -> None:
+        self.ctx = Context()
+        rclpy.init(context=self.ctx)
+        self.robot = MockRobotNode(context=self.ctx, parameter_overrides=[
+            Parameter(k, KINDS[k], v) for k, v in robot_params.items()])
+        self.executor_node = None
+        nodes = [self.robot]
+        if executor_params is not None:
+            from dmp_glde_ros.nodes.executor import ExecutorNode, SCHEMA as EXECUTOR_SCHEMA
+
+            kinds = {spec.name: spec.kind.value for spec in EXECUTOR_SCHEMA}
+            self.executor_node = ExecutorNode(context=self.ctx, parameter_overrides=[
+                Parameter(k, kinds[k], v) for k, v in executor_params.items()])
+            nodes.append(self.executor_node)
+        self.client = rclpy.create_node('mock_robot_test_client', context=self.ctx)
+        self.base_ns = self.client.get_clock().now().nanoseconds
+        nodes.append(self.client)
+        self.cartesian = robot_params.get('space') == 'cartesian'
+        self.states: List[tuple] = []
+        self.logs: List[str] = []
+        self._lock = threading.Lock()
+        # Best effort like the robot's SENSOR publisher, deep enough to keep every state.
+        record = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
+        if self.cartesian:
+            self.client.create_subscription(PoseStamped, '/current_pose', self._on_pose, record)
+            self.command_pub = self.client.create_publisher(
+                PoseStamped, '/executor/pose_setpoint', RELIABLE)
+        else:
+            self.client.create_subscription(JointState, '/joint_states', self._on_state, record)
+            self.command_pub = self.client.create_publisher(JointTrajectory, COMMANDS, RELIABLE)
+        self.commands: List[tuple] = []
+        if executor_params is not None:
+            self.client.create_subscription(JointTrajectory, COMMANDS, self._on_command,
+                                            QoSProfile(depth=1000,
+                                                       reliability=ReliabilityPolicy.RELIABLE))
+        self.client.create_subscription(Log, '/rosout', self._on_log,
+                                        QoSProfile(depth=1000,
+                                                   reliability=ReliabilityPolicy.RELIABLE))
+        self.executors = []
+        for node in nodes:
+            ex = SingleThreadedExecutor(context=self.ctx)
+            ex.add_node(node)
+            self.executors.append(ex)
+        self.threads = [threading.Thread(target=ex.spin, daemon=True) for ex in self.executors]
+        for thread in self.threads:
+            thread.start()
+        wait_for(lambda: self.command_pub.get_subscription_count() > 0, 10.0,
+                 'the robot subscribed to its commands')
+        wait_for(lambda: len(self.states) > 2, 10.0, 'robot states')
+
+    def _seconds(self, stamp) -> float:
+        # Seconds since the graph started: float seconds since 1970 resolve only ~0.2 us.
+        return (stamp.sec * 1_000_000_000 + stamp.nanosec - self.base_ns) * 1e-9
+
+    def _on_state(self, msg: JointState) -> None:
+        stamp = self._seconds(msg.header.stamp)
+        with self._lock:
+            self.states.append((stamp, list(msg.name), list(msg.position), list(msg.velocity)))
+
+    def _on_pose(self, msg: PoseStamped) -> None:
+        stamp = self._seconds(msg.header.stamp)
+        p, o = msg.pose.position, msg.pose.orientation
+        with self._lock:
+            self.states.append((stamp, msg.header.frame_id, [p.x, p.y, p.z],
+                                [o.x, o.y, o.z, o.w]))
+
+    def _on_command(self, msg: JointTrajectory) -> None:
+        with self._lock:
+            self.commands.append((self.now(), list(msg.points[0].positions), len(msg.points)))
+
+    def _on_log(self, msg: Log) -> None:
+        if msg.name.endswith('mock_robot'):
+            self.logs.append(msg.msg)
+
+    def now(self) -> float:
+        """ROS time (the clock the robot stamps its states with), s since the graph started."""
+        return (self.client.get_clock().now().nanoseconds - self.base_ns) * 1e-9
+
+    def stamp_ns(self, t: float) -> int:
+        """ROS time in ns of ``t`` (s since the graph started), for header stamps."""
+        return self.base_ns + int(round(t * 1e9))
+
+    def recorded(self, start: float = -math.inf, end: float = math.inf):
+        """(stamps (K,), positions (K, D), velocities or orientations (K, .)) in [start, end]."""
+        with self._lock:
+            rows = [s for s in self.states if start <= s[0] <= end]
+        return (np.array([r[0] for r in rows]), np.array([r[2] for r in rows]),
+                np.array([r[3] for r in rows]))
+
+    def latest(self) -> tuple:
+        with self._lock:
+            return self.states[-1]
+
+    def wait_stamp(self, stamp: float, timeout: float = 10.0) -> None:
+        """Wait for a robot state stamped at or after ``stamp`` (ROS time, s)."""
+        wait_for(lambda: self.latest()[0] >= stamp, timeout, f'a state stamped {stamp:.3f}')
+
+    def set_held(self, names) -> Any:
+        client = AsyncParameterClient(self.client, 'mock_robot')
+        assert client.wait_for_services(timeout_sec=10.0)
+        future = client.set_parameters([Parameter('held_joints', Parameter.Type.STRING_ARRAY,
+                                                  list(names))])
+        wait_for(future.done, 10.0, 'the parameter set reply')
+        return future.result().results[0]
+
+    def close(self) -> None:
+        for ex in self.executors:
+            ex.shutdown(timeout_sec=2.0)
+        for thread in self.threads:
+            thread.join(timeout=5.0)
+        for node in (self.robot, self.executor_node, self.client):
+            if node is not None:
+                node.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+
+
+@pytest.fixture
+def graph_factory():
+    graphs = []
+
+    def make(**kwargs) -> RobotGraph:
+        g = RobotGraph(**kwargs)
+        graphs.append(g)
+        return g
+
+    yield make
+    for g in graphs:
+        g.close()
+
+
+def stream(g: RobotGraph, duration: float, make_msg: Callable[[float], Any],
+           period: float = 0.01) -> float:
+    """Publish ``make_msg(t)`` (t: ROS time, s) every ``period`` for ``duration``; return t0."""
+    t0 = g.now()
+    tick = 0
+    start = time.monotonic()
+    while True:
+        tick += 1
+        delay = start + tick * period - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        t = g.now()
+        if t - t0 > duration:
+            return t0
+        g.command_pub.publish(make_msg(t))
+
+
+def accelerations(stamps: np.ndarray, velocities: np.ndarray) -> np.ndarray:
+    """|dv/dt| between consecutive states closer than the robot's longest step (0.1 s)."""
+    dt = np.diff(stamps)
+    ok = (dt > 0) & (dt < 0.099)
+    return np.abs(np.diff(velocities, axis=0)[ok]) / dt[ok, None]
+
+
+def test_streamed_sine_is_followed_within_lag_and_limits(graph_factory):
+    """
+    Stream one point per 10 ms (time_from_start one period), as the executor does.
+
+    Joint a follows with its first-order lag, joint b saturates at its speed limit.
+    """
+    amplitude, omega, lag = 0.3, 2 * math.pi * 0.5, 0.02
+    v_max, a_max = [5.0, 0.6], [50.0, 50.0]
+    g = graph_factory(joint_names=['a', 'b'], rate_hz=200.0, velocity_max=v_max,
+                      acceleration_max=a_max, lag_time_constant=lag)
+    t0 = g.now()
+
+    def sine_point(t: float):
+        s = t + 0.01 - t0
+        y = amplitude * math.sin(omega * s)
+        v = amplitude * omega * math.cos(omega * s)
+        return trajectory(['b', 'a'], [point([y, y], [v, v])])
+
+    stream(g, 3.0, sine_point)
+    stamps, y, v = g.recorded(t0 + 1.0, t0 + 2.95)
+    assert len(stamps) > 200
+    # Joint a: the steady-state response of a first-order lag to the sine.
+    gain, phase = 1.0 / math.hypot(1.0, omega * lag), math.atan(omega * lag)
+    expected = amplitude * gain * np.sin(omega * (stamps - t0) - phase)
+    error = np.abs(y[:, 0] - expected)
+    print(f'sine tracking error (lag {lag} s): median {np.median(error):.2e}, p95 '
+          f'{np.percentile(error, 95):.2e}, max {error.max():.2e} rad over {len(stamps)} states')
+    # A stalled publisher (a loaded machine) leaves the reference at its last point for a
+    # while: judge the bulk, not the worst state.
+    assert np.median(error) < 0.005
+    assert np.percentile(error, 95) < 0.02
+    # Joint b: the sine needs 0.94 rad/s; the robot never exceeds 0.6 and does reach it.
+    stamps, y, v = g.recorded()
+    assert np.abs(v[:, 1]).max() <= v_max[1] + 1e-9
+    assert np.abs(v[:, 1]).max() >= 0.99 * v_max[1]
+    assert np.abs(v[:, 0]).max() <= v_max[0] + 1e-9
+    assert accelerations(stamps, v).max(axis=0).tolist() <= [a * (1 + 1e-6) for a in a_max]
+    assert g.robot.rejected_commands == 0
+
+
+def test_trajectory_mode_plan_is_played_on_its_stamps(graph_factory):
+    """
+    Play a whole plan stamped with the ROS time of its t = 0.
+
+    Without lag and limits the robot is exactly on the (Hermite-interpolated) plan at every
+    state's stamp.
+    """
+    g = graph_factory(joint_names=['a', 'b'], rate_hz=250.0)
+    times = 0.01 * np.arange(1, 101)
+    s = times / times[-1]
+    y = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5   # minimum jerk 0 -> 1 over 1 s
+    yd = (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) / times[-1]
+    t0 = g.now() + 0.2
+    g.command_pub.publish(trajectory(['a', 'b'], [
+        point([y[i], -y[i]], [yd[i], -yd[i]], times[i]) for i in range(times.size)],
+        stamp_ns=g.stamp_ns(t0)))
+    g.wait_stamp(t0 + 1.2)
+    stamps, pos, vel = g.recorded(t0 + 0.01, t0 + 1.0)
+    s = (stamps - t0) / times[-1]
+    expected = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+    error = np.abs(pos[:, 0] - expected).max()
+    print(f'trajectory mode: max |measured - plan| {error:.1e} rad over {len(stamps)} states')
+    assert error < 1e-6
+    np.testing.assert_allclose(pos[:, 1], -pos[:, 0], atol=1e-12)
+    # The velocity published is the one over the step just taken (as position-commanded mock
+    # hardware reports it): compare on consecutive states.
+    dt = np.diff(stamps)
+    step = dt < 1.5 / 250.0
+    s_before = (stamps[1:] - dt - t0) / times[-1]
+    before = 10 * s_before ** 3 - 15 * s_before ** 4 + 6 * s_before ** 5
+    np.testing.assert_allclose(vel[1:, 0][step], ((expected[1:] - before) / dt)[step],
+                               atol=1e-4)
+    # Before its t = 0 the robot stood (it interpolates only towards the first point).
+    early, pos_early, _ = g.recorded(end=t0)
+    assert np.abs(pos_early).max() < 1e-4
+    stamps, pos, vel = g.recorded(t0 + 1.0 + 0.01)
+    assert np.all(pos[:, 0] == 1.0) and np.all(vel == 0.0)
+
+
+def test_held_joints_hold_exactly_at_runtime_and_release_within_limits(graph_factory):
+    v_max, a_max = 1.0, 5.0
+    g = graph_factory(joint_names=['a', 'b'], rate_hz=200.0, velocity_max=[v_max],
+                      acceleration_max=[a_max])
+    rejected = g.set_held(['c'])
+    assert not rejected.successful and 'unknown' in rejected.reason
+    t0 = g.now() + 0.1
+    times = np.linspace(0.1, 3.0, 30)
+    g.command_pub.publish(trajectory(['a', 'b'], [point([0.2 * t, 0.2 * t], None, t)
+                                                  for t in times], g.stamp_ns(t0)))
+    wait_for(lambda: g.latest()[2][0] > 0.1, 10.0, 'joint a moving')
+    assert g.set_held(['a']).successful
+    applied = (g.robot.held_changed_ns - g.base_ns) * 1e-9  # later states: 'a' held
+    g.wait_stamp(applied + 0.5)
+    stamps, pos, vel = g.recorded(applied + 1e-6)
+    assert np.all(pos[:, 0] == pos[0, 0]) and np.all(vel[:, 0] == 0.0)
+    assert pos[-1, 1] - pos[0, 1] > 0.05  # b went on
+    held_at = pos[0, 0]
+    assert g.set_held([]).successful
+    released = (g.robot.held_changed_ns - g.base_ns) * 1e-9
+    g.wait_stamp(t0 + 3.0 + 0.5)
+    stamps, pos, vel = g.recorded(released + 1e-6)
+    assert pos[-1, 0] - held_at > 0.1
+    assert np.abs(vel).max() <= v_max + 1e-9
+    assert accelerations(stamps, vel).max() <= a_max * (1 + 1e-6)
+    np.testing.assert_allclose(pos[-1], [0.6, 0.6], atol=1e-9)
+
+
+def test_malformed_commands_are_refused_and_the_state_keeps_coming(graph_factory):
+    g = graph_factory(joint_names=['a', 'b'], rate_hz=100.0)
+    g.command_pub.publish(trajectory(['a', 'b'], [point([0.2, -0.2], None, 0.05)]))
+    wait_for(lambda: g.latest()[2] == [0.2, -0.2], 5.0, 'the good command reached')
+    nan = float('nan')
+    past = g.stamp_ns(g.now() - 5.0)
+    bad = [
+        trajectory(['a', 'c'], [point([1.0, 1.0])]),                  # unknown joint
+        trajectory(['a'], [point([1.0])]),                             # missing joint
+        trajectory(['a', 'b', 'c'], [point([1.0, 1.0, 1.0])]),        # extra joint
+        trajectory(['a', 'a'], [point([1.0, 1.0])]),                  # repeated joint
+        trajectory(['a', 'b'], [point([nan, 1.0])]),                   # NaN
+        trajectory(['a', 'b'], [point([1.0, 1.0], [math.inf, 0.0])]),  # inf velocity
+        trajectory(['a', 'b'], [point([1.0, 1.0, 1.0])]),             # 3 values, 2 names
+        trajectory(['a', 'b'], []),                                    # no points
+        trajectory(['a', 'b'], [point([1.0, 1.0], None, 0.2),          # time going back
+                                point([2.0, 2.0], None, 0.1)]),
+        trajectory(['a', 'b'], [point([1.0, 1.0], None, 0.5)], past),  # ended 4.5 s ago
+    ]
+    count = len(g.states)
+    for msg in bad:
+        g.command_pub.publish(msg)
+    wait_for(lambda: g.robot.rejected_commands == len(bad), 5.0, 'every bad command refused')
+    wait_for(lambda: len(g.states) > count + 30, 10.0, 'states after the bad commands')
+    _, pos, _ = g.recorded()
+    assert np.all(pos[count:] == [0.2, -0.2])
+    warnings = wait_for(lambda: [m for m in g.logs if m.startswith('ignoring command')], 5.0,
+                        'a warning on /rosout')
+    # Throttled: ten refusals within a second give one or two warnings, not ten.
+    assert 1 <= len(warnings) <= 2, warnings
+    assert g.robot.accepted_commands == 1
+    g.command_pub.publish(trajectory(['b', 'a'], [point([0.0, 0.5], None, 0.05)]))
+    wait_for(lambda: g.latest()[2] == [0.5, 0.0], 5.0, 'a good command followed again')
+
+
+def test_cartesian_mock_follows_poses_and_refuses_bad_ones(graph_factory):
+    start = [0.45, 0.0, 0.35]
+    g = graph_factory(space='cartesian', initial_positions=start, rate_hz=200.0,
+                      velocity_max=[0.5], acceleration_max=[5.0], angular_velocity_max=1.0,
+                      lag_time_constant=0.02)
+    stamp, frame, pos, quat = g.latest()
+    assert frame == 'base_link' and pos == start and quat == [0.0, 0.0, 0.0, 1.0]
+    end = np.array([0.55, 0.25, 0.2])
+
+    def pose(position, angle, frame_id='base_link') -> PoseStamped:
+        msg = PoseStamped()
+        msg.header.frame_id = frame_id
+        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, position)
+        msg.pose.orientation.z, msg.pose.orientation.w = math.sin(angle / 2), math.cos(angle / 2)
+        return msg
+
+    t0 = g.now()
+    stream(g, 1.0, lambda t: pose(start + (end - start) * min((t - t0) / 0.8, 1.0),
+                                  0.5 * min((t - t0) / 0.8, 1.0)))
+    for bad in (pose(end, 0.5, 'world'), pose([math.nan, 0, 0], 0.5)):
+        g.command_pub.publish(bad)
+    zero = pose(end, 0.5)
+    zero.pose.orientation.z = zero.pose.orientation.w = 0.0
+    g.command_pub.publish(zero)
+    wait_for(lambda: g.robot.rejected_commands == 3, 5.0, 'three bad poses refused')
+    wait_for(lambda: np.linalg.norm(np.array(g.latest()[2]) - end) < 1e-6, 10.0,
+             'the robot at the last good pose')
+    stamps, positions, quats = g.recorded()
+    np.testing.assert_allclose(quats[-1], [0, 0, math.sin(0.25), math.cos(0.25)], atol=1e-6)
+    dt = np.diff(stamps)
+    speed = np.linalg.norm(np.diff(positions, axis=0), axis=1)[dt > 0] / dt[dt > 0]
+    assert speed.max() <= 0.5 + 1e-9
+    assert 'world' in g.robot.last_rejection or 'quaternion' in g.robot.last_rejection
+
+
+@pytest.mark.parametrize('output_mode', ['stream', 'trajectory'])
+def test_executor_plays_a_model_on_the_mock_robot(graph_factory, tmp_path, output_mode):
+    """
+    Play a model end to end: from the robot's measured state to the goal.
+
+    The executor and the robot each spin on their own thread, as separate processes would.
+    """
+    from dmp_glde_ros.core import model_io
+    from dmp_glde_ros.core.learning.fitting import fit_dmp
+    from dmp_glde_ros.core.model_io import Model, Space
+    from dmp_glde_ros.io.demos import load_demonstrations
+
+    demo = load_demonstrations(str(REPO / 'bags' / 'joint_demos'),
+                               argparse.Namespace(topic='/joint_states'))[0]
+    path = tmp_path / 'model.json'
+    model_io.save(Model(fit_dmp('sct', demo), Space.JOINT, tuple(demo.names)), path)
+    start = demo.start + 0.05
+    g = graph_factory(executor_params={'model_path': str(path), 'rate_hz': 100.0,
+                                       'output_mode': output_mode},
+                      joint_names=JOINTS, initial_positions=start.tolist(), rate_hz=200.0,
+                      velocity_max=[3.0], acceleration_max=[40.0], lag_time_constant=0.02)
+    ex = g.executor_node
+    wait_for(lambda: ex.measured is not None, 10.0, "the executor's robot state")
+    np.testing.assert_allclose(ex.measured, start, atol=1e-12)
+    client = g.client.create_client(Trigger, '/executor/execute')
+    assert client.wait_for_service(timeout_sec=10.0)
+    future = client.call_async(Trigger.Request())
+    wait_for(future.done, 10.0, '~/execute reply')
+    reply = future.result()
+    assert reply.success and 'measured state' in reply.message, reply.message
+    wait_for(lambda: ex.state == 'finished', 20.0, 'the movement finished')
+    assert ex.final_error < 2e-3
+    goal = demo.goal
+    final = wait_for(lambda: (np.linalg.norm(np.array(g.latest()[2]) - goal) < 5e-3
+                              and g.latest()), 10.0, 'the robot at the goal')
+    stamps, positions, _ = g.recorded()
+    gaps = np.diff(stamps)
+    figures = (f'{output_mode}: robot {np.linalg.norm(np.array(final[2]) - goal):.2e} rad from '
+               f'the goal, executor final_error {ex.final_error:.2e}, {len(g.commands)} '
+               f'command(s), longest gap between states {1e3 * gaps.max():.1f} ms')
+    if output_mode == 'stream':
+        # Tracking error: the robot's state against the latest setpoint received before it.
+        received = np.array([c[0] for c in g.commands])
+        sent = np.array([c[1] for c in g.commands])
+        moving = (stamps >= received[0]) & (stamps <= received[-1])
+        latest = np.searchsorted(received, stamps[moving], side='right') - 1
+        error = np.linalg.norm(positions[moving] - sent[latest], axis=1)
+        figures += f', tracking error max {error.max():.3f} rad, median {np.median(error):.3f}'
+    print(figures)
+    assert g.robot.rejected_commands == 0
+    assert g.robot.accepted_commands >= 1
+
+
+def test_readme_table_matches_the_schema():
+    readme = (REPO / 'README.md').read_text(encoding='utf-8')
+    section = readme.split('## Simulated robot (`mock_robot`)', 1)[1]
+    assert schema_table(SCHEMA) in section
+
+
+def _installed(name: str) -> Path:
+    exe = Path(sys.executable).with_name(name)
+    if not exe.exists():
+        pytest.skip(f'console script {name} not installed in this environment')
+    return exe
+
+
+def test_installed_mock_robot_config_errors_are_one_fatal_line(tmp_path):
+    exe = _installed('mock_robot')
+    broken = tmp_path / 'broken.yaml'
+    broken.write_text('mock_robot:\n  ros__parameters:\n    rate_hz: fast\n')
+    for extra, word in ((['-p', 'joint_names:=[a]', '-p', 'rate_hz:=50.0'], 'rate_hz'),
+                        ([], 'joint_names'),
+                        (['-p', 'joint_names:=[a]', '-p', 'space:=moon'], 'space'),
+                        (['-p', 'joint_names:=[a, b]', '-p', 'velocity_max:=[1.0, 2.0, 3.0]'],
+                         'velocity_max'),
+                        (['--params-file', str(broken)], 'rate_hz')):
+        result = subprocess.run([str(exe), '--ros-args', *extra], capture_output=True,
+                                text=True, timeout=30)
+        assert result.returncode == 1, (extra, result.stderr)
+        assert 'Traceback' not in result.stderr, result.stderr
+        fatal = [line for line in result.stderr.splitlines() if '[FATAL]' in line]
+        assert len(fatal) == 1 and word in fatal[0], result.stderr
+
+
+def test_installed_mock_robot_publishes_at_rate_and_stops_on_sigterm():
+    exe = _installed('mock_robot')
+    proc = subprocess.Popen([str(exe), '--ros-args', '-p', 'joint_names:=[j1, j2]',
+                             '-p', 'initial_positions:=[0.5, -0.5]', '-p', 'rate_hz:=500.0',
+                             '-p', 'executor_type:=events'],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    ctx = Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('mock_robot_installed_client', context=ctx)
+    states = []
+    node.create_subscription(JointState, '/joint_states',
+                             lambda m: states.append((m.header.stamp.sec
+                                                      + m.header.stamp.nanosec * 1e-9,
+                                                      list(m.name), list(m.position))),
+                             QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT))
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    thread = threading.Thread(target=ex.spin, daemon=True)
+    thread.start()
+    try:
+        wait_for(lambda: len(states) > 1000 or proc.poll() is not None, 30.0, '1000 states')
+        assert proc.poll() is None, proc.stderr.read()
+        assert states[-1][1] == ['j1', 'j2'] and states[-1][2] == [0.5, -0.5]
+        span = states[-1][0] - states[0][0]
+        rate = (len(states) - 1) / span
+        print(f'installed mock_robot: {rate:.0f} states/s received at rate_hz 500')
+        assert rate > 100.0
+    finally:
+        ex.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+        proc.terminate()
+        try:
+            assert proc.wait(timeout=10) == 0
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            pytest.fail('mock_robot ignored SIGTERM')
+    assert 'Traceback' not in proc.stderr.read()
+
+
+def test_schema_documents_every_parameter():
+    for spec in SCHEMA:
+        assert spec.description and not re.search(r'\s$', spec.description), spec.name
+    names = {spec.name for spec in SCHEMA}
+    assert {'joint_names', 'initial_positions', 'command_topic', 'state_topic', 'rate_hz',
+            'held_joints'} <= names
+    runtime = {spec.name for spec in SCHEMA if not spec.read_only}
+    assert runtime == {'held_joints'}
