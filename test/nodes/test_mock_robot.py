@@ -553,3 +553,16 @@ def test_schema_documents_every_parameter():
             'held_joints'} <= names
     runtime = {spec.name for spec in SCHEMA if not spec.read_only}
     assert runtime == {'held_joints'}
+
+
+def test_config_yaml_matches_the_schema():
+    """Every key of config/mock_robot.yaml is a parameter of the schema, of the right type."""
+    import yaml
+
+    data = yaml.safe_load((REPO / 'config' / 'mock_robot.yaml').read_text(encoding='utf-8'))
+    values = data['mock_robot']['ros__parameters']
+    by_name = {spec.name: spec for spec in SCHEMA}
+    for name, value in values.items():
+        assert name in by_name, name
+        by_name[name].check(value)
+    assert len(values['joint_names']) == len(values['initial_positions'])
