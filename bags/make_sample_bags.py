@@ -42,7 +42,8 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore  # noqa: E402
+from dmp_glde_ros.io.bag_writer import BagRecorder  # noqa: E402
+from msg_adapters.typestore import jazzy_typestore  # noqa: E402
 from msg_adapters.pose import (quaternion_multiply, quaternion_conjugate,  # noqa: E402
                                quaternion_rotate)
 

@@ -108,9 +108,7 @@ class JointSetpointBuilder:
         return bytes(self._cdr)
 
     def _make_template(self) -> None:
-        # rosbags' serializer, not rclpy's: rmw_serialize leaves uninitialized padding and
-        # 4 extra bytes at the end, which strict readers (rosbags) reject in a recorded bag.
-        from dmp_glde_ros.io.bag_writer import jazzy_typestore, to_rosbags
+        from msg_adapters.typestore import serialize_rclpy
 
         n = self.n_dims
         # Distinct sentinels locate each field's doubles in the serialized bytes.
@@ -119,8 +117,7 @@ class JointSetpointBuilder:
         for view, values in zip((self._positions, self._velocities, self._accelerations),
                                 sentinels):
             np.copyto(view, values)
-        template = bytearray(jazzy_typestore().serialize_cdr(
-            to_rosbags(self.msg), 'trajectory_msgs/msg/JointTrajectory'))
+        template = bytearray(serialize_rclpy(self.msg))
         if template[:2] != b'\x00\x01':
             raise ValueError('expected little-endian CDR from rclpy')
         fields = []
@@ -282,7 +279,7 @@ class TrajectorySerializer:
 
     def __init__(self, names: Sequence[str], frame_id: str = '') -> None:
         from msg_adapters.joint_trajectory import build_joint_trajectory
-        from dmp_glde_ros.io.bag_writer import jazzy_typestore, to_rosbags
+        from msg_adapters.typestore import serialize_rclpy
 
         names = [str(n) for n in names]
         n = len(names)
@@ -292,8 +289,7 @@ class TrajectorySerializer:
         sentinels = [np.array([[1.0e300 * (1.0 + 0.001 * (p * 3 * n + f * n + i))
                                 for i in range(n)] for p in range(2)]) for f in range(3)]
         msg = build_joint_trajectory(names, np.array([0.5, 1.5]), *sentinels, frame_id=frame_id)
-        raw = bytes(jazzy_typestore().serialize_cdr(to_rosbags(msg),
-                                                    'trajectory_msgs/msg/JointTrajectory'))
+        raw = serialize_rclpy(msg)
         if raw[:2] != b'\x00\x01':
             raise ValueError('expected little-endian CDR')
 

@@ -36,11 +36,6 @@ def stamp_to_ns(stamp: Any) -> int:
     return int(stamp.sec) * _NS_PER_S + int(stamp.nanosec)
 
 
-def stamp_to_sec(stamp: Any) -> float:
-    """Seconds (float) of a ``Time``/``Duration``-like object (``sec``, ``nanosec``)."""
-    return stamp.sec + stamp.nanosec * 1e-9
-
-
 def ns_to_sec_nanosec(ns: int) -> Tuple[int, int]:
     """Split nanoseconds into ``(sec, nanosec)`` with ``0 <= nanosec < 1e9``.
 

@@ -32,66 +32,14 @@ from __future__ import annotations
 import os
 import shutil
 from pathlib import Path
-from typing import Any, Dict, Optional
+from typing import Any, Dict
 
-import numpy as np
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore
+
+from msg_adapters.typestore import jazzy_typestore, normalize_msgtype, rclpy_msgtype, to_rosbags
 
 STORAGES = {'sqlite3': StoragePlugin.SQLITE3, 'mcap': StoragePlugin.MCAP}
 COMPRESSIONS = ('none', 'file', 'message')
-
-_TYPESTORE = None
-
-
-def jazzy_typestore():
-    """The rosbags type store pinned to ROS 2 Jazzy (its "latest" is a newer distribution)."""
-    global _TYPESTORE
-    if _TYPESTORE is None:
-        _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-    return _TYPESTORE
-
-
-def normalize_msgtype(msgtype: str) -> str:
-    """``'pkg/Type'`` or ``'pkg/msg/Type'`` -> ``'pkg/msg/Type'``."""
-    parts = str(msgtype).split('/')
-    if len(parts) == 2:
-        return f'{parts[0]}/msg/{parts[1]}'
-    return str(msgtype)
-
-
-def rclpy_msgtype(msg: Any) -> Optional[str]:
-    """``'pkg/msg/Type'`` of an rclpy message object, or None if it is not one."""
-    cls = type(msg)
-    if not hasattr(cls, 'get_fields_and_field_types'):
-        return None
-    package = cls.__module__.split('.')[0]
-    return f'{package}/msg/{cls.__name__}'
-
-
-def to_rosbags(msg: Any, typestore=None) -> Any:
-    """Convert an rclpy message to the rosbags message class of the same type.
-
-    Numeric sequences (``array.array`` in rclpy) become numpy arrays of the same dtype.
-    """
-    typestore = typestore or jazzy_typestore()
-    msgtype = rclpy_msgtype(msg)
-    if msgtype is None:
-        raise ValueError(f'{type(msg).__name__} is not an rclpy message')
-    cls = typestore.types[msgtype]
-    values: Dict[str, Any] = {}
-    for name in type(msg).get_fields_and_field_types():
-        value = getattr(msg, name)
-        if rclpy_msgtype(value) is not None:
-            value = to_rosbags(value, typestore)
-        elif isinstance(value, (list, tuple)) and value and rclpy_msgtype(value[0]):
-            value = [to_rosbags(v, typestore) for v in value]
-        elif isinstance(value, (bytes, bytearray)):
-            value = np.frombuffer(value, dtype=np.uint8).copy()
-        elif not isinstance(value, (str, list, tuple, bool, int, float)):
-            value = np.array(value)
-        values[name] = value
-    return cls(**values)
 
 
 class BagRecorder:

@@ -39,11 +39,12 @@ from typing import Dict, Iterator, List, Optional, Sequence
 
 import numpy as np
 
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore  # noqa: F401 (API)
 from msg_adapters.joint_state import JointStateCdrDecoder
 from msg_adapters.joint_trajectory import joint_trajectory_to_arrays
-from msg_adapters.pose import pose_to_arrays
+from msg_adapters.pose import pose_stamped_to_arrays
+from msg_adapters.stamps import stamp_to_ns
 from msg_adapters.tf import TfChainSampler
+from msg_adapters.typestore import jazzy_typestore
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
@@ -245,9 +246,7 @@ def _read_joint_states(reader, conns, count, path, topic, joint_names, time_base
             decoded = decode(raw)
             if decoded is None:  # big-endian CDR: take the general path
                 msg = deserialize(raw, JOINT_STATE)
-                stamp = msg.header.stamp
-                decoded = (stamp.sec * 1_000_000_000 + stamp.nanosec,
-                           decoder.selector.select(msg))
+                decoded = (stamp_to_ns(msg.header.stamp), decoder.selector.select(msg))
         except ValueError as exc:
             raise ValueError(f'{topic} message {i}: {exc}') from None
         row = decoded[1]
@@ -279,13 +278,12 @@ def _read_poses(reader, conns, count, path, topic, time_base) -> RecordedStream:
     header_ns, receive_ns, positions, quats, frames = [], [], [], [], set()
     for _, stamp_ns, raw in _messages(reader, conns, path):
         msg = deserialize(raw, POSE_STAMPED)
-        p, q = pose_to_arrays(msg.pose)
+        p, q, frame = pose_stamped_to_arrays(msg)
         positions.append(p)
         quats.append(q)
-        stamp = msg.header.stamp
-        header_ns.append(stamp.sec * 1_000_000_000 + stamp.nanosec)
+        header_ns.append(stamp_to_ns(msg.header.stamp))
         receive_ns.append(stamp_ns)
-        frames.add(msg.header.frame_id)
+        frames.add(frame)
     if not positions:
         raise _empty(path, topic)
     if len(frames) > 1:
@@ -335,8 +333,7 @@ def _read_trajectories(reader, conns, path, topic, joint_names, time_base
             offsets, positions, names = joint_trajectory_to_arrays(msg, joint_names)
         except ValueError as exc:
             raise ValueError(f'{topic} message {i}: {exc}') from None
-        stamp = msg.header.stamp
-        header = stamp.sec * 1_000_000_000 + stamp.nanosec
+        header = stamp_to_ns(msg.header.stamp)
         base = 'header' if time_base == 'header' and header > 0 else 'receive'
         origin = header if base == 'header' else int(stamp_ns)
         out.append(RecordedStream(topic, JOINT_TRAJECTORY, offsets, positions, None, names,

@@ -78,7 +78,7 @@ class ExecutorOutputs:
 
     def _publish_preview(self, plan) -> None:
         if self._kind == 'pose':
-            follower = self.orientation if self.orientation is not None else None
+            follower = self.orientation
             times, y, _, _, prog = plan
             quats = None if follower is None else np.array([follower.at(p) for p in prog])
             self._preview_pub(Path).publish(build_path(y, quats, self.frame_id, times=times))

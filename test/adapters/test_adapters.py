@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from dmp_glde_ros.io.bag_writer import jazzy_typestore, to_rosbags
+from msg_adapters.typestore import jazzy_typestore, to_rosbags
 from msg_adapters.joint_state import JointStateSelector, build_joint_state, joint_positions
 from msg_adapters.joint_trajectory import build_joint_trajectory, joint_trajectory_to_arrays
 from msg_adapters.pose import (build_pose_stamped, compose, invert, pose_stamped_to_arrays,

@@ -27,7 +27,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from dmp_glde_ros.io.bag_writer import jazzy_typestore
+from msg_adapters.typestore import jazzy_typestore
 from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder, build_path,
                                     joint_goal, pose_goal)
 

@@ -29,7 +29,8 @@ from typing import Optional, Sequence
 import numpy as np
 import pytest
 
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from msg_adapters.typestore import jazzy_typestore
 
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE_BAGS = REPO / 'bags'

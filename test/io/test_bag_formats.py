@@ -31,7 +31,8 @@ import numpy as np
 import pytest
 from ruamel.yaml import YAML
 
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from msg_adapters.typestore import jazzy_typestore
 from dmp_glde_ros.io.bags import read_streams
 from dmp_glde_ros.io.demos import load_demonstrations
 

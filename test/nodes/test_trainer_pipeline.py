@@ -79,7 +79,8 @@ def test_segments_count_over_all_bags_in_order(tmp_path):
 
 
 def test_bags_with_different_joints_do_not_mix(tmp_path):
-    from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
+    from dmp_glde_ros.io.bag_writer import BagRecorder
+    from msg_adapters.typestore import jazzy_typestore
 
     types = jazzy_typestore().types
     demo = _reach([0.8, -0.4], [0.1, 0.2], duration=1.2, n=121)

@@ -240,7 +240,7 @@ def bag_joint_states(path: Path, topic: str = '/joint_states') -> List[Tuple[int
     """(receive time ns, rclpy JointState) of every message on ``topic``, in bag order."""
     from rosbags.rosbag2 import Reader
 
-    from dmp_glde_ros.io.bag_writer import jazzy_typestore
+    from msg_adapters.typestore import jazzy_typestore
 
     store = jazzy_typestore()
     out = []

@@ -37,7 +37,8 @@ from rosbags.rosbag2 import Reader
 from sensor_msgs.msg import JointState
 
 from dmp_glde_ros.core import model_io
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from msg_adapters.typestore import jazzy_typestore
 from executor_harness import (ExecutorGraph, JOINT_BAG, JOINTS, OUTPUT, bag_joint_states,
                               joint_demos, joint_model, replay, wait_for, write_model)
 
