@@ -33,7 +33,8 @@ from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
-from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
+from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
+from dmp_glde_ros.io.demos import load_demonstrations
 
 
 def parse_vector(text: str, name: str) -> np.ndarray:
@@ -48,7 +49,7 @@ def parse_vector(text: str, name: str) -> np.ndarray:
 
 
 def _one_demo(path: str, args: argparse.Namespace) -> Trajectory:
-    demos = load_demonstrations(path, args)
+    demos = load_demonstrations(path, demo_options(args))
     if len(demos) != 1:
         raise ValueError(f'{path!r} holds {len(demos)} demonstrations; choose one with '
                          '--segment N')
@@ -75,7 +76,7 @@ def _optimization_settings(args: argparse.Namespace) -> OptimizationSettings:
 
 
 def run_fit(args: argparse.Namespace) -> int:
-    demos = load_demonstrations(args.demo, args)
+    demos = load_demonstrations(args.demo, demo_options(args))
     if len(demos) != 1:
         raise ValueError(f'{args.demo!r} holds {len(demos)} demonstrations; choose one with '
                          '--segment N')

@@ -34,7 +34,8 @@ from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
+from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
+from dmp_glde_ros.io.demos import load_demonstrations
 
 
 def parse_task_parameters(text: str, n_demos: int) -> np.ndarray:
@@ -63,7 +64,7 @@ def parse_task_parameters(text: str, n_demos: int) -> np.ndarray:
 def _load_all(paths: List[str], args: argparse.Namespace) -> List[Trajectory]:
     demos = []
     for path in paths:
-        demos.extend(load_demonstrations(path, args))
+        demos.extend(load_demonstrations(path, demo_options(args)))
     return demos
 
 
@@ -104,7 +105,7 @@ def run_fit(args: argparse.Namespace) -> int:
 def run_evaluate(args: argparse.Namespace) -> int:
     model = model_io.load(args.model)
     pdmp = par.from_model(model)
-    demos = load_demonstrations(args.demo, args)
+    demos = load_demonstrations(args.demo, demo_options(args))
     if len(demos) != 1:
         raise ValueError(f'{args.demo!r} holds {len(demos)} demonstrations; choose one with '
                          '--segment N')

@@ -26,7 +26,8 @@ import argparse
 import json
 from typing import Any, Dict, List
 
-from dmp_glde_ros.io.demos import BagDemonstrations, add_demo_arguments, read_bag_demonstrations
+from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
+from dmp_glde_ros.io.demos import BagDemonstrations, read_bag_demonstrations
 
 
 def register(subparsers: Any) -> None:
@@ -55,7 +56,7 @@ def describe(demos: BagDemonstrations) -> List[Dict[str, Any]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    demos = read_bag_demonstrations(args.bag, args)
+    demos = read_bag_demonstrations(args.bag, demo_options(args))
     rows = describe(demos)
     if args.json:
         print(json.dumps(rows, indent=2))

@@ -19,73 +19,127 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Where the command line gets its demonstrations: dataset text files or rosbag2 recordings.
+"""Where demonstrations come from: dataset text files or rosbag2 recordings.
 
 A bag (directory, ``.db3`` or ``.mcap``) is read with `dmp_glde_ros.io.bags`, cleaned and
 segmented with `dmp_glde_ros.core.preprocessing`; a text file is one demonstration in the
-datasets' format. `add_demo_arguments` adds the options that steer the bag path.
+datasets' format. `DemoOptions` says how (topic, cleaning, segmentation) and carries the
+defaults that the command line (`dmp_glde_ros.cli.demo_arguments`) and the trainer node's
+parameters (`dmp_glde_ros.nodes.trainer_params`) both use. `load_demonstrations` reads one
+path, `load_bags` the training set of several bags.
 """
 from __future__ import annotations
 
-import argparse
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 import os
-from typing import List, Optional, Tuple
+from typing import Any, Dict, List, Mapping, Sequence, Tuple
 
+from dmp_glde_ros.core.model_io import Space
 from dmp_glde_ros.core.preprocessing import (CleaningOptions, CleaningReport, Segment,
                                              SegmentationOptions, clean, find_segments, split)
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io.bags import (is_bag_path, JOINT_STATE, JOINT_TRAJECTORY, list_topics,
+                                  read_streams, SUPPORTED_TYPES, TIME_BASES)
 
-_DEFAULT_CLEANING = CleaningOptions()
-_DEFAULT_SEGMENTATION = SegmentationOptions()
-
-
-def _windows(text: str) -> Tuple[Tuple[float, float], ...]:
-    out = []
-    for part in text.split(','):
-        try:
-            start, end = (float(x) for x in part.split(':'))
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f'window {part!r} is not START:END in seconds') from None
-        out.append((start, end))
-    return tuple(out)
+_CLEANING = CleaningOptions()
+_SEGMENTATION = SegmentationOptions()
+NON_FINITE = ('drop', 'reject')
 
 
-def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the options that select and clean demonstrations read from a bag."""
-    g = parser.add_argument_group('bag input', 'used when a demonstration path is a rosbag2 '
-                                  'bag (directory, .db3 or .mcap)')
-    g.add_argument('--topic', help='demonstration topic: sensor_msgs/JointState, '
-                   'geometry_msgs/PoseStamped, tf2_msgs/TFMessage (/tf) or '
-                   'trajectory_msgs/JointTrajectory (default: the only such topic)')
-    g.add_argument('--joint-names', type=lambda s: [x.strip() for x in s.split(',') if x.strip()],
-                   metavar='A,B,C', help='joints to use, in this order (default: all, in the '
-                   'order of the first message)')
-    g.add_argument('--parent-frame', metavar='P', help='TF: frame the pose is expressed in')
-    g.add_argument('--child-frame', metavar='C', help='TF: frame whose pose is demonstrated')
-    g.add_argument('--segment', type=int, metavar='N', help='use only demonstration N '
-                   '(0-based, in the order `dmp-glde segments` lists them; default: all)')
-    g.add_argument('--time-base', choices=('header', 'receive'), default='header',
-                   help='header stamps (receive time where they are zero) or bag receive '
-                   'time (default: header)')
-    g.add_argument('--dt', type=float, default=_DEFAULT_CLEANING.dt,
-                   help='resampling step, s (default: %(default)s)')
-    g.add_argument('--cutoff-hz', type=float, default=_DEFAULT_CLEANING.cutoff_hz,
-                   help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz; 0 turns '
-                   'filtering off (default: %(default)s)')
-    g.add_argument('--non-finite', choices=('drop', 'reject'), default='drop',
-                   help='drop NaN/inf samples (and report them) or refuse the bag')
-    g.add_argument('--rest-speed', type=float, help='speed below which the demonstrator is '
-                   'at rest, rad/s or m/s (default: 5%% of the peak speed)')
-    g.add_argument('--min-rest', type=float, default=_DEFAULT_SEGMENTATION.min_rest,
-                   help='shortest rest that separates two demonstrations, s (default: '
-                   '%(default)s)')
-    g.add_argument('--min-duration', type=float, default=_DEFAULT_SEGMENTATION.min_duration,
-                   help='ignore movements shorter than this, s (default: %(default)s)')
-    g.add_argument('--windows', type=_windows, metavar='T0:T1,...', help='explicit '
-                   'demonstration windows, s from the first sample, instead of rest detection')
-    g.add_argument('--no-trim', action='store_true', help='keep the rest at both ends')
+@dataclass(frozen=True)
+class DemoOptions:
+    """How demonstrations are selected, cleaned and segmented; the defaults live here.
+
+    Empty strings and tuples mean "not given"; the cleaning and segmentation defaults are
+    those of `CleaningOptions` and `SegmentationOptions`.
+
+    Attributes
+    ----------
+    topic : demonstration topic; empty: the only demonstration topic of the bag.
+    joint_names : joints to keep, in this order; empty: all, in the order of the first message.
+    parent_frame, child_frame : TF: the frame pair of the demonstrated pose (both or none).
+    time_base : ``'header'`` stamps (receive time where they are zero) or ``'receive'``.
+    dt : resampling step, s.
+    cutoff_hz : low-pass cutoff, Hz; 0 turns filtering off.
+    non_finite : ``'drop'`` NaN/inf samples or ``'reject'`` the bag.
+    rest_speed : speed below which the demonstrator is at rest, rad/s or m/s; 0: a fraction of
+        the peak speed.
+    min_rest : shortest rest that separates two demonstrations, s.
+    min_duration : movements shorter than this are ignored, s.
+    windows : explicit (start, end) windows, s from the first sample, instead of rest detection.
+    trim : cut the rest at both ends of each demonstration.
+    segments : 0-based indices of the demonstrations to keep, counted over all demonstrations
+        read (of one path in `load_demonstrations`, of all bags in order in `load_bags`);
+        empty: all.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, for an unknown time base or non-finite policy, a negative segment
+        index, a window that is not a (start, end) pair, or only one of the two TF frames.
+    """
+
+    topic: str = ''
+    joint_names: Tuple[str, ...] = ()
+    parent_frame: str = ''
+    child_frame: str = ''
+    time_base: str = TIME_BASES[0]
+    dt: float = _CLEANING.dt
+    cutoff_hz: float = _CLEANING.cutoff_hz
+    non_finite: str = _CLEANING.non_finite
+    rest_speed: float = 0.0
+    min_rest: float = _SEGMENTATION.min_rest
+    min_duration: float = _SEGMENTATION.min_duration
+    windows: Tuple[Tuple[float, float], ...] = _SEGMENTATION.windows
+    trim: bool = _SEGMENTATION.trim
+    segments: Tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'joint_names', tuple(str(n) for n in self.joint_names))
+        object.__setattr__(self, 'segments', tuple(int(i) for i in self.segments))
+        windows = tuple(tuple(float(t) for t in w) for w in self.windows)
+        if any(len(w) != 2 for w in windows):
+            raise ValueError(f'windows must be (start, end) pairs, got {list(self.windows)}')
+        object.__setattr__(self, 'windows', windows)
+        if self.time_base not in TIME_BASES:
+            raise ValueError(f'time_base must be one of {list(TIME_BASES)}, '
+                             f'got {self.time_base!r}')
+        if self.non_finite not in NON_FINITE:
+            raise ValueError(f'non_finite must be one of {list(NON_FINITE)}, '
+                             f'got {self.non_finite!r}')
+        if any(i < 0 for i in self.segments):
+            raise ValueError(f'segments must be indices >= 0, got {list(self.segments)}')
+        if (self.parent_frame == '') != (self.child_frame == ''):
+            raise ValueError('parent_frame and child_frame must be given together')
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any]) -> 'DemoOptions':
+        """Build from flat values such as the trainer's parameters (unknown keys ignored).
+
+        ``windows`` is flat there, ``[t0, t1, t0, t1, ...]``.
+
+        Raises
+        ------
+        ValueError
+            If ``windows`` has an odd number of values, or as the constructor.
+        """
+        names = {f.name for f in fields(cls)}
+        kwargs = {k: v for k, v in values.items() if k in names}
+        flat = tuple(kwargs.pop('windows', ()))
+        if len(flat) % 2:
+            raise ValueError(f'windows must hold pairs [t0, t1, ...], got {len(flat)} numbers')
+        return cls(windows=tuple(zip(flat[0::2], flat[1::2])), **kwargs)
+
+    def cleaning(self) -> CleaningOptions:
+        """The core's cleaning options."""
+        return CleaningOptions(dt=self.dt, cutoff_hz=self.cutoff_hz or None,
+                               non_finite=self.non_finite)
+
+    def segmentation(self) -> SegmentationOptions:
+        """The core's segmentation options."""
+        return SegmentationOptions(rest_speed=self.rest_speed or None, min_rest=self.min_rest,
+                                   min_duration=self.min_duration, windows=self.windows,
+                                   trim=self.trim)
 
 
 @dataclass(frozen=True)
@@ -112,28 +166,7 @@ class BagDemonstrations:
         return out
 
 
-def _get(args: argparse.Namespace, name: str, default=None):
-    value = getattr(args, name, default)
-    return default if value is None else value
-
-
-def options_from_args(args: argparse.Namespace) -> Tuple[CleaningOptions, SegmentationOptions]:
-    """Cleaning and segmentation options from parsed arguments (missing ones: defaults)."""
-    cutoff = _get(args, 'cutoff_hz', _DEFAULT_CLEANING.cutoff_hz)
-    cleaning = CleaningOptions(dt=_get(args, 'dt', _DEFAULT_CLEANING.dt),
-                               cutoff_hz=None if cutoff == 0 else cutoff,
-                               non_finite=_get(args, 'non_finite', 'drop'))
-    segmentation = SegmentationOptions(
-        rest_speed=getattr(args, 'rest_speed', None),
-        min_rest=_get(args, 'min_rest', _DEFAULT_SEGMENTATION.min_rest),
-        min_duration=_get(args, 'min_duration', _DEFAULT_SEGMENTATION.min_duration),
-        windows=_get(args, 'windows', ()), trim=not getattr(args, 'no_trim', False))
-    return cleaning, segmentation
-
-
-def _pick_topic(path: str, topic: Optional[str]) -> str:
-    from dmp_glde_ros.io.bags import SUPPORTED_TYPES, list_topics
-
+def _pick_topic(path: str, topic: str) -> str:
     if topic:
         return topic
     topics = list_topics(path)
@@ -146,22 +179,23 @@ def _pick_topic(path: str, topic: Optional[str]) -> str:
                      f'found; topics present: {listing}')
 
 
-def read_bag_demonstrations(path: str, args: argparse.Namespace) -> BagDemonstrations:
-    """Read, clean and segment the demonstrations of a bag as ``args`` says.
+def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
+                            ) -> BagDemonstrations:
+    """Read, clean and segment the demonstrations of a bag as ``options`` says.
+
+    ``options.segments`` is not applied here: every demonstration found is returned.
 
     Raises
     ------
     ValueError
         For every problem with the bag or the options, with one sentence naming it.
     """
-    from dmp_glde_ros.io.bags import JOINT_TRAJECTORY, read_streams
-
-    cleaning, segmentation = options_from_args(args)
-    topic = _pick_topic(path, getattr(args, 'topic', None))
-    streams = read_streams(path, topic, joint_names=getattr(args, 'joint_names', None),
-                           parent_frame=getattr(args, 'parent_frame', None),
-                           child_frame=getattr(args, 'child_frame', None),
-                           time_base=_get(args, 'time_base', 'header'))
+    cleaning, segmentation = options.cleaning(), options.segmentation()
+    topic = _pick_topic(path, options.topic)
+    streams = read_streams(path, topic, joint_names=options.joint_names or None,
+                           parent_frame=options.parent_frame or None,
+                           child_frame=options.child_frame or None,
+                           time_base=options.time_base)
     if streams[0].msgtype == JOINT_TRAJECTORY:
         # A planned trajectory has few points; resampling gives the filter enough samples.
         cleaning = replace(cleaning, min_samples=3)
@@ -187,18 +221,17 @@ def read_bag_demonstrations(path: str, args: argparse.Namespace) -> BagDemonstra
                              tuple(segments), tuple(owners), streams[0].time_base)
 
 
-def load_demonstrations(path: str, args: argparse.Namespace) -> List[Trajectory]:
-    """Demonstrations from ``path``: a rosbag2 bag (directory, .db3 or .mcap; all segmented
-    demonstrations, or only ``args.segment``) or a text file in the datasets' format (one
-    demonstration).
+def load_demonstrations(path: str, options: DemoOptions = DemoOptions()) -> List[Trajectory]:
+    """Demonstrations from ``path``, a bag or a text file.
+
+    A rosbag2 bag (directory, .db3 or .mcap) gives all its segmented demonstrations, or only
+    those of ``options.segments``; a text file in the datasets' format gives one.
 
     Raises
     ------
     ValueError
         With one sentence naming the problem.
     """
-    from dmp_glde_ros.io.bags import is_bag_path
-
     if not os.path.exists(path):
         raise ValueError(f'{path!r} does not exist')
     if not is_bag_path(path):
@@ -206,11 +239,70 @@ def load_demonstrations(path: str, args: argparse.Namespace) -> List[Trajectory]
             raise ValueError(f'{path!r} is a directory but not a bag: it has no '
                              'metadata.yaml and no .db3/.mcap file')
         return [Trajectory.load_text(path)]
-    demos = read_bag_demonstrations(path, args).trajectories()
-    index = getattr(args, 'segment', None)
-    if index is None:
-        return demos
-    if not 0 <= index < len(demos):
-        raise ValueError(f'--segment {index} is out of range: bag {path!r} has '
-                         f'{len(demos)} demonstrations (0..{len(demos) - 1})')
-    return [demos[index]]
+    demos = read_bag_demonstrations(path, options).trajectories()
+    for index in options.segments:
+        if index >= len(demos):
+            raise ValueError(f'segment {index} is out of range: bag {path!r} has '
+                             f'{len(demos)} demonstrations (0..{len(demos) - 1})')
+    return [demos[i] for i in options.segments] if options.segments else demos
+
+
+@dataclass(frozen=True)
+class Demonstrations:
+    """The demonstrations selected for training and where each came from."""
+
+    trajectories: Tuple[Trajectory, ...]
+    sources: Tuple[Dict[str, Any], ...]
+    space: Space
+    n_found: int
+
+
+def _space(msgtype: str) -> Space:
+    return Space.JOINT if msgtype in (JOINT_STATE, JOINT_TRAJECTORY) else Space.CARTESIAN
+
+
+def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
+              ) -> Demonstrations:
+    """Read, clean and segment every bag; keep ``options.segments`` (counted over all bags).
+
+    Raises
+    ------
+    ValueError
+        If there is no bag, a bag is unusable (the message names bag and problem), bags
+        disagree on dimensions or space, or a segment index is out of range.
+    """
+    if not bag_paths:
+        raise ValueError('bag_paths is empty; give at least one bag to train from')
+    empty = [i for i, path in enumerate(bag_paths) if not path.strip()]
+    if empty:
+        raise ValueError(f'bag_paths entry {empty[0]} is an empty string')
+    found: List[Trajectory] = []
+    sources: List[Dict[str, Any]] = []
+    spaces = set()
+    for path in bag_paths:
+        bag = read_bag_demonstrations(path, options)
+        spaces.add(_space(bag.msgtype))
+        for i, (traj, seg) in enumerate(zip(bag.trajectories(), bag.segments)):
+            sources.append({'bag': path, 'topic': bag.topic, 'msgtype': bag.msgtype,
+                            'segment': i, 'start_time': seg.start_time,
+                            'end_time': seg.end_time, 'duration': traj.duration,
+                            'n_samples': traj.n_samples})
+            found.append(traj)
+    if len(spaces) > 1:
+        raise ValueError('bags mix joint-space and Cartesian demonstrations; one model needs '
+                         'one kind')
+    first = found[0]
+    for traj, src in zip(found, sources):
+        if traj.n_dims != first.n_dims or traj.names != first.names:
+            raise ValueError(f'demonstration {src["segment"]} of bag {src["bag"]!r} has '
+                             f'dimensions {list(traj.names) or traj.n_dims}, the first one '
+                             f'{list(first.names) or first.n_dims}; set joint_names')
+    chosen = list(options.segments) or list(range(len(found)))
+    bad = [i for i in chosen if i >= len(found)]
+    if bad:
+        raise ValueError(f'segments {bad} out of range: the bags hold {len(found)} '
+                         f'demonstrations (indices 0..{len(found) - 1})')
+    for i in chosen:
+        sources[i] = dict(sources[i], index=i)
+    return Demonstrations(tuple(found[i] for i in chosen), tuple(sources[i] for i in chosen),
+                          spaces.pop(), len(found))

@@ -22,11 +22,14 @@
 """The trainer's pipeline without ROS: bags -> demonstrations -> LDS fit -> forcing term -> Model.
 
 `TrainingConfig` holds everything one training run needs (the trainer node builds it from its
-parameters with `TrainingConfig.from_mapping`); `load_demonstrations` reads, cleans and
-segments the bags (`dmp_glde_ros.io.demos`, `dmp_glde_ros.core.preprocessing`); `train`
-optimizes the LDS parameters on the sum of the per-demonstration costs and fits one forcing
-term to all demonstrations stacked in phase (`dmp_glde_ros.core.learning.fitting`); `run` does both and
-writes the model atomically. Every problem raises ValueError with one sentence naming it.
+parameters with `TrainingConfig.from_mapping`): the bags, how to read them (`DemoOptions`),
+the optimization and, for a parametric model, `ParametricOptions`. `train` optimizes the LDS
+parameters on the sum of the per-demonstration costs and fits one forcing term to all
+demonstrations stacked in phase (`dmp_glde_ros.core.learning.fitting`); `run` loads the bags
+(`dmp_glde_ros.io.demos.load_bags`), trains and writes the model atomically;
+`run_parametric` does the same for a parametric model (`train_parametric`: shared LDS, one
+forcing term per demonstration, GP from task parameter to DMP). Every problem raises
+ValueError with one sentence naming it.
 
 Several demonstrations, one model: the LDS parameters are the ones that best explain all of
 them without a forcing term; with ``forcing_scaling`` each demonstration is first scaled per
@@ -35,22 +38,22 @@ of the movements (not an average of differently sized ones); tau is the mean dur
 """
 from __future__ import annotations
 
-import argparse
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 import os
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.forcing import DEFAULT_N_BASIS
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
-from dmp_glde_ros.core.model_io import Model, Space, save
-from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
+from dmp_glde_ros.core.model_io import Model, save, Space
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io.demos import DemoOptions, load_bags
 
 COSTS = tuple(c.value for c in Cost)
-TIME_BASES = ('header', 'receive')
-NON_FINITE = ('drop', 'reject')
 # Below this fraction of a dimension's range, start and goal count as equal (a movement
 # there and back); beyond this factor a dimension hardly moved in one of the two (noise).
 # Scaling by the ratio of amplitudes would then amplify noise: only translate.
@@ -60,34 +63,45 @@ SCALING_MAX_FACTOR = 10.0
 Progress = Callable[[Dict[str, Any]], None]
 
 
+def _known(cls, values: Mapping[str, Any]) -> Dict[str, Any]:
+    names = {f.name for f in fields(cls)}
+    return {k: v for k, v in values.items() if k in names}
+
+
+@dataclass(frozen=True)
+class ParametricOptions:
+    """A parametric training run's task parameters and GP (field meanings: the trainer's).
+
+    ``task_parameters`` is flat, ``task_parameter_size`` values per demonstration in training
+    order; ``task_parameter_rule`` computes them from each demonstration instead (exactly one
+    of the two is given).
+    """
+
+    task_parameters: Tuple[float, ...] = ()
+    task_parameter_size: int = 1
+    task_parameter_rule: str = ''
+    gp_length_scale: float = par.DEFAULT_LENGTH_SCALE
+    gp_max_covariance: float = par.DEFAULT_MAX_COVARIANCE
+    gp_noise: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'task_parameters',
+                           tuple(float(v) for v in self.task_parameters))
+
+
 @dataclass(frozen=True)
 class TrainingConfig:
     """One training run. Field meanings are those of the trainer node's parameters.
 
-    ``rest_speed`` 0 and ``goal_cost_weight`` < 0 mean "automatic" (5 % of the peak speed;
-    the chosen cost's own default weight). The defaults ``forcing_targets`` with u = 1e4
-    were measured with ``bench/bench_trainer_cost_default.py`` (same held-out RMSE as
-    ``acceleration``, forcing weights 2-3x smaller); ``windows`` is flat [t0, t1, t0, t1, ...] in s;
-    ``segments`` empty means all demonstrations, otherwise 0-based indices into the list
-    of all demonstrations of all bags, in ``bag_paths`` order.
+    ``goal_cost_weight`` < 0 means "the chosen cost's own default weight". The defaults
+    ``forcing_targets`` with u = 1e4 were measured with ``bench/bench_trainer_cost_default.py``
+    (same held-out RMSE as ``acceleration``, forcing weights 2-3x smaller). ``parametric``
+    None trains one DMP (`run`), otherwise a parametric model (`run_parametric`).
     """
 
     bag_paths: Tuple[str, ...]
     model_path: str
-    topic: str = ''
-    joint_names: Tuple[str, ...] = ()
-    parent_frame: str = ''
-    child_frame: str = ''
-    time_base: str = 'header'
-    dt: float = 0.01
-    cutoff_hz: float = 10.0
-    non_finite: str = 'drop'
-    rest_speed: float = 0.0
-    min_rest: float = 0.3
-    min_duration: float = 0.2
-    windows: Tuple[float, ...] = ()
-    trim: bool = True
-    segments: Tuple[int, ...] = ()
+    demo: DemoOptions = DemoOptions()
     formulation: Formulation = Formulation.SCT
     optimize_lds: bool = True
     decoupled: bool = True
@@ -99,50 +113,39 @@ class TrainingConfig:
     seed: int = 0
     forcing_scaling: bool = True
     report: bool = True
+    parametric: Optional[ParametricOptions] = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, 'formulation', Formulation.parse(self.formulation))
         object.__setattr__(self, 'bag_paths', tuple(os.path.expanduser(p)
                                                     for p in self.bag_paths))
         object.__setattr__(self, 'model_path', os.path.expanduser(self.model_path))
-        for name in ('joint_names', 'windows', 'segments'):
-            object.__setattr__(self, name, tuple(getattr(self, name)))
         if not self.model_path:
             raise ValueError('model_path is empty; set it to the file the model is written to')
         if self.cost not in COSTS:
             raise ValueError(f'cost must be one of {list(COSTS)}, got {self.cost!r}')
-        if self.time_base not in TIME_BASES:
-            raise ValueError(f'time_base must be one of {list(TIME_BASES)}, '
-                             f'got {self.time_base!r}')
-        if self.non_finite not in NON_FINITE:
-            raise ValueError(f'non_finite must be one of {list(NON_FINITE)}, '
-                             f'got {self.non_finite!r}')
-        if len(self.windows) % 2:
-            raise ValueError(f'windows must hold pairs [t0, t1, ...], got {len(self.windows)} '
-                             'numbers')
-        if any(i < 0 for i in self.segments):
-            raise ValueError(f'segments must be indices >= 0, got {list(self.segments)}')
-        if (self.parent_frame == '') != (self.child_frame == ''):
-            raise ValueError('parent_frame and child_frame must be given together')
         if self.n_basis < 1 or self.n_updates < 1 or self.n_samples < 2:
             raise ValueError('n_basis and n_updates must be >= 1 and n_samples >= 2')
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> 'TrainingConfig':
-        """Build from a dict such as the node's parameters (unknown keys are ignored)."""
-        names = set(cls.__dataclass_fields__)
-        kwargs = {k: v for k, v in values.items() if k in names}
+        """Build from flat values such as the node's parameters (unknown keys are ignored).
+
+        The `DemoOptions` fields are read from the same mapping, and ``parametric`` (a bool
+        there) selects whether the `ParametricOptions` fields are.
+
+        Raises
+        ------
+        ValueError
+            Naming the first bad field, or if ``bag_paths`` or ``model_path`` is missing.
+        """
+        kwargs = _known(cls, values)
         if 'bag_paths' not in kwargs or 'model_path' not in kwargs:
             raise ValueError('bag_paths and model_path are required')
+        kwargs['demo'] = DemoOptions.from_mapping(values)
+        kwargs['parametric'] = (ParametricOptions(**_known(ParametricOptions, values))
+                                if values.get('parametric') else None)
         return cls(**kwargs)
-
-    def with_bags(self, extra: Sequence[str]) -> 'TrainingConfig':
-        """This configuration with ``extra`` bags appended."""
-        return replace(self, bag_paths=tuple(self.bag_paths) + tuple(extra))
-
-    def for_bags(self, bags: Sequence[str]) -> 'TrainingConfig':
-        """This configuration on ``bags`` only, all of their demonstrations."""
-        return replace(self, bag_paths=tuple(bags), segments=())
 
     def settings(self) -> OptimizationSettings:
         """The LDS optimizer's settings."""
@@ -150,82 +153,6 @@ class TrainingConfig:
         return OptimizationSettings(cost=Cost(self.cost), goal_weight=weight,
                                     n_updates=self.n_updates, n_samples=self.n_samples,
                                     seed=self.seed, decoupled=self.decoupled)
-
-    def bag_arguments(self) -> argparse.Namespace:
-        """The options `dmp_glde_ros.io.demos.read_bag_demonstrations` reads."""
-        windows = tuple(zip(self.windows[0::2], self.windows[1::2]))
-        return argparse.Namespace(
-            topic=self.topic or None, joint_names=list(self.joint_names) or None,
-            parent_frame=self.parent_frame or None, child_frame=self.child_frame or None,
-            time_base=self.time_base, dt=self.dt, cutoff_hz=self.cutoff_hz,
-            non_finite=self.non_finite, rest_speed=self.rest_speed or None,
-            min_rest=self.min_rest, min_duration=self.min_duration, windows=windows,
-            no_trim=not self.trim)
-
-
-@dataclass(frozen=True)
-class Demonstrations:
-    """The demonstrations selected for training and where each came from."""
-
-    trajectories: Tuple[Trajectory, ...]
-    sources: Tuple[Dict[str, Any], ...]
-    space: Space
-    n_found: int
-
-
-def _space(msgtype: str) -> Space:
-    from dmp_glde_ros.io.bags import JOINT_STATE, JOINT_TRAJECTORY
-
-    return Space.JOINT if msgtype in (JOINT_STATE, JOINT_TRAJECTORY) else Space.CARTESIAN
-
-
-def load_demonstrations(config: TrainingConfig) -> Demonstrations:
-    """Read, clean and segment every bag of ``config``; keep the selected segments.
-
-    Raises
-    ------
-    ValueError
-        If there is no bag, a bag is unusable (the message names bag and problem), bags
-        disagree on dimensions or space, or a segment index is out of range.
-    """
-    from dmp_glde_ros.io.demos import read_bag_demonstrations
-
-    if not config.bag_paths:
-        raise ValueError('bag_paths is empty; give at least one bag to train from')
-    empty = [i for i, path in enumerate(config.bag_paths) if not path.strip()]
-    if empty:
-        raise ValueError(f'bag_paths entry {empty[0]} is an empty string')
-    args = config.bag_arguments()
-    found: List[Trajectory] = []
-    sources: List[Dict[str, Any]] = []
-    spaces = set()
-    for path in config.bag_paths:
-        bag = read_bag_demonstrations(path, args)
-        spaces.add(_space(bag.msgtype))
-        for i, (traj, seg) in enumerate(zip(bag.trajectories(), bag.segments)):
-            sources.append({'bag': path, 'topic': bag.topic, 'msgtype': bag.msgtype,
-                            'segment': i, 'start_time': seg.start_time,
-                            'end_time': seg.end_time, 'duration': traj.duration,
-                            'n_samples': traj.n_samples})
-            found.append(traj)
-    if len(spaces) > 1:
-        raise ValueError('bags mix joint-space and Cartesian demonstrations; one model needs '
-                         'one kind')
-    first = found[0]
-    for traj, src in zip(found, sources):
-        if traj.n_dims != first.n_dims or traj.names != first.names:
-            raise ValueError(f'demonstration {src["segment"]} of bag {src["bag"]!r} has '
-                             f'dimensions {list(traj.names) or traj.n_dims}, the first one '
-                             f'{list(first.names) or first.n_dims}; set joint_names')
-    chosen = list(config.segments) or list(range(len(found)))
-    bad = [i for i in chosen if i >= len(found)]
-    if bad:
-        raise ValueError(f'segments {bad} out of range: the bags hold {len(found)} '
-                         f'demonstrations (indices 0..{len(found) - 1})')
-    for k, i in enumerate(chosen):
-        sources[i] = dict(sources[i], index=i)
-    return Demonstrations(tuple(found[i] for i in chosen), tuple(sources[i] for i in chosen),
-                          spaces.pop(), len(found))
 
 
 # ------------------------------------------------------------------ forcing-term scaling
@@ -358,8 +285,8 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
         'formulation': formulation.value, 'n_basis': config.n_basis,
         'forcing_scaling': {'enabled': config.forcing_scaling, 'start': start.tolist(),
                             'goal': goal.tolist()},
-        'cleaning': {'dt': config.dt, 'cutoff_hz': config.cutoff_hz,
-                     'time_base': config.time_base},
+        'cleaning': {'dt': config.demo.dt, 'cutoff_hz': config.demo.cutoff_hz,
+                     'time_base': config.demo.time_base},
         'optimization': record,
         'position_rmse': list(rmse),
         'position_rmse_default_lds': list(base_rmse),
@@ -372,6 +299,12 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
                           config.cost)
 
 
+def _check_model_folder(config: TrainingConfig) -> None:
+    folder = os.path.dirname(os.path.abspath(config.model_path))
+    if not os.path.isdir(folder):
+        raise ValueError(f'model_path {config.model_path!r}: folder {folder!r} does not exist')
+
+
 def run(config: TrainingConfig, progress: Optional[Progress] = None) -> TrainingResult:
     """Load the bags, train, write the model atomically and (optionally) the report PNG.
 
@@ -381,11 +314,9 @@ def run(config: TrainingConfig, progress: Optional[Progress] = None) -> Training
         For any problem with the configuration, the bags or the output path.
     """
     emit = progress or (lambda event: None)
-    folder = os.path.dirname(os.path.abspath(config.model_path))
-    if not os.path.isdir(folder):
-        raise ValueError(f'model_path {config.model_path!r}: folder {folder!r} does not exist')
+    _check_model_folder(config)
     emit({'stage': 'loading', 'bags': list(config.bag_paths)})
-    loaded = load_demonstrations(config)
+    loaded = load_bags(config.bag_paths, config.demo)
     result = train(config, loaded.trajectories, loaded.space, loaded.sources, progress)
     save(result.model, config.model_path)
     result = replace(result, model_path=config.model_path)
@@ -410,3 +341,77 @@ def _write_report(result: TrainingResult, model_path: str) -> TrainingResult:
     except ImportError:
         return replace(result, notes=result.notes + ('no report: matplotlib is not installed',))
     return replace(result, report_path=path)
+
+
+# ------------------------------------------------------------------ parametric models
+
+
+def train_parametric(formulation, demos: Sequence[Trajectory], task_parameters,
+                     settings: Optional[OptimizationSettings] = None, progress=None,
+                     n_basis: int = DEFAULT_N_BASIS, intersection_height: float = 0.9,
+                     forcing_fit: par.ForcingFit = par.ForcingFit.GATED,
+                     endpoints: par.Endpoints = par.Endpoints.REGRESSED,
+                     max_covariance: float = par.DEFAULT_MAX_COVARIANCE,
+                     length_scale: float = par.DEFAULT_LENGTH_SCALE, noise: float = 0.0,
+                     training: Optional[Dict[str, Any]] = None, **model_fields) -> Model:
+    """Train a parametric model in two phases and return it as a `Model`.
+
+    The shared LDS parameters are optimized on all demonstrations (``settings``; None keeps
+    the defaults), then `fit_parametric` fits one forcing term per demonstration and the GP;
+    the model (`to_model`) carries the optimization record. ``progress(update, cost)`` is
+    passed to the optimizer.
+
+    Raises
+    ------
+    ValueError
+        With fewer than 2 demonstrations, or as `fit_parametric`.
+    """
+    formulation = Formulation.parse(formulation)
+    if len(demos) < 2:
+        raise ValueError(f'a parametric model needs at least 2 demonstrations, got {len(demos)}')
+    record: Dict[str, Any] = {'optimized': False}
+    lds = None
+    if settings is not None:
+        fit = optimize_lds(formulation, list(demos), settings, progress)
+        lds, record = fit.lds, dict(fit.as_record(), optimized=True)
+    pdmp = par.fit_parametric(formulation, demos, task_parameters, lds, n_basis,
+                              intersection_height, forcing_fit, endpoints, max_covariance,
+                              length_scale, noise)
+    info = dict(training or {}, optimization=record,
+                task_parameters=pdmp.task_parameters.tolist())
+    return par.to_model(pdmp, info, **model_fields)
+
+
+def run_parametric(config: TrainingConfig, progress: Optional[Progress] = None) -> Model:
+    """Load the bags, train a parametric model (``config.parametric``), write it atomically.
+
+    ``progress`` receives the same optimizer events as in `run`.
+
+    Raises
+    ------
+    ValueError
+        If ``config.parametric`` is None, or for any problem with the configuration, the
+        bags, the task parameters or the output path.
+    """
+    options = config.parametric
+    if options is None:
+        raise ValueError('the configuration is not parametric (parametric is false)')
+    emit = progress or (lambda event: None)
+    _check_model_folder(config)
+    emit({'stage': 'loading', 'bags': list(config.bag_paths)})
+    loaded = load_bags(config.bag_paths, config.demo)
+    demos = list(loaded.trajectories)
+    q = par.resolve_task_parameters(demos, options.task_parameters,
+                                    options.task_parameter_rule, options.task_parameter_size)
+    n = config.n_updates
+    model = train_parametric(
+        config.formulation, demos, q, config.settings() if config.optimize_lds else None,
+        lambda i, c: emit({'stage': 'optimizing', 'update': int(i), 'n_updates': n,
+                           'cost': float(c)}),
+        n_basis=config.n_basis, max_covariance=options.gp_max_covariance,
+        length_scale=options.gp_length_scale, noise=options.gp_noise,
+        training={'demonstrations': list(loaded.sources),
+                  'task_parameter_rule': options.task_parameter_rule},
+        space=loaded.space, names=demos[0].names, frame_id=demos[0].frame_id)
+    save(model, config.model_path)
+    return model

@@ -200,10 +200,15 @@ def install_validation(node: Node, schema: Sequence[ParamSpec]) -> None:
 
 
 def schema_table(schema: Sequence[ParamSpec]) -> str:
-    """The schema as a markdown table (for the README)."""
-    lines = ['| parameter | type | default | description |', '|---|---|---|---|']
+    """The schema as the README's markdown table, one row per parameter.
+
+    The ``runtime`` column says whether ``ros2 param set`` can change the parameter while
+    the node runs (``no`` for ``read_only`` ones, which are set at start-up only).
+    """
+    lines = ['| parameter | type | default | runtime | description |', '|---|---|---|---|---|']
     for spec in schema:
         default = spec.default if spec.default != '' else "''"
-        lines.append(f'| `{spec.name}` | {spec.kind.name.lower()} | `{default}` | '
+        runtime = 'no' if spec.read_only else 'yes'
+        lines.append(f'| `{spec.name}` | {spec.kind.name.lower()} | `{default}` | {runtime} | '
                      f'{spec.descriptor().description} |')
     return '\n'.join(lines)

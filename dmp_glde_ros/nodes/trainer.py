@@ -35,6 +35,7 @@ publishes the result.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
 import datetime
 import importlib
 import json
@@ -55,87 +56,30 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from dmp_glde_ros.core.model_io import dumps
+from dmp_glde_ros.core import parametric
+from dmp_glde_ros.core.model_io import dumps, Model
 from dmp_glde_ros.io import training_job
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.io.demos import load_bags
 from dmp_glde_ros.nodes import params
-from dmp_glde_ros.nodes.params import Kind, ParamSpec
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
+from dmp_glde_ros.nodes.trainer_params import SCHEMA
 
 NODE_NAME = 'trainer'
 RECORDABLE_TYPES = ('sensor_msgs/msg/JointState', 'geometry_msgs/msg/PoseStamped',
                     'tf2_msgs/msg/TFMessage', 'trajectory_msgs/msg/JointTrajectory')
 
-SCHEMA = (
-    ParamSpec('bag_paths', Kind.STRING_ARRAY, [], 'rosbag2 bags (directories, .db3 or .mcap) '
-              'to train from; ~/record_stop appends the bag it recorded'),
-    ParamSpec('topic', Kind.STRING, '', 'demonstration topic (empty: the only '
-              'demonstration topic of each bag); also the topic ~/record_start records'),
-    ParamSpec('joint_names', Kind.STRING_ARRAY, [], 'JointState/JointTrajectory: joints to '
-              'use, in this order (empty: all, in the order of the first message)'),
-    ParamSpec('parent_frame', Kind.STRING, '', '/tf: frame the demonstrated pose is '
-              'expressed in'),
-    ParamSpec('child_frame', Kind.STRING, '', '/tf: frame whose pose is demonstrated'),
-    ParamSpec('time_base', Kind.STRING, 'header', 'header stamps (receive time where zero) '
-              'or bag receive time', choices=training_job.TIME_BASES),
-    ParamSpec('dt', Kind.DOUBLE, 0.01, 'resampling step, s', minimum=1e-4, maximum=1.0),
-    ParamSpec('cutoff_hz', Kind.DOUBLE, 10.0, 'low-pass cutoff (Butterworth 3rd order, '
-              'zero-phase), Hz; 0 turns filtering off', minimum=0.0),
-    ParamSpec('non_finite', Kind.STRING, 'drop', 'drop NaN/inf samples or refuse the bag',
-              choices=training_job.NON_FINITE),
-    ParamSpec('rest_speed', Kind.DOUBLE, 0.0, 'speed below which the demonstrator is at '
-              'rest, rad/s or m/s (0: 5 % of the peak speed)', minimum=0.0),
-    ParamSpec('min_rest', Kind.DOUBLE, 0.3, 'shortest rest that separates two '
-              'demonstrations, s', minimum=1e-3),
-    ParamSpec('min_duration', Kind.DOUBLE, 0.2, 'ignore movements shorter than this, s',
-              minimum=0.0),
-    ParamSpec('windows', Kind.DOUBLE_ARRAY, [], 'explicit demonstration windows '
-              '[t0, t1, t0, t1, ...], s from the first sample, instead of rest detection'),
-    ParamSpec('trim', Kind.BOOL, True, 'cut the rest at both ends of each demonstration'),
-    ParamSpec('segments', Kind.INTEGER_ARRAY, [], 'indices of the demonstrations to use, '
-              'counted over all bags in order (empty: all)', minimum=0),
-    ParamSpec('formulation', Kind.STRING, 'sct', 'DMP formulation',
-              choices=('sct', 'kul', 'ijs')),
-    ParamSpec('optimize_lds', Kind.BOOL, True, 'optimize the LDS parameters (PI^BB) before '
-              'fitting the forcing term'),
-    ParamSpec('decoupled', Kind.BOOL, True, 'one LDS parameter set per dimension (false: '
-              'one shared set)'),
-    ParamSpec('n_basis', Kind.INTEGER, 10, 'basis functions of the forcing term',
-              minimum=1, maximum=200),
-    ParamSpec('n_updates', Kind.INTEGER, 25, 'PI^BB updates', minimum=1, maximum=1000),
-    ParamSpec('n_samples', Kind.INTEGER, 10, 'PI^BB samples per update', minimum=2,
-              maximum=1000),
-    ParamSpec('cost', Kind.STRING, 'forcing_targets', 'LDS optimization cost',
-              choices=training_job.COSTS),
-    ParamSpec('goal_cost_weight', Kind.DOUBLE, 1e4, 'weight u of the goal term (negative: '
-              "the cost's own default, 1e4 for acceleration, 1000 for forcing_targets)",
-              minimum=-1.0),
-    ParamSpec('seed', Kind.INTEGER, 0, 'optimizer seed (same seed, same model)', minimum=0,
-              maximum=2 ** 31 - 1),
-    ParamSpec('forcing_scaling', Kind.BOOL, True, 'scale each demonstration to the mean '
-              'start and goal before fitting one forcing term to all of them'),
-    ParamSpec('model_path', Kind.STRING, 'model.json', 'model file written (atomically) by '
-              '~/train; the report PNG goes next to it'),
-    ParamSpec('report', Kind.BOOL, True, 'write the training report PNG (needs matplotlib)'),
-    ParamSpec('record_dir', Kind.STRING, '', 'folder for bags recorded by ~/record_start '
-              "(empty: the model's folder)"),
-    ParamSpec('record_storage', Kind.STRING, 'sqlite3', 'storage of recorded bags',
-              choices=('sqlite3', 'mcap')),
-    ParamSpec('parametric', Kind.BOOL, False, 'train a parametric model: shared LDS, one '
-              'forcing term per demonstration, GP from task parameter to DMP'),
-    ParamSpec('task_parameters', Kind.DOUBLE_ARRAY, [], 'parametric: task_parameter_size '
-              'values per demonstration, in training order (or use task_parameter_rule)'),
-    ParamSpec('task_parameter_size', Kind.INTEGER, 1, 'parametric: values per task parameter',
-              minimum=1, maximum=64),
-    ParamSpec('task_parameter_rule', Kind.STRING, '', "parametric: compute each task parameter "
-              "from its demonstration, e.g. 'x_at_max_z', 'goal_y' (instead of the list)"),
-    ParamSpec('gp_length_scale', Kind.DOUBLE, 0.07, 'parametric: GP length scale, task '
-              'parameter units', minimum=1e-9),
-    ParamSpec('gp_max_covariance', Kind.DOUBLE, 1.0, 'parametric: GP maximum covariance',
-              minimum=1e-9),
-    ParamSpec('gp_noise', Kind.DOUBLE, 0.0, 'parametric: GP noise variance (0: interpolate)',
-              minimum=0.0),
-)
+@dataclass(frozen=True)
+class TrainedParametric:
+    """What the node publishes and replies after a parametric training."""
+
+    model: Model
+    message: str
+
+    def summary(self) -> str:
+        """The reply's one line."""
+        return self.message
 
 
 def _message_class(msgtype: str):
@@ -182,8 +126,6 @@ class _Recording:
         return on_message
 
     def _write(self, storage: str, topics) -> None:
-        from dmp_glde_ros.io.bag_writer import BagRecorder
-
         try:
             bag = BagRecorder(self.path, storage)
             for name, kind in topics:
@@ -272,7 +214,7 @@ class TrainerNode(Node):
         self._training_since = time.monotonic()
         try:
             config = self._config_from_parameters()
-            if self.get_parameter('parametric').value:
+            if config.parametric is not None:
                 result = self._train_parametric(config)
             else:
                 result = training_job.run(config, self._publish_progress)
@@ -295,31 +237,13 @@ class TrainerNode(Node):
             self._train_lock.release()
         return response
 
-    def _train_parametric(self, config: training_job.TrainingConfig):
+    def _train_parametric(self, config: training_job.TrainingConfig) -> TrainedParametric:
         """Parametric mode of ~/train: the same bags, one task parameter per demonstration."""
-        from dmp_glde_ros.core import parametric
-        from dmp_glde_ros.core.model_io import save
-
-        values = params.read(self, SCHEMA)
-        loaded = training_job.load_demonstrations(config)
-        demos = list(loaded.trajectories)
-        q = parametric.resolve_task_parameters(demos, values['task_parameters'],
-                                               values['task_parameter_rule'],
-                                               values['task_parameter_size'])
-        n = config.n_updates
-        model = parametric.train_parametric_model(
-            config.formulation, demos, q, config.settings() if config.optimize_lds else None,
-            lambda i, c: self._publish_progress({'stage': 'optimizing', 'update': int(i),
-                                                 'n_updates': n, 'cost': float(c)}),
-            n_basis=config.n_basis, max_covariance=values['gp_max_covariance'],
-            length_scale=values['gp_length_scale'], noise=values['gp_noise'],
-            training={'demonstrations': list(loaded.sources),
-                      'task_parameter_rule': values['task_parameter_rule']},
-            space=loaded.space, names=demos[0].names, frame_id=demos[0].frame_id)
-        save(model, config.model_path)
+        model = training_job.run_parametric(config, self._publish_progress)
         low, high = parametric.from_model(model).parameter_range
-        return parametric.TrainedParametric(model, (
-            f'trained a parametric model on {len(demos)} demonstrations, task parameters '
+        n = len(model.training['demonstrations'])
+        return TrainedParametric(model, (
+            f'trained a parametric model on {n} demonstrations, task parameters '
             f'{low.tolist()} .. {high.tolist()}, model {config.model_path}'))
 
     # -------------------------------------------------------------- recording
@@ -392,7 +316,7 @@ class TrainerNode(Node):
             return response
         try:
             config = self._config_from_parameters()
-            found = training_job.load_demonstrations(config.for_bags([recording.path]))
+            found = load_bags([recording.path], replace(config.demo, segments=()))
         except ValueError as exc:
             response.message = (f'recorded {recording.count} messages into {recording.path} '
                                 f'but it is not usable for training, so it was not added: {exc}')

@@ -19,17 +19,28 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The parameter schema on a real node: empty-list defaults are readable, typos are reported,
-and nodes start without optional parameters (e.g. a trainer with no bags yet)."""
+"""The parameter schemas: on a real node, against their option dataclasses and the README.
+
+Empty-list defaults are readable, typos are reported, nodes start without optional parameters
+(e.g. a trainer with no bags yet); the trainer's defaults are those of the io options; the
+README's parameter tables are the schemas.
+"""
 from __future__ import annotations
+
+from pathlib import Path
+import re
 
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.parameter import Parameter
 
-from dmp_glde_ros.nodes import params
+from dmp_glde_ros.io.demos import DemoOptions
+from dmp_glde_ros.io.training_job import ParametricOptions, TrainingConfig
+from dmp_glde_ros.nodes import executor_params, params, trainer_params
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
+
+README = Path(__file__).resolve().parents[2] / 'README.md'
 
 SCHEMA = [ParamSpec('names', Kind.STRING_ARRAY, [], 'names'),
           ParamSpec('limits', Kind.DOUBLE_ARRAY, [], 'limits', minimum=0.0),
@@ -83,3 +94,29 @@ def test_trainer_starts_without_bags(context):
         assert node.get_parameter('bag_paths').value == []
     finally:
         node.destroy_node()
+
+
+@pytest.mark.parametrize('node_name, schema', [('trainer', trainer_params.SCHEMA),
+                                               ('executor', executor_params.SCHEMA)])
+def test_readme_parameter_tables_are_the_schemas(node_name, schema):
+    found = re.search(rf'<!-- parameters: {node_name} .*?-->\n(.*?)\n<!-- end of parameters -->',
+                      README.read_text(encoding='utf-8'), re.S)
+    assert found, f'README.md has no parameter table for the {node_name}'
+    assert found.group(1) == params.schema_table(schema), (
+        f'README.md: the {node_name} table differs from its schema; replace it with:\n'
+        f'{params.schema_table(schema)}')
+
+
+def test_schema_table_says_what_can_change_at_runtime():
+    table = params.schema_table(executor_params.SCHEMA).splitlines()
+    row = {line.split('|')[1].strip(' `'): line.split('|')[4].strip() for line in table[2:]}
+    assert row['rate_hz'] == 'no' and row['time_scale'] == 'yes'
+
+
+def test_trainer_defaults_are_the_options_defaults():
+    defaults = {spec.name: spec.default for spec in trainer_params.SCHEMA}
+    config = TrainingConfig.from_mapping(defaults)
+    assert config == TrainingConfig(bag_paths=(), model_path=defaults['model_path'])
+    assert config.demo == DemoOptions() and config.parametric is None
+    parametric = TrainingConfig.from_mapping(dict(defaults, parametric=True))
+    assert parametric.parametric == ParametricOptions()

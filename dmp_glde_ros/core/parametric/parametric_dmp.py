@@ -51,7 +51,7 @@ from dmp_glde_ros.core.trajectory import Trajectory
 
 __all__ = ['GaussianProcess', 'as_task_parameters', 'ForcingFit', 'Endpoints', 'ParametricDmp',
            'fit_parametric', 'task_parameter_from_rule', 'resolve_task_parameters', 'RULE_HELP',
-           'to_model', 'from_model', 'dmp_for_model', 'train_parametric_model']
+           'to_model', 'from_model', 'dmp_for_model']
 
 KIND = 'gp_parametric_dmp'
 # Relative slack on the demonstrated range, so a parameter computed from a training
@@ -306,47 +306,6 @@ def from_model(model) -> ParametricDmp:
         raise ValueError('the model is not parametric (no task parameters); fit it with '
                          'dmp-glde fit-parametric')
     return ParametricDmp.from_dict(model.parametric)
-
-
-def train_parametric_model(formulation, demos: Sequence[Trajectory], task_parameters,
-                           settings=None, progress=None, n_basis: int = DEFAULT_N_BASIS,
-                           intersection_height: float = 0.9,
-                           forcing_fit: ForcingFit = ForcingFit.GATED,
-                           endpoints: Endpoints = Endpoints.REGRESSED,
-                           max_covariance: float = DEFAULT_MAX_COVARIANCE,
-                           length_scale: float = DEFAULT_LENGTH_SCALE, noise: float = 0.0,
-                           training: Optional[Dict[str, Any]] = None, **model_fields):
-    """Two-phase training of a parametric model: the shared LDS parameters optimized on all
-    demonstrations (``settings``: core.training.OptimizationSettings, None: defaults), then
-    ``fit_parametric``; returns a Model (``to_model``) with the optimization record.
-
-    ``progress(update, cost)`` is passed to the optimizer.
-    """
-    formulation = Formulation.parse(formulation)
-    if len(demos) < 2:
-        raise ValueError(f'a parametric model needs at least 2 demonstrations, got {len(demos)}')
-    record: Dict[str, Any] = {'optimized': False}
-    lds = None
-    if settings is not None:
-        from dmp_glde_ros.core.learning.training import optimize_lds
-        fit = optimize_lds(formulation, list(demos), settings, progress)
-        lds, record = fit.lds, dict(fit.as_record(), optimized=True)
-    pdmp = fit_parametric(formulation, demos, task_parameters, lds, n_basis, intersection_height,
-                          forcing_fit, endpoints, max_covariance, length_scale, noise)
-    info = dict(training or {}, optimization=record,
-                task_parameters=pdmp.task_parameters.tolist())
-    return to_model(pdmp, info, **model_fields)
-
-
-@dataclass(frozen=True)
-class TrainedParametric:
-    """What the trainer node publishes and replies after a parametric training."""
-
-    model: Any
-    message: str
-
-    def summary(self) -> str:
-        return self.message
 
 
 def dmp_for_model(model, task_parameter=None, allow_extrapolation: bool = False) -> Dmp:

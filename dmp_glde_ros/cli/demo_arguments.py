@@ -1,0 +1,108 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""The command-line flags that fill a `DemoOptions`: ``add_demo_arguments``, ``demo_options``.
+
+The flags' defaults are `DemoOptions`' own, so the command line, the trainer node and the
+library agree on them.
+"""
+from __future__ import annotations
+
+import argparse
+from typing import Tuple
+
+from dmp_glde_ros.io.demos import DemoOptions, NON_FINITE, TIME_BASES
+
+_DEFAULTS = DemoOptions()
+
+
+def _windows(text: str) -> Tuple[Tuple[float, float], ...]:
+    out = []
+    for part in text.split(','):
+        try:
+            start, end = (float(x) for x in part.split(':'))
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f'window {part!r} is not START:END in seconds') from None
+        out.append((start, end))
+    return tuple(out)
+
+
+def _names(text: str) -> Tuple[str, ...]:
+    return tuple(x.strip() for x in text.split(',') if x.strip())
+
+
+def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options that select and clean demonstrations read from a bag."""
+    g = parser.add_argument_group('bag input', 'used when a demonstration path is a rosbag2 '
+                                  'bag (directory, .db3 or .mcap)')
+    g.add_argument('--topic', default=_DEFAULTS.topic, help='demonstration topic: '
+                   'sensor_msgs/JointState, geometry_msgs/PoseStamped, tf2_msgs/TFMessage '
+                   '(/tf) or trajectory_msgs/JointTrajectory (default: the only such topic)')
+    g.add_argument('--joint-names', type=_names, default=_DEFAULTS.joint_names,
+                   metavar='A,B,C', help='joints to use, in this order (default: all, in the '
+                   'order of the first message)')
+    g.add_argument('--parent-frame', metavar='P', default=_DEFAULTS.parent_frame,
+                   help='TF: frame the pose is expressed in')
+    g.add_argument('--child-frame', metavar='C', default=_DEFAULTS.child_frame,
+                   help='TF: frame whose pose is demonstrated')
+    g.add_argument('--segment', type=int, metavar='N', help='use only demonstration N '
+                   '(0-based, in the order `dmp-glde segments` lists them; default: all)')
+    g.add_argument('--time-base', choices=TIME_BASES, default=_DEFAULTS.time_base,
+                   help='header stamps (receive time where they are zero) or bag receive '
+                   'time (default: %(default)s)')
+    g.add_argument('--dt', type=float, default=_DEFAULTS.dt,
+                   help='resampling step, s (default: %(default)s)')
+    g.add_argument('--cutoff-hz', type=float, default=_DEFAULTS.cutoff_hz,
+                   help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz; 0 turns '
+                   'filtering off (default: %(default)s)')
+    g.add_argument('--non-finite', choices=NON_FINITE, default=_DEFAULTS.non_finite,
+                   help='drop NaN/inf samples (and report them) or refuse the bag')
+    g.add_argument('--rest-speed', type=float, default=_DEFAULTS.rest_speed,
+                   help='speed below which the demonstrator is at rest, rad/s or m/s '
+                   '(default: 5%% of the peak speed)')
+    g.add_argument('--min-rest', type=float, default=_DEFAULTS.min_rest,
+                   help='shortest rest that separates two demonstrations, s (default: '
+                   '%(default)s)')
+    g.add_argument('--min-duration', type=float, default=_DEFAULTS.min_duration,
+                   help='ignore movements shorter than this, s (default: %(default)s)')
+    g.add_argument('--windows', type=_windows, default=_DEFAULTS.windows, metavar='T0:T1,...',
+                   help='explicit demonstration windows, s from the first sample, instead of '
+                   'rest detection')
+    g.add_argument('--no-trim', dest='trim', action='store_false',
+                   help='keep the rest at both ends')
+
+
+def demo_options(args: argparse.Namespace) -> DemoOptions:
+    """The `DemoOptions` that the flags of `add_demo_arguments` in ``args`` describe.
+
+    Raises
+    ------
+    ValueError
+        As `DemoOptions` does, naming the field.
+    """
+    segments = () if args.segment is None else (args.segment,)
+    return DemoOptions(topic=args.topic, joint_names=args.joint_names,
+                       parent_frame=args.parent_frame, child_frame=args.child_frame,
+                       time_base=args.time_base, dt=args.dt, cutoff_hz=args.cutoff_hz,
+                       non_finite=args.non_finite, rest_speed=args.rest_speed,
+                       min_rest=args.min_rest, min_duration=args.min_duration,
+                       windows=args.windows, trim=args.trim, segments=segments)
