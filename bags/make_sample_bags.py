@@ -39,13 +39,13 @@ from typing import Dict, List
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.io.bag_writer import BagRecorder  # noqa: E402
-from msg_adapters.typestore import jazzy_typestore  # noqa: E402
-from msg_adapters.pose import (quaternion_multiply, quaternion_conjugate,  # noqa: E402
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from msg_adapters.typestore import jazzy_typestore
+from msg_adapters.pose import (quaternion_multiply, quaternion_conjugate,
                                quaternion_rotate)
+
+HERE = Path(__file__).resolve().parent
 
 SEED = 20261212
 T0_NS = 1_765_500_000 * 1_000_000_000  # bag start, a plausible epoch time

@@ -50,13 +50,13 @@ import time
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.core.preprocessing import clean  # noqa: E402
-from dmp_glde_ros.io.bag_writer import BagRecorder  # noqa: E402
-from msg_adapters.typestore import jazzy_typestore  # noqa: E402
-from dmp_glde_ros.io.bags import read_streams  # noqa: E402
+from dmp_glde_ros.core.preprocessing import clean
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from msg_adapters.typestore import jazzy_typestore
+from dmp_glde_ros.io.bags import read_streams
+
+HERE = Path(__file__).resolve().parent
 
 TOPIC = '/joint_states'
 MSGTYPE = 'sensor_msgs/msg/JointState'

@@ -57,10 +57,10 @@ import tempfile
 import threading
 import time
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.loopback import confine_to_loopback  # noqa: E402
+from dmp_glde_ros.loopback import confine_to_loopback
+
+HERE = Path(__file__).resolve().parent
 
 
 def _stats(ns) -> dict:
@@ -71,10 +71,10 @@ def _stats(ns) -> dict:
 
 
 def _demo():
-    from dmp_glde_ros.io.demos import load_demonstrations
+    from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 
     return load_demonstrations(str(HERE.parent / 'bags' / 'joint_demos'),
-                               argparse.Namespace(topic='/joint_states'))[0]
+                               DemoOptions(topic='/joint_states'))[0]
 
 
 # ------------------------------------------------------------------ 1. per-tick cost

@@ -52,13 +52,13 @@ import time
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.core.dmp import Formulation  # noqa: E402
-from dmp_glde_ros.core.dynamics.integration import Integrator  # noqa: E402
-from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
-from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, train  # noqa: E402
+from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, train
+
+HERE = Path(__file__).resolve().parent
 
 # The authors' code cannot run here (it is not ours to vendor); these are the timings issue 3
 # states were measured with it on this kind of machine. Ratios against them are labelled so.

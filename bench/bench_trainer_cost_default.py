@@ -48,12 +48,12 @@ import time
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.core.learning.fitting import evaluate  # noqa: E402
-from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
-from dmp_glde_ros.io.training_job import TrainingConfig, train  # noqa: E402
+from dmp_glde_ros.core.learning.fitting import evaluate
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io.training_job import TrainingConfig, train
+
+HERE = Path(__file__).resolve().parent
 
 DATASETS = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
 # Each cost at three goal weights u (acceleration: 1e4 is the paper's; forcing_targets: 1e3

@@ -121,3 +121,47 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
         if os.path.exists(tmp):
             os.remove(tmp)
     return path
+
+
+def demo_plot(path: str | os.PathLike, times: np.ndarray, setpoints: np.ndarray, model: Model,
+              new_goal: np.ndarray, switch_time: float, bag_name: str) -> str:
+    """Write the demo's PNG: setpoints against the model played towards the trained goal.
+
+    Parameters
+    ----------
+    times : (N,) s since ``~/execute``.
+    setpoints : (N, D) positions sent, rad.
+    model : the trained model.
+    new_goal : (D,) the goal after the switch.
+    switch_time : when the goal moved, s.
+    bag_name : named in the title.
+
+    Returns
+    -------
+    The path written.
+
+    Raises
+    ------
+    ImportError
+        If matplotlib is not installed.
+    """
+    from matplotlib.figure import Figure
+
+    ref = model.dmp.rollout(model.dmp.time_grid(0.01, 2.0))
+    fig = Figure(figsize=(9, 5))
+    ax = fig.subplots()
+    for j in range(setpoints.shape[1]):
+        line, = ax.plot(times, setpoints[:, j], lw=1.8,
+                        label=model.names[j] if model.names else None)
+        ax.plot(ref.times, ref.positions[:, j], ls=':', color=line.get_color(), lw=1)
+        ax.axhline(new_goal[j], color=line.get_color(), lw=0.5, alpha=0.5)
+    ax.axvline(switch_time, color='k', ls='--', lw=1)
+    ax.text(switch_time, ax.get_ylim()[1], ' goal moves', va='top')
+    ax.set_xlabel('time since ~/execute (s)')
+    ax.set_ylabel('setpoint (rad)')
+    ax.set_title('executor setpoints (solid) vs model towards the trained goal (dotted); '
+                 f'{bag_name}', fontsize=9)
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return os.fspath(path)

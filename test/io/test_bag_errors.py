@@ -23,7 +23,6 @@
 into one line on stderr with exit code 2)."""
 from __future__ import annotations
 
-import argparse
 import json
 import shutil
 
@@ -34,7 +33,7 @@ from dmp_glde_ros.cli import main
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from msg_adapters.typestore import jazzy_typestore
 from dmp_glde_ros.io.bags import read_streams
-from dmp_glde_ros.io.demos import load_demonstrations
+from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 
 from conftest import SAMPLE_BAGS, reach, write_joint_bag
 
@@ -43,7 +42,7 @@ CART = str(SAMPLE_BAGS / 'cartesian_demos')
 
 
 def _load(path, **kw):
-    return load_demonstrations(str(path), argparse.Namespace(**kw))
+    return load_demonstrations(str(path), DemoOptions(**kw))
 
 
 def test_missing_path(tmp_path):
@@ -165,8 +164,8 @@ def test_non_finite_samples_dropped_or_rejected(tmp_path):
 
 
 def test_segment_out_of_range():
-    with pytest.raises(ValueError, match='--segment 7 is out of range.*3 demonstrations'):
-        _load(JOINTS, segment=7)
+    with pytest.raises(ValueError, match='segment 7 is out of range.*3 demonstrations'):
+        _load(JOINTS, segments=(7,))
 
 
 def test_no_movement(tmp_path):

@@ -23,7 +23,6 @@
 variants (changing name order, JointTrajectory, zero stamps), and BagRecorder with rclpy."""
 from __future__ import annotations
 
-import argparse
 import shutil
 import sqlite3
 
@@ -34,7 +33,7 @@ from ruamel.yaml import YAML
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from msg_adapters.typestore import jazzy_typestore
 from dmp_glde_ros.io.bags import read_streams
-from dmp_glde_ros.io.demos import load_demonstrations
+from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 
 from conftest import joint_state, reach, write_joint_bag
 
@@ -75,7 +74,7 @@ def test_split_bag_reads_all_files(tmp_path, storage, suffix):
     stream, = read_streams(path, '/joint_states')
     assert stream.times.size == t.size
     np.testing.assert_allclose(stream.positions, q)
-    demo, = load_demonstrations(str(path), argparse.Namespace())
+    demo, = load_demonstrations(str(path))
     np.testing.assert_allclose(demo.goal, q[-1], atol=5e-3)
 
 
@@ -148,7 +147,7 @@ def test_compressed_bags(tmp_path, storage, compression):
 def test_storage_file_without_directory(tmp_path, storage, suffix):
     t, q = reach()
     path = write_joint_bag(tmp_path / 'raw', t, q, storage=storage)
-    demo, = load_demonstrations(str(path / f'raw{suffix}'), argparse.Namespace())
+    demo, = load_demonstrations(str(path / f'raw{suffix}'))
     np.testing.assert_allclose(demo.goal, q[-1], atol=5e-3)
 
 
@@ -204,7 +203,7 @@ def test_joint_trajectory_messages_are_demonstrations(tmp_path):
                 header=T['std_msgs/msg/Header'](stamp=T['builtin_interfaces/msg/Time'](
                     sec=ns // 10**9, nanosec=0), frame_id=''),
                 joint_names=['a', 'b'], points=points))
-    demos = load_demonstrations(str(path), argparse.Namespace(topic='/planned'))
+    demos = load_demonstrations(str(path), DemoOptions(topic='/planned'))
     assert len(demos) == 2
     np.testing.assert_allclose(demos[0].goal, q[-1], atol=5e-3)
     np.testing.assert_allclose(demos[1].goal, 0.5 * q[-1], atol=5e-3)

@@ -23,24 +23,19 @@
 demonstrations their generator wrote."""
 from __future__ import annotations
 
-import argparse
 
 import numpy as np
 import pytest
 
 from dmp_glde_ros.io.bags import list_topics, read_streams
-from dmp_glde_ros.io.demos import load_demonstrations, read_bag_demonstrations
+from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations, read_bag_demonstrations
 from msg_adapters.pose import quaternion_multiply
 
 from conftest import GEN, SAMPLE_BAGS
 
 
-def _args(**kw) -> argparse.Namespace:
-    return argparse.Namespace(**kw)
-
-
 def _check_joint(path):
-    demos = read_bag_demonstrations(str(path), _args(topic='/joint_states'))
+    demos = read_bag_demonstrations(str(path), DemoOptions(topic='/joint_states'))
     truth = GEN.schedule(GEN.JOINT_DURATIONS, GEN.JOINT_RESTS)
     assert len(demos.segments) == len(truth) == 3
     for k, (seg, want) in enumerate(zip(demos.segments, truth)):
@@ -57,7 +52,7 @@ def _check_joint(path):
 
 
 def _check_cartesian(path, **kw):
-    demos = read_bag_demonstrations(str(path), _args(**kw))
+    demos = read_bag_demonstrations(str(path), DemoOptions(**kw))
     truth = GEN.schedule(GEN.CART_DURATIONS, GEN.CART_RESTS)
     assert len(demos.segments) == 3
     for seg, want in zip(demos.segments, truth):
@@ -114,12 +109,12 @@ def test_generated_bags_in_both_storages(tmp_path, storage):
 
 
 def test_segment_option_and_text_file_still_work(tmp_path):
-    demos = load_demonstrations(str(SAMPLE_BAGS / 'joint_demos'), _args(segment=2))
+    demos = load_demonstrations(str(SAMPLE_BAGS / 'joint_demos'), DemoOptions(segments=(2,)))
     assert len(demos) == 1
     np.testing.assert_allclose(demos[0].goal, GEN.JOINT_WAYPOINTS[3], atol=0.01)
     text = tmp_path / 'demo.txt'
     demos[0].save_text(text)
-    again, = load_demonstrations(str(text), _args())
+    again, = load_demonstrations(str(text))
     np.testing.assert_allclose(again.positions, demos[0].positions, atol=1e-6)
 
 

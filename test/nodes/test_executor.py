@@ -35,12 +35,12 @@ from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
-from executor_harness import (ExecutorGraph, JOINTS, joint_demos, joint_model,  # noqa: E402
-                              wait_for, write_model)
+from harness.data import JOINTS, joint_demos, joint_model, joint_parametric_model, write_model
+from harness.executor_graph import ExecutorGraph
+from harness.ros import wait_for
 
-from dmp_glde_ros.core import model_io  # noqa: E402
-from dmp_glde_ros.nodes.qos import LATCHED  # noqa: E402
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.nodes.qos import LATCHED
 
 
 @pytest.fixture(scope='module')
@@ -362,9 +362,6 @@ def test_status_counts_refused_task_parameters(tmp_path):
     """Refusals on the topic while idle and at ~/execute both show in ~/status."""
     from std_msgs.msg import Float64MultiArray
     from rclpy.parameter import Parameter
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from test_parametric_nodes import joint_parametric_model
 
     from dmp_glde_ros.core import parametric as par
 

@@ -29,10 +29,11 @@ import numpy as np
 import pytest
 from geometry_msgs.msg import PoseStamped
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
-from dmp_glde_ros.core.stepper import slerp  # noqa: E402
-from executor_harness import (ExecutorGraph, cartesian_demos, cartesian_model,  # noqa: E402
-                              wait_for, write_model)
+from harness.data import cartesian_demos, cartesian_model, write_model
+from harness.executor_graph import ExecutorGraph
+from harness.ros import wait_for
+
+from dmp_glde_ros.core.stepper import slerp
 
 POSE_TOPIC = '/executor/pose_setpoint'
 
@@ -104,7 +105,6 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
 
 _NO_IMPORTS_SCRIPT = r'''
 import sys
-sys.path.insert(0, sys.argv[2])
 import numpy as np
 import rclpy
 from geometry_msgs.msg import PoseStamped
@@ -147,8 +147,7 @@ def test_cartesian_callbacks_import_nothing(demo, tmp_path):
     import subprocess
 
     path = write_model(cartesian_model(demo), tmp_path / 'cart.json')
-    repo = str(Path(__file__).resolve().parents[2])
-    result = subprocess.run([sys.executable, '-c', _NO_IMPORTS_SCRIPT, path, repo],
+    result = subprocess.run([sys.executable, '-c', _NO_IMPORTS_SCRIPT, path],
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     line = [x for x in result.stdout.splitlines() if x.startswith('NEW')][-1]

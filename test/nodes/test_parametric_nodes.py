@@ -26,85 +26,35 @@ Each test owns a Context; nodes spin on a MultiThreadedExecutor in a background 
 from __future__ import annotations
 
 from pathlib import Path
-import threading
-import time
 
+from harness.data import JOINT_BAG, joint_parametric_model
+from harness.executor_graph import ExecutorGraph
+from harness.ros import Graph, typed, wait_for
 import numpy as np
 import pytest
-import rclpy
-from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
-from std_srvs.srv import Trigger
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core import parametric as par
-from dmp_glde_ros.nodes.trainer import SCHEMA as TRAINER_SCHEMA, TrainerNode
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
 
-REPO = Path(__file__).resolve().parents[2]
-JOINT_BAG = str(REPO / 'bags' / 'joint_demos')  # 3 reaches to 3 different goals
 FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
-
-
-def wait(future, timeout: float = 60.0):
-    deadline = time.monotonic() + timeout
-    while not future.done():
-        if time.monotonic() > deadline:
-            raise TimeoutError('no reply')
-        time.sleep(0.01)
-    return future.result()
-
-
-class Graph:
-    """Nodes plus a client node on a background executor, in a private Context."""
-
-    def __init__(self) -> None:
-        self.ctx = Context()
-        rclpy.init(context=self.ctx)
-        self.client = rclpy.create_node('parametric_test_client', context=self.ctx)
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
-        self.executor.add_node(self.client)
-        self.nodes = []
-        self.thread = None
-
-    def add(self, node):
-        self.nodes.append(node)
-        self.executor.add_node(node)
-        return node
-
-    def start(self) -> None:
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
-
-    def trigger(self, service: str, timeout: float = 60.0) -> Trigger.Response:
-        client = self.client.create_client(Trigger, service)
-        assert client.wait_for_service(timeout_sec=10.0), f'{service} not available'
-        return wait(client.call_async(Trigger.Request()), timeout)
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        for node in self.nodes:
-            node.destroy_node()
-        self.client.destroy_node()
-        rclpy.shutdown(context=self.ctx)
-        if self.thread is not None:
-            self.thread.join(timeout=5.0)
 
 
 @pytest.fixture()
 def graph():
-    g = Graph()
+    g = Graph('parametric_test_client')
     yield g
     g.close()
 
 
 def trainer(graph: Graph, tmp_path: Path, **overrides) -> TrainerNode:
-    kinds = {spec.name: spec.kind.value for spec in TRAINER_SCHEMA}
-    values = dict(FAST, bag_paths=[JOINT_BAG], topic='/joint_states', parametric=True,
+    values = dict(FAST, bag_paths=[str(JOINT_BAG)], topic='/joint_states', parametric=True,
                   model_path=str(tmp_path / 'parametric.json'))
     values.update(overrides)
-    return graph.add(TrainerNode(context=graph.ctx, parameter_overrides=[
-        Parameter(k, kinds[k], v) for k, v in values.items()]))
+    return graph.add(TrainerNode(context=graph.ctx,
+                                 parameter_overrides=typed(TRAINER_SCHEMA, values)))
 
 
 def test_trainer_parametric_mode_writes_a_parametric_model(graph, tmp_path):
@@ -134,29 +84,8 @@ def test_trainer_parametric_mode_refuses_bad_task_parameters(graph, tmp_path):
 
 # ------------------------------------------------------------------ executor
 
-def joint_parametric_model(tmp_path: Path) -> str:
-    """A parametric SCT model on the 3 joint_demos reaches, task parameter = joint1's goal."""
-    import argparse
-
-    from dmp_glde_ros.core.model_io import Space
-    from dmp_glde_ros.io.demos import load_demonstrations
-
-    demos = load_demonstrations(JOINT_BAG, argparse.Namespace(topic='/joint_states'))
-    q = par.resolve_task_parameters(demos, rule='goal_0')
-    model = par.train_parametric_model('sct', demos, q, space=Space.JOINT,
-                                       names=demos[0].names)
-    path = tmp_path / 'parametric.json'
-    model_io.save(model, path)
-    return str(path)
-
-
 def test_executor_generates_and_executes_for_a_task_parameter_from_its_topic(tmp_path):
-    import sys
-
     from std_msgs.msg import Float64MultiArray
-
-    sys.path.insert(0, str(REPO / 'test' / 'replay'))
-    from executor_harness import ExecutorGraph, wait_for
 
     path = joint_parametric_model(tmp_path)
     pdmp = par.from_model(model_io.load(path))

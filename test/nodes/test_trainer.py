@@ -30,71 +30,52 @@ import json
 import os
 from pathlib import Path
 import shutil
-import threading
 import time
 
+from harness.data import CART_BAG, JOINT_BAG, JOINTS, REPO
+from harness.ros import Graph, typed, wait_future
 import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor
-from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from std_srvs.srv import Trigger
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.io.bag_writer import BagRecorder
-from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
+from dmp_glde_ros.io.demos import DemoOptions
 from dmp_glde_ros.nodes import params
-from dmp_glde_ros.nodes.trainer import SCHEMA, TrainerNode
+from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.nodes.trainer_params import SCHEMA
 
-REPO = Path(__file__).resolve().parents[2]
-JOINT_BAG = str(REPO / 'bags' / 'joint_demos')
-CART_BAG = str(REPO / 'bags' / 'cartesian_demos')
-JOINTS = [f'joint{i}' for i in range(1, 8)]
+JOINT_BAG = str(JOINT_BAG)
+CART_BAG = str(CART_BAG)
 # Few optimizer updates: the tests check the node, not the optimizer.
 FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
 
 
-KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
-
-
-def typed(name: str, value) -> Parameter:
-    """A parameter of the schema's type (rclpy cannot infer the type of an empty list)."""
-    return Parameter(name, KINDS[name], value)
-
-
-class Graph:
+class TrainerGraph(Graph):
     """A trainer and a client node spinning on a background MultiThreadedExecutor."""
 
     def __init__(self, tmp_path: Path, **overrides) -> None:
-        self.ctx = Context()
-        rclpy.init(context=self.ctx)
+        super().__init__('trainer_test_client')
         values = dict(FAST, bag_paths=[JOINT_BAG], topic='/joint_states',
                       model_path=str(tmp_path / 'model.json'))
         values.update(overrides)
-        self.trainer = TrainerNode(context=self.ctx, parameter_overrides=[
-            typed(k, v) for k, v in values.items()])
-        self.client = rclpy.create_node('trainer_test_client', context=self.ctx)
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
-        self.executor.add_node(self.trainer)
-        self.executor.add_node(self.client)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
-        self.clients = {name: self.client.create_client(Trigger, f'/trainer/{name}')
-                        for name in ('train', 'record_start', 'record_stop')}
+        self.trainer = self.add(TrainerNode(context=self.ctx,
+                                            parameter_overrides=typed(SCHEMA, values)))
+        self.start()
 
     def call_async(self, name: str):
-        client = self.clients[name]
-        assert client.wait_for_service(timeout_sec=10.0), f'/trainer/{name} not available'
-        return client.call_async(Trigger.Request())
+        return self.trigger_async(f'/trainer/{name}')
 
-    def call(self, name: str, timeout: float = 60.0) -> Trigger.Response:
-        return wait(self.call_async(name), timeout)
+    def call(self, name: str, timeout: float = 60.0):
+        return self.trigger(f'/trainer/{name}', timeout)
 
     def set(self, **values) -> None:
-        results = self.trainer.set_parameters([typed(k, v) for k, v in values.items()])
+        results = self.trainer.set_parameters(typed(SCHEMA, values))
         assert all(r.successful for r in results), [r.reason for r in results]
 
     def latched_model(self, timeout: float = 10.0) -> str:
@@ -109,25 +90,10 @@ class Graph:
         assert got, 'no model received on the latched topic'
         return got[-1]
 
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.thread.join(timeout=5.0)
-        self.trainer.destroy_node()
-        self.client.destroy_node()
-        rclpy.shutdown(context=self.ctx)
-
-
-def wait(future, timeout: float = 60.0):
-    deadline = time.monotonic() + timeout
-    while not future.done():
-        assert time.monotonic() < deadline, 'service call timed out'
-        time.sleep(0.01)
-    return future.result()
-
 
 @pytest.fixture
 def graph(tmp_path):
-    g = Graph(tmp_path)
+    g = TrainerGraph(tmp_path)
     yield g
     g.close()
 
@@ -244,7 +210,7 @@ def test_second_train_while_one_runs_is_refused(graph):
     assert not second.success
     assert 'still running' in second.message
     assert not first.done()
-    reply = wait(first)
+    reply = wait_future(first)
     assert reply.success, reply.message
     time.sleep(0.2)
     stages = [e.get('stage') for e in events]
@@ -350,9 +316,9 @@ def test_training_works_without_matplotlib(tmp_path, monkeypatch):
     for name in [m for m in sys.modules if m.split('.')[0] == 'matplotlib']:
         monkeypatch.delitem(sys.modules, name)
     monkeypatch.setitem(sys.modules, 'matplotlib', None)  # import matplotlib -> ImportError
-    config = training_job.TrainingConfig(bag_paths=(JOINT_BAG,), topic='/joint_states',
-                                         model_path=str(tmp_path / 'm.json'), segments=(0,),
-                                         optimize_lds=False, report=True)
+    config = training_job.TrainingConfig(
+        bag_paths=(JOINT_BAG,), model_path=str(tmp_path / 'm.json'),
+        demo=DemoOptions(topic='/joint_states', segments=(0,)), optimize_lds=False, report=True)
     result = training_job.run(config)
     assert 'no report: matplotlib is not installed' in result.summary()
     assert (tmp_path / 'm.json').exists() and not (tmp_path / 'm.report.png').exists()

@@ -19,8 +19,11 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The trainer's ROS-free pipeline (dmp_glde_ros.io.training_job): configuration checks,
-demonstration selection over several bags, forcing-term scaling, the training record."""
+"""The trainer's ROS-free pipeline (dmp_glde_ros.io.training_job, io.demos.load_bags).
+
+Configuration checks, demonstration selection over several bags, forcing-term scaling, the
+training record, the parametric pipeline.
+"""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -33,7 +36,10 @@ from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.dmp import LdsParameters
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.core.learning.training import OptimizationSettings
 from dmp_glde_ros.io import training_job as tj
+from dmp_glde_ros.io.demos import DemoOptions, load_bags
 
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = str(REPO / 'bags' / 'joint_demos')
@@ -54,9 +60,10 @@ def test_config_checks_name_the_field(tmp_path):
                       (dict(segments=(-1,)), 'segments'),
                       (dict(child_frame='tool0'), 'parent_frame'),
                       (dict(formulation='dmp'), 'formulation'),
-                      (dict(time_base='gps'), 'time_base')):
+                      (dict(time_base='gps'), 'time_base'),
+                      (dict(non_finite='keep'), 'non_finite')):
         with pytest.raises(ValueError, match=word):
-            tj.TrainingConfig(**dict(base, **bad))
+            tj.TrainingConfig.from_mapping(dict(base, **bad))
     with pytest.raises(ValueError, match='bag_paths and model_path'):
         tj.TrainingConfig.from_mapping({'topic': '/x'})
     config = tj.TrainingConfig.from_mapping(dict(base, unrelated=1, goal_cost_weight=-1.0))
@@ -65,15 +72,14 @@ def test_config_checks_name_the_field(tmp_path):
 
 
 def test_segments_count_over_all_bags_in_order(tmp_path):
-    config = tj.TrainingConfig(bag_paths=(JOINT_BAG, JOINT_BAG), topic='/joint_states',
-                               model_path=str(tmp_path / 'm.json'), segments=(4, 0))
-    loaded = tj.load_demonstrations(config)
+    options = DemoOptions(topic='/joint_states', segments=(4, 0))
+    loaded = load_bags((JOINT_BAG, JOINT_BAG), options)
     assert loaded.n_found == 6
     assert [s['index'] for s in loaded.sources] == [4, 0]
     assert [s['segment'] for s in loaded.sources] == [1, 0]
     assert loaded.space is model_io.Space.JOINT
     # The same bag twice: demonstration 4 is the second bag's demonstration 1.
-    second = tj.load_demonstrations(replace(config, bag_paths=(JOINT_BAG,), segments=(1,)))
+    second = load_bags((JOINT_BAG,), replace(options, segments=(1,)))
     np.testing.assert_array_equal(loaded.trajectories[0].positions,
                                   second.trajectories[0].positions)
 
@@ -94,11 +100,10 @@ def test_bags_with_different_joints_do_not_mix(tmp_path):
             bag.write('/joint_states', ns, types['sensor_msgs/msg/JointState'](
                 header=types['std_msgs/msg/Header'](stamp=stamp, frame_id=''),
                 name=['a', 'b'], position=p, velocity=np.empty(0), effort=np.empty(0)))
-    config = tj.TrainingConfig(bag_paths=(JOINT_BAG, str(tmp_path / 'two_joints')),
-                               model_path=str(tmp_path / 'm.json'))
+    bags = (JOINT_BAG, str(tmp_path / 'two_joints'))
     with pytest.raises(ValueError, match="two_joints.*dimensions \\['a', 'b'\\].*joint_names"):
-        tj.load_demonstrations(config)
-    alone = tj.load_demonstrations(replace(config, bag_paths=config.bag_paths[1:]))
+        load_bags(bags)
+    alone = load_bags(bags[1:])
     assert alone.n_found == 1 and alone.trajectories[0].names == ('a', 'b')
 
 
@@ -139,9 +144,9 @@ def test_scaling_fits_the_common_shape():
 
 
 def test_run_records_cost_before_and_after_and_writes_the_model(tmp_path):
-    config = tj.TrainingConfig(bag_paths=(CART_BAG,), topic='/demo_pose', segments=(0,),
-                               model_path=str(tmp_path / 'm.json'), n_updates=4,
-                               n_samples=5, report=False)
+    config = tj.TrainingConfig(bag_paths=(CART_BAG,), model_path=str(tmp_path / 'm.json'),
+                               demo=DemoOptions(topic='/demo_pose', segments=(0,)),
+                               n_updates=4, n_samples=5, report=False)
     events = []
     result = tj.run(config, events.append)
     assert [e['update'] for e in events if 'update' in e] == list(range(5))
@@ -153,3 +158,31 @@ def test_run_records_cost_before_and_after_and_writes_the_model(tmp_path):
     assert f'{result.cost_before:.4g} -> {result.cost_after:.4g}' in result.summary()
     assert model.frame_id == 'base_link' and model.space is model_io.Space.CARTESIAN
     assert model_io.dumps(model) == (tmp_path / 'm.json').read_text()
+
+
+def test_train_parametric_optimizes_the_shared_lds():
+    demos = load_bags((JOINT_BAG,), DemoOptions(topic='/joint_states')).trajectories
+    q = par.resolve_task_parameters(demos, rule='goal_0')
+    updates = []
+    model = tj.train_parametric('sct', demos, q, OptimizationSettings(n_updates=4, seed=1),
+                                progress=lambda i, c: updates.append(c))
+    record = model.training['optimization']
+    assert record['optimized'] and record['cost_after'] <= record['cost_before']
+    assert len(updates) == 5
+    loaded = par.from_model(model_io.loads(model_io.dumps(model)))
+    assert loaded.lds.as_dict() == record['lds']
+    with pytest.raises(ValueError, match='at least 2 demonstrations'):
+        tj.train_parametric('sct', demos[:1], q[:1])
+
+
+def test_run_parametric_writes_the_model_and_needs_parametric_options(tmp_path):
+    config = tj.TrainingConfig.from_mapping({
+        'bag_paths': [JOINT_BAG], 'topic': '/joint_states', 'model_path': str(tmp_path / 'p.json'),
+        'optimize_lds': False, 'parametric': True, 'task_parameter_rule': 'goal_0'})
+    events = []
+    model = tj.run_parametric(config, events.append)
+    assert events[0]['stage'] == 'loading'
+    assert par.from_model(model_io.load(tmp_path / 'p.json')).task_parameters.shape == (3, 1)
+    assert model.training['task_parameter_rule'] == 'goal_0'
+    with pytest.raises(ValueError, match='not parametric'):
+        tj.run_parametric(replace(config, parametric=None))

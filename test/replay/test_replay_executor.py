@@ -39,8 +39,9 @@ from sensor_msgs.msg import JointState
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from msg_adapters.typestore import jazzy_typestore
-from executor_harness import (ExecutorGraph, JOINT_BAG, JOINTS, OUTPUT, bag_joint_states,
-                              joint_demos, joint_model, replay, wait_for, write_model)
+from harness.data import JOINT_BAG, JOINTS, joint_demos, joint_model, write_model
+from harness.executor_graph import bag_joint_states, ExecutorGraph, OUTPUT, replay
+from harness.ros import wait_for
 
 FAST_TRAINING = {'n_updates': 3, 'n_samples': 4, 'report': False}
 

@@ -19,87 +19,88 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The whole pipeline on the bundled sample bags, with no manual step:
+"""The demo's ROS graph: trainer, executor and a client node in one process, on sample bags.
 
-    python -m dmp_glde_ros.demo [--out demo_output] [--rate 100] [--no-plot]
+`run_demo` (the command is ``python -m dmp_glde_ros.cli.demo``, what ``bash .ci/demo`` runs):
 
-1. starts the trainer and executor nodes (in this process, one multi-threaded rclpy executor),
+1. starts the trainer and executor nodes (in this process, one rclpy executor per node),
 2. trains through ``/trainer/train`` on ``bags/joint_demos`` (its first demonstration, or
-   several: ``--segments``; the executor receives the model on the latched ``/trainer/model``),
+   several: ``segments``; the executor receives the model on the latched ``/trainer/model``),
 3. executes through ``/executor/execute`` and moves the goal half way through the movement
    (a ``JointState`` on ``/executor/goal``),
-4. records every setpoint into a rosbag2 bag (rosbags, mcap) and prints a summary (fit error,
+4. records every setpoint into a rosbag2 bag (rosbags, mcap) and returns a summary (fit error,
    final error, achieved rate, late ticks); writes a plot when matplotlib is installed.
-
-ROS traffic stays on this machine: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a domain id of
-its own; run as root where ``unshare`` works, the demo re-executes itself in a private network
-namespace with only loopback up.
 """
 from __future__ import annotations
 
-import argparse
+from dataclasses import dataclass
 import json
-import os
 from pathlib import Path
 import shutil
-import sys
 import threading
 import time
-from typing import List, Optional
+from typing import List, Tuple
 
-from dmp_glde_ros.loopback import LOOPBACK_FLAG, confine_to_loopback
+import numpy as np
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory
 
-REPO = Path(__file__).resolve().parents[1]
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.nodes import executor_params, qos, trainer_params
+from dmp_glde_ros.nodes.executor import ExecutorNode
+from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.report import demo_plot
+
+REPO = Path(__file__).resolve().parents[2]
 DEFAULT_BAG = REPO / 'bags' / 'joint_demos'
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog='python -m dmp_glde_ros.demo', description=__doc__.split(
-        '\n\n')[0], formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument('--bag', default=str(DEFAULT_BAG), help='demonstration bag (JointState on '
-                   '/joint_states; default: the bundled %(default)s)')
-    p.add_argument('--out', default='demo_output', help='folder for the model, the recorded '
-                   'setpoint bag, summary.json and demo.png (default: %(default)s)')
-    p.add_argument('--segments', default='0', help="demonstrations of the bag to train on: "
-                   "comma-separated indices, or 'all' for one model of all of them (default: "
-                   "%(default)s, the first)")
-    p.add_argument('--rate', type=float, default=100.0, help='executor rate, Hz')
-    p.add_argument('--goal-shift', type=float, default=0.15, help='how far the goal moves '
-                   'half way, rad (default: %(default)s)')
-    p.add_argument('--no-plot', action='store_true', help='skip the plot')
-    return p
+@dataclass(frozen=True)
+class DemoSettings:
+    """What the demo runs on.
+
+    Attributes
+    ----------
+    bag : demonstration bag (JointState on /joint_states).
+    out : folder for the model, the recorded setpoint bag, summary.json and demo.png.
+    segments : demonstrations of the bag to train on; empty: one model of all of them.
+    rate_hz : executor rate, Hz.
+    goal_shift : how far the goal moves half way, rad.
+    plot : write demo.png (needs matplotlib).
+    """
+
+    bag: str = str(DEFAULT_BAG)
+    out: str = 'demo_output'
+    segments: Tuple[int, ...] = (0,)
+    rate_hz: float = 100.0
+    goal_shift: float = 0.15
+    plot: bool = True
 
 
-def run(args: argparse.Namespace) -> dict:
-    """Run the pipeline; return the summary. Raises ValueError for user errors."""
-    import numpy as np
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
-    from rclpy.parameter import Parameter
-    from rclpy.serialization import deserialize_message
-    from sensor_msgs.msg import JointState
-    from std_msgs.msg import String
-    from std_srvs.srv import Trigger
-    from trajectory_msgs.msg import JointTrajectory
+def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
+    """Run the pipeline; return the summary (also written to ``out/summary.json``).
 
-    from dmp_glde_ros.io.bag_writer import BagRecorder
-    from dmp_glde_ros.nodes import executor as executor_node, qos, trainer as trainer_node
-    from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC
-
-    if args.segments.strip() == 'all':
-        segments = []
-    else:
-        try:
-            segments = [int(x) for x in args.segments.split(',') if x.strip()]
-        except ValueError:
-            raise ValueError(f"--segments must be indices like 0,2 or 'all', got "
-                             f'{args.segments!r}') from None
-    bag = Path(args.bag)
+    Raises
+    ------
+    ValueError
+        For user errors (a missing bag).
+    RuntimeError
+        If a service fails or does not reply, or the movement does not end in time.
+    """
+    segments = list(settings.segments)
+    bag = Path(settings.bag)
     if not bag.exists():
         raise ValueError(f'demonstration bag {str(bag)!r} does not exist (give --bag)')
-    out = Path(args.out)
+    out = Path(settings.out)
     out.mkdir(parents=True, exist_ok=True)
     record = out / 'setpoints'
     if record.exists():
@@ -116,10 +117,10 @@ def run(args: argparse.Namespace) -> dict:
                       'model_path': str(model_path), 'report': False}
     if segments:  # empty (all) is the default; rclpy cannot type an empty list override
         trainer_values['segments'] = segments
-    trainer = trainer_node.TrainerNode(context=ctx, parameter_overrides=typed(
-        trainer_node.SCHEMA, trainer_values))
-    executor = executor_node.ExecutorNode(context=ctx, parameter_overrides=typed(
-        executor_node.SCHEMA, {'rate_hz': float(args.rate)}))
+    trainer = TrainerNode(context=ctx, parameter_overrides=typed(
+        trainer_params.SCHEMA, trainer_values))
+    executor = ExecutorNode(context=ctx, parameter_overrides=typed(
+        executor_params.SCHEMA, {'rate_hz': float(settings.rate_hz)}))
     client = rclpy.create_node('demo_client', context=ctx)
     recorder = BagRecorder(record, 'mcap')
     topic = JOINT_OUTPUT_TOPIC
@@ -172,9 +173,6 @@ def run(args: argparse.Namespace) -> dict:
 
     try:
         t_start = time.monotonic()
-        print(f'[demo] ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID")}, discovery '
-              f'{os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")}, private network namespace: '
-              f'{"yes" if os.environ.get(LOOPBACK_FLAG) else "no"}')
         print(f'[demo] training on {bag} through /trainer/train ...', flush=True)
         trained = call('/trainer/train', 45.0)
         if not trained.success:
@@ -190,7 +188,7 @@ def run(args: argparse.Namespace) -> dict:
         tau = model.dmp.tau
         time.sleep(0.5 * tau)
         shift = np.zeros(model.dmp.n_dims)
-        shift[: min(3, shift.size)] = [args.goal_shift, -args.goal_shift, args.goal_shift][
+        shift[: min(3, shift.size)] = [settings.goal_shift, -settings.goal_shift, settings.goal_shift][
             : min(3, shift.size)]
         new_goal = model.dmp.goal + shift
         goal_pub.publish(JointState(name=list(model.names),
@@ -218,7 +216,7 @@ def run(args: argparse.Namespace) -> dict:
     summary = {
         'fit_position_rmse': model.training.get('position_rmse'),
         'final_error': float(np.linalg.norm(y[-1] - new_goal)),
-        'setpoints': len(messages), 'rate_hz': float(args.rate),
+        'setpoints': len(messages), 'rate_hz': float(settings.rate_hz),
         'achieved_rate_hz': status.get('achieved_rate_hz'),
         'late_ticks': status.get('late_ticks'), 'ticks': status.get('ticks'),
         'tick_error_p50_us': status.get('tick_error_p50_us'),
@@ -228,67 +226,14 @@ def run(args: argparse.Namespace) -> dict:
         'bag': str(record), 'model': str(model_path),
         'wall_time_s': time.monotonic() - t_start,
     }
-    if not args.no_plot:
-        summary['plot'] = _plot(out / 'demo.png', (stamps - stamps[0]) * 1e-9 + 1.0 / args.rate,
-                                y, model, new_goal, switch_time, bag)
+    if settings.plot:
+        times = (stamps - stamps[0]) * 1e-9 + 1.0 / settings.rate_hz
+        try:
+            summary['plot'] = demo_plot(out / 'demo.png', times, y, model, new_goal,
+                                        switch_time, bag.name)
+        except ImportError:
+            print('[demo] matplotlib is not installed: no plot')
+            summary['plot'] = None
     with open(out / 'summary.json', 'w', encoding='utf-8') as f:
         json.dump(summary, f, indent=1)
     return summary
-
-
-def _plot(path: Path, times, y, model, new_goal, switch_time, bag) -> Optional[str]:
-    try:
-        import matplotlib
-
-        matplotlib.use('Agg')
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print('[demo] matplotlib is not installed: no plot')
-        return None
-    ref = model.dmp.rollout(model.dmp.time_grid(0.01, 2.0))
-    fig, ax = plt.subplots(figsize=(9, 5))
-    for j in range(y.shape[1]):
-        line, = ax.plot(times, y[:, j], lw=1.8, label=model.names[j] if model.names else None)
-        ax.plot(ref.times, ref.positions[:, j], ls=':', color=line.get_color(), lw=1)
-        ax.axhline(new_goal[j], color=line.get_color(), lw=0.5, alpha=0.5)
-    ax.axvline(switch_time, color='k', ls='--', lw=1)
-    ax.text(switch_time, ax.get_ylim()[1], ' goal moves', va='top')
-    ax.set_xlabel('time since ~/execute (s)')
-    ax.set_ylabel('setpoint (rad)')
-    ax.set_title(f'executor setpoints (solid) vs model towards the trained goal (dotted); '
-                 f'{Path(bag).name}', fontsize=9)
-    ax.legend(fontsize=7, ncol=4)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return str(path)
-
-
-def main(argv: Optional[List[str]] = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    args = _parser().parse_args(argv)
-    confine_to_loopback([sys.executable, '-m', 'dmp_glde_ros.demo', *argv])
-    try:
-        summary = run(args)
-    except ValueError as exc:
-        print(f'demo: {exc}', file=sys.stderr)
-        return 2
-    except RuntimeError as exc:
-        print(f'demo failed: {exc}', file=sys.stderr)
-        return 1
-    rmse = summary['fit_position_rmse'] or [float('nan')]
-    print('\n== summary ==')
-    print(f'fit error (position RMSE over the demonstrations): mean {sum(rmse) / len(rmse):.4g} '
-          f'rad, max {max(rmse):.4g} rad')
-    print(f'final error to the moved goal: {summary["final_error"]:.3g} rad '
-          f'(state {summary["state"]}); largest setpoint step {summary["max_step"]:.3g} rad')
-    print(f'rate: {summary["setpoints"]} setpoints, achieved {summary["achieved_rate_hz"]:.1f} '
-          f'Hz of {summary["rate_hz"]:g} Hz, {summary["late_ticks"]} late ticks, tick error '
-          f'p50 {summary["tick_error_p50_us"]:.0f} us p99 {summary["tick_error_p99_us"]:.0f} us')
-    print(f'setpoint bag: {summary["bag"]}; plot: {summary.get("plot")}; '
-          f'took {summary["wall_time_s"]:.1f} s')
-    return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())

@@ -19,7 +19,7 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""An executor node and a client node on one background executor, for the executor tests.
+"""An executor node and a client node on background executors, for the executor tests.
 
 The client records every setpoint (optionally into a rosbag2 bag with rosbags), the status and
 the preview, calls the services and publishes goals and robot states: what a robot's
@@ -31,75 +31,30 @@ import json
 from pathlib import Path
 import threading
 import time
-from typing import Any, Callable, List, Optional, Tuple
+from typing import Any, List, Optional, Tuple
 
+from geometry_msgs.msg import PoseStamped
+from harness.data import JOINTS
+from harness.ros import typed, wait_for, wait_future
+from nav_msgs.msg import Path as PathMsg
 import numpy as np
 import rclpy
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Path as PathMsg
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
-from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core.learning.fitting import fit_dmp
-from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.io.bag_writer import BagRecorder
-from dmp_glde_ros.nodes.executor import SCHEMA, ExecutorNode
+from dmp_glde_ros.nodes.executor import ExecutorNode
+from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC as OUTPUT
+from dmp_glde_ros.nodes.executor_params import SCHEMA as EXECUTOR_SCHEMA
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
-
-REPO = Path(__file__).resolve().parents[2]
-JOINT_BAG = REPO / 'bags' / 'joint_demos'
-CART_BAG = REPO / 'bags' / 'cartesian_demos'
-JOINTS = [f'joint{i}' for i in range(1, 8)]
-KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
-OUTPUT = '/joint_trajectory_controller/joint_trajectory'
-
-
-def joint_demos():
-    import argparse
-
-    from dmp_glde_ros.io.demos import load_demonstrations
-
-    return load_demonstrations(str(JOINT_BAG), argparse.Namespace(topic='/joint_states'))
-
-
-def cartesian_demos():
-    import argparse
-
-    from dmp_glde_ros.io.demos import load_demonstrations
-
-    return load_demonstrations(str(CART_BAG), argparse.Namespace(topic='/demo_pose'))
-
-
-def joint_model(demo, formulation='sct') -> Model:
-    """A model fitted with the core (default LDS parameters) on one joint demonstration."""
-    return Model(fit_dmp(formulation, demo), Space.JOINT, tuple(demo.names))
-
-
-def cartesian_model(demo) -> Model:
-    return Model(fit_dmp('sct', demo), Space.CARTESIAN, ('x', 'y', 'z'), demo.frame_id,
-                 demo.orientations[0], demo.orientations[-1])
-
-
-def write_model(model: Model, path: Path) -> str:
-    model_io.save(model, path)
-    return str(path)
-
-
-def wait_for(predicate: Callable[[], Any], timeout: float = 10.0, what: str = 'condition'):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.005)
-    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
+from msg_adapters.typestore import jazzy_typestore
 
 
 class ExecutorGraph:
@@ -112,13 +67,10 @@ class ExecutorGraph:
         rclpy.init(context=self.ctx)
         self.trainer = None
         if trainer is not None:
-            from dmp_glde_ros.nodes.trainer import SCHEMA as TRAINER_SCHEMA, TrainerNode
-
-            kinds = {spec.name: spec.kind.value for spec in TRAINER_SCHEMA}
-            self.trainer = TrainerNode(context=self.ctx, parameter_overrides=[
-                Parameter(k, kinds[k], v) for k, v in trainer.items()])
-        self.node = ExecutorNode(context=self.ctx, parameter_overrides=[
-            Parameter(k, KINDS[k], v) for k, v in overrides.items()])
+            self.trainer = TrainerNode(context=self.ctx,
+                                       parameter_overrides=typed(TRAINER_SCHEMA, trainer))
+        self.node = ExecutorNode(context=self.ctx,
+                                 parameter_overrides=typed(EXECUTOR_SCHEMA, overrides))
         self.client = rclpy.create_node('executor_test_client', context=self.ctx)
         self._raw: List[bytes] = []
         self.receive_ns: List[int] = []
@@ -192,9 +144,8 @@ class ExecutorGraph:
     def call(self, name: str, timeout: float = 10.0) -> Trigger.Response:
         client = self.services[name]
         assert client.wait_for_service(timeout_sec=10.0), f'{client.srv_name} not available'
-        future = client.call_async(Trigger.Request())
-        wait_for(future.done, timeout, f'{client.srv_name} reply')
-        return future.result()
+        return wait_future(client.call_async(Trigger.Request()), timeout,
+                           f'{client.srv_name} reply')
 
     def status(self) -> dict:
         return self.statuses[-1] if self.statuses else {}
@@ -239,8 +190,6 @@ class ExecutorGraph:
 def bag_joint_states(path: Path, topic: str = '/joint_states') -> List[Tuple[int, JointState]]:
     """(receive time ns, rclpy JointState) of every message on ``topic``, in bag order."""
     from rosbags.rosbag2 import Reader
-
-    from msg_adapters.typestore import jazzy_typestore
 
     store = jazzy_typestore()
     out = []

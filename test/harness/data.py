@@ -1,0 +1,74 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""The bundled sample bags and small models made from them."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List
+
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.core.learning.fitting import fit_dmp
+from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
+from dmp_glde_ros.io.training_job import train_parametric
+
+REPO = Path(__file__).resolve().parents[2]
+JOINT_BAG = REPO / 'bags' / 'joint_demos'  # 3 reaches to 3 different goals, 7 joints
+CART_BAG = REPO / 'bags' / 'cartesian_demos'
+JOINTS = [f'joint{i}' for i in range(1, 8)]
+
+
+def joint_demos() -> List[Trajectory]:
+    """The demonstrations of the joint-space sample bag."""
+    return load_demonstrations(str(JOINT_BAG), DemoOptions(topic='/joint_states'))
+
+
+def cartesian_demos() -> List[Trajectory]:
+    """The demonstrations of the Cartesian sample bag."""
+    return load_demonstrations(str(CART_BAG), DemoOptions(topic='/demo_pose'))
+
+
+def joint_model(demo: Trajectory, formulation='sct') -> Model:
+    """A model fitted with the core (default LDS parameters) on one joint demonstration."""
+    return Model(fit_dmp(formulation, demo), Space.JOINT, tuple(demo.names))
+
+
+def cartesian_model(demo: Trajectory) -> Model:
+    """A Cartesian model fitted on one demonstration, with its start and goal orientation."""
+    return Model(fit_dmp('sct', demo), Space.CARTESIAN, ('x', 'y', 'z'), demo.frame_id,
+                 demo.orientations[0], demo.orientations[-1])
+
+
+def write_model(model: Model, path: Path) -> str:
+    """Save ``model`` to ``path``; return the path as a string."""
+    model_io.save(model, path)
+    return str(path)
+
+
+def joint_parametric_model(tmp_path: Path) -> str:
+    """Write a parametric SCT model of the 3 joint reaches (task parameter: joint1's goal)."""
+    demos = joint_demos()
+    q = par.resolve_task_parameters(demos, rule='goal_0')
+    model = train_parametric('sct', demos, q, space=Space.JOINT, names=demos[0].names)
+    return write_model(model, tmp_path / 'parametric.json')

@@ -1,0 +1,114 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""A private rclpy graph for tests: a Context, a client node, nodes on a background executor.
+
+Each test owns its Context (rclpy's habit), so tests never share middleware state.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.parameter import Parameter
+from std_srvs.srv import Trigger
+
+from dmp_glde_ros.nodes.params import ParamSpec
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float = 10.0, what: str = 'condition'):
+    """Poll ``predicate`` until it returns something true; return that value.
+
+    Raises
+    ------
+    AssertionError
+        After ``timeout`` s, naming ``what``.
+    """
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.005)
+    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+
+def wait_future(future, timeout: float = 60.0, what: str = 'a service reply'):
+    """The result of an rclpy future, waited for without spinning (an executor spins)."""
+    wait_for(future.done, timeout, what)
+    return future.result()
+
+
+def typed(schema: Sequence[ParamSpec], values: Mapping[str, Any]) -> List[Parameter]:
+    """Parameters of the schema's types (rclpy cannot infer the type of an empty list)."""
+    kinds = {spec.name: spec.kind.value for spec in schema}
+    return [Parameter(name, kinds[name], value) for name, value in values.items()]
+
+
+class Graph:
+    """A client node plus the nodes added, spinning on one background MultiThreadedExecutor."""
+
+    def __init__(self, client_name: str = 'test_client') -> None:
+        self.ctx = Context()
+        rclpy.init(context=self.ctx)
+        self.client = rclpy.create_node(client_name, context=self.ctx)
+        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
+        self.executor.add_node(self.client)
+        self.nodes: List[Any] = []
+        self.thread: Optional[threading.Thread] = None
+        self._triggers: Dict[str, Any] = {}
+
+    def add(self, node):
+        """Spin ``node`` with the others; returns it."""
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def start(self) -> None:
+        """Start spinning on a background thread."""
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def trigger_async(self, service: str):
+        """Call the ``std_srvs/Trigger`` service ``service``; returns the future."""
+        if service not in self._triggers:
+            self._triggers[service] = self.client.create_client(Trigger, service)
+        client = self._triggers[service]
+        assert client.wait_for_service(timeout_sec=10.0), f'{service} not available'
+        return client.call_async(Trigger.Request())
+
+    def trigger(self, service: str, timeout: float = 60.0) -> Trigger.Response:
+        """Call ``service`` and wait for its reply."""
+        return wait_future(self.trigger_async(service), timeout, f'{service} reply')
+
+    def close(self) -> None:
+        """Stop spinning, destroy every node, shut the Context down."""
+        self.executor.shutdown()
+        if self.thread is not None:
+            self.thread.join(timeout=5.0)
+        for node in self.nodes:
+            node.destroy_node()
+        self.client.destroy_node()
+        rclpy.shutdown(context=self.ctx)
