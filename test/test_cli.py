@@ -69,8 +69,9 @@ def test_fit_rollout_evaluate(tmp_path, capsys, formulation):
     (['fit', 'nonexistent.txt', '--out', 'm.json'], 'does not exist'),
     (['rollout', 'missing-model.json', '--out', 'r.txt'], 'does not exist'),
 ])
-def test_errors_are_one_sentence_with_exit_code_2(tmp_path, capsys, argv, message):
-    os.chdir(tmp_path)
+def test_errors_are_one_sentence_with_exit_code_2(tmp_path, monkeypatch, capsys, argv,
+                                                  message):
+    monkeypatch.chdir(tmp_path)
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1

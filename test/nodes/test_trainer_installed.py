@@ -42,12 +42,8 @@ JOINT_BAG = REPO / 'bags' / 'joint_demos'
 
 
 @pytest.fixture
-def install_prefix(request, monkeypatch) -> Path:
-    try:
-        install = request.getfixturevalue('colcon_install')
-    except pytest.FixtureLookupError:
-        pytest.skip('test/conftest.py has no colcon_install fixture (the lead provides it)')
-    prefix = Path(install) / 'dmp_glde_ros'
+def install_prefix(colcon_install, monkeypatch) -> Path:
+    prefix = Path(colcon_install) / 'dmp_glde_ros'
     monkeypatch.setenv('AMENT_PREFIX_PATH', str(prefix))
     return prefix
 
