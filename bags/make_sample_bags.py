@@ -20,7 +20,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Generate the sample bags in this directory (deterministic: same seed, same bytes of data).
+"""
+Generate the sample bags in this directory (deterministic: same seed, same bytes of data).
 
     python bags/make_sample_bags.py            # rewrites bags/joint_demos, bags/cartesian_demos
 
@@ -31,19 +32,15 @@ the segmented demonstrations against.
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 import shutil
 import sys
 from typing import Dict, List
 
-import numpy as np
-
-
 from dmp_glde_ros.io.bag_writer import BagRecorder
+from msg_adapters.pose import quaternion_conjugate, quaternion_multiply, quaternion_rotate
 from msg_adapters.typestore import jazzy_typestore
-from msg_adapters.pose import (quaternion_multiply, quaternion_conjugate,
-                               quaternion_rotate)
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 
@@ -175,7 +172,7 @@ def cartesian_path(t: np.ndarray):
 
 
 def write_cartesian_bag(path, storage: str = 'mcap', seed: int = SEED) -> Path:
-    """PoseStamped on /demo_pose and the same motion as /tf base_link->flange->tool0."""
+    """Write PoseStamped on /demo_pose and the same motion as /tf base_link->flange->tool0."""
     rng = np.random.default_rng(seed + 1)
     T = jazzy_typestore().types
     duration = total_time(CART_DURATIONS, CART_RESTS)
@@ -205,8 +202,8 @@ def write_cartesian_bag(path, storage: str = 'mcap', seed: int = SEED) -> Path:
         q = np.where((t > CART_RESTS[0] + CART_DURATIONS[0] + 0.5)[:, None], -q, q)
         for i in range(t.size):
             bag.write('/demo_pose', receive[i], T['geometry_msgs/msg/PoseStamped'](
-                header=_header(T, stamps[i], 'base_link'), pose=pose_msg(stamps[i], p[i],
-                                                                          q[i])))
+                header=_header(T, stamps[i], 'base_link'),
+                pose=pose_msg(stamps[i], p[i], q[i])))
         t, stamps, receive = sample_times(rng, TF_RATE_HZ, duration)
         p, q = cartesian_path(t)
         # base_link -> flange = (base_link -> tool0) * inverse(flange -> tool0)

@@ -20,7 +20,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Throughput of reading + converting JointState messages, against rosbags alone.
+"""
+Throughput of reading + converting JointState messages, against rosbags alone.
 
     python bench/bench_bag_read.py [--messages 100000] [--repeats 3]
 
@@ -48,13 +49,11 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-
-
 from dmp_glde_ros.core.preprocessing import clean
 from dmp_glde_ros.io.bag_writer import BagRecorder
-from msg_adapters.typestore import jazzy_typestore
 from dmp_glde_ros.io.bags import read_streams
+from msg_adapters.typestore import jazzy_typestore
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 
@@ -94,7 +93,7 @@ def baseline(path: Path) -> int:
 
 
 def objects(path: Path) -> int:
-    """The message-object path the nodes use: deserialize, then JointStateSelector."""
+    """Return the message-object path the nodes use: deserialize, then JointStateSelector."""
     from rosbags.rosbag2 import Reader
 
     from msg_adapters.joint_state import JointStateSelector

@@ -20,7 +20,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Executor costs and timing, in one run on this machine:
+"""
+Executor costs and timing, in one run on this machine:.
 
     python bench/bench_executor.py [--quick]
 
@@ -56,7 +57,6 @@ import sys
 import tempfile
 import threading
 import time
-
 
 from dmp_glde_ros.loopback import confine_to_loopback
 
@@ -153,7 +153,7 @@ def tick_cost(n_calls: int) -> dict:
 
 
 # ------------------------------------------------------------------ 2. rate and timing
-_EMPTY_TIMER = r'''
+_EMPTY_TIMER = r"""
 import json, sys, time
 import numpy as np, rclpy, rclpy.task
 from rclpy.clock import Clock, ClockType
@@ -182,7 +182,7 @@ print(json.dumps({'ticks': len(t), 'steps': int(steps),
                   'achieved_rate_hz': len(t) / (t[-1] * 1e-9),
                   'tick_error_p50_us': float(np.percentile(err, 50)),
                   'tick_error_p99_us': float(np.percentile(err, 99))}))
-'''
+"""
 
 
 def _start_executor(model_path: str, rate: float, kind: str, **extra):
@@ -206,6 +206,7 @@ def _stop(proc) -> None:
 
 
 class _Client:
+
     def __init__(self, proc=None):
         self.proc = proc
         import rclpy
@@ -374,8 +375,8 @@ def goal_switch_jumps() -> list:
                     pos.append(st.position.copy())
                 jumps = np.abs(np.diff(np.array(acc), axis=0)).max(axis=1)
                 row[label] = {'switch_jump': float(jumps[switch - 1]),
-                              'typical_jump_before': float(np.median(jumps[switch - 20:
-                                                                             switch - 1])),
+                              'typical_jump_before': float(
+                                  np.median(jumps[switch - 20:switch - 1])),
                               'max_jump_after': float(jumps[switch - 1:].max()),
                               'final_error': float(np.abs(pos[-1] - dmp.goal - 0.2).max())}
             rows.append(row)
@@ -401,7 +402,7 @@ def main() -> int:
     out['tick_cost'] = cost
     mp = cost.get('mp')
     for key, label in (('ours', 'OnlineStepper.step'), ('dmp_step', 'Dmp.step (exact, general)'),
-                       ('mp', "movement_primitives DMP.step (rk4-cython)"),
+                       ('mp', 'movement_primitives DMP.step (rk4-cython)'),
                        ('ours_publish', 'step + JointTrajectory (CDR template) + publish'),
                        ('ours_publish_msg', 'step + JointTrajectory (message object) + publish')):
         if key in cost:

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Position RMSE of default-parameter DMPs with and without forcing term (issue 2).
+"""
+Position RMSE of default-parameter DMPs with and without forcing term (issue 2).
 
 Fits IJS, KUL and SCT (default LDS parameters, 10 basis functions, gated least squares) to
 each of the 12 stulp09compact demonstrations and reports the mean position RMSE.
@@ -32,11 +33,10 @@ import argparse
 import json
 import os
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 

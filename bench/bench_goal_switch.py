@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Acceleration jump at a mid-movement goal switch, per formulation (issue 2).
+"""
+Acceleration jump at a mid-movement goal switch, per formulation (issue 2).
 
 A 2-D movement from (0, 0.5) to (1, -0.3) with tau = 1 s and default LDS parameters; at
 t = 0.4 s the goal moves to (-0.5, 1.5) (below the start) or (4, -4) (far past the goal).
@@ -34,9 +35,8 @@ import argparse
 import json
 import os
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+import numpy as np
 
 START = np.array([0.0, 0.5])
 GOAL = np.array([1.0, -0.3])

@@ -20,7 +20,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Speed of the LDS optimization (issue 3), side by side with movement_primitives' DMP fit.
+"""
+Speed of the LDS optimization (issue 3), side by side with movement_primitives' DMP fit.
 
     python bench/bench_optimize.py [--datasets ../shared/datasets] [--repeats 15] [--no-fig3]
 
@@ -50,13 +51,11 @@ import subprocess
 import sys
 import time
 
-import numpy as np
-
-
 from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
-from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, train
+from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 
@@ -67,7 +66,7 @@ AUTHORS_SECONDS_FIG3 = 8 * 60.0
 
 
 def _movement_primitives_fit(demo: Trajectory):
-    """A callable fitting movement_primitives' DMP to ``demo``, or None when not installed."""
+    """Return a callable fitting movement_primitives' DMP to ``demo`` (None: not installed)."""
     try:
         from movement_primitives.dmp import DMP
     except ImportError:
@@ -84,7 +83,8 @@ def _movement_primitives_fit(demo: Trajectory):
 
 
 def _timed(fn):
-    """(wall seconds, CPU seconds of this thread) of one call.
+    """
+    (wall seconds, CPU seconds of this thread) of one call.
 
     The CPU time is what the call itself costs; on a shared machine the wall time also
     holds the time other processes took the core.
@@ -127,7 +127,7 @@ def main() -> int:
 
     mp_seconds = seconds.get('movement_primitives DMP.imitate')
     print(f'demo: stulp09compact/traj000, {demo.n_dims} dims, {demo.n_samples} steps; '
-          f'median of {args.repeats}; ratios from wall times; the authors\' 1.6 s and 8 min '
+          f"median of {args.repeats}; ratios from wall times; the authors' 1.6 s and 8 min "
           'are the figures stated in issue 3, not measured in this run')
     print(f'{"case":36} {"wall ms":>8} {"cpu ms":>8} {"authors 1.6 s / ours":>21} '
           f'{"ours / mp fit":>14}')

@@ -20,8 +20,11 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Which LDS cost should the trainer use by default? Both, side by side, on the 36 dataset
-trajectories (stulp09compact, stulp13learning_meka, coathanger23 traj000..011).
+"""
+Compare the two LDS costs the trainer could use by default.
+
+Both side by side, on the 36 dataset trajectories (stulp09compact, stulp13learning_meka,
+coathanger23 traj000..011).
 
     python bench/bench_trainer_cost_default.py [--datasets ../shared/datasets] [--seeds 0 1 2]
 
@@ -46,20 +49,18 @@ from pathlib import Path
 import sys
 import time
 
-import numpy as np
-
-
 from dmp_glde_ros.core.learning.fitting import evaluate
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.io.training_job import TrainingConfig, train
+from dmp_glde_ros.io.training_job import train, TrainingConfig
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 
 DATASETS = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
 # Each cost at three goal weights u (acceleration: 1e4 is the paper's; forcing_targets: 1e3
 # is the authors' code's), with the weight given explicitly.
-VARIANTS = (('default LDS', dict(optimize_lds=False)),) + tuple(
-    (f'{cost} u={u:g}', dict(cost=cost, goal_cost_weight=u))
+VARIANTS = (('default LDS', {'optimize_lds': False}),) + tuple(
+    (f'{cost} u={u:g}', {'cost': cost, 'goal_cost_weight': u})
     for cost, weights in (('acceleration', (1e3, 1e4, 1e5)),
                           ('forcing_targets', (1e2, 1e3, 1e4)))
     for u in weights)

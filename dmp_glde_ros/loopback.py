@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Keep a process's ROS traffic on this machine (DESIGN.md section 2).
+"""
+Keep a process's ROS traffic on this machine, as the README's first two commands do.
 
 Used by the demo and the benchmarks, never by the nodes: a real deployment keeps ROS's
 normal discovery.
@@ -38,7 +39,8 @@ LOOPBACK_FLAG = 'DMP_GLDE_LOOPBACK_NETNS'
 
 
 def confine_to_loopback(command: Sequence[str]) -> None:
-    """Localhost-only discovery and a domain id of our own; as root, re-exec in a netns.
+    """
+    Localhost-only discovery and a domain id of our own; as root, re-exec in a netns.
 
     Sets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and (unless set) a random ROS_DOMAIN_ID in
     150..230. When running as root where ``unshare -n`` works, replaces this process by

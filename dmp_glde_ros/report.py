@@ -19,31 +19,35 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Figures of trained models. matplotlib is optional: it is imported inside the functions, so
-the package (and the nodes) work without it; a missing matplotlib raises ImportError there.
+"""
+Figures of trained models.
+
+Matplotlib is optional: it is imported inside the functions, so the package (and the nodes) work
+without it; a missing matplotlib raises ImportError there.
 """
 from __future__ import annotations
 
 import os
 from typing import Sequence
 
-import numpy as np
-
 from dmp_glde_ros.core.learning.fitting import demo_grid
 from dmp_glde_ros.core.model_io import Model
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 
 def _reproduce(model: Model, demo: Trajectory) -> Trajectory:
-    """The model played from the demonstration's start to its goal over its duration."""
+    """Return the model played from the demonstration's start to its goal over its duration."""
     dmp = model.dmp.with_tau(demo.duration)
     return dmp.rollout(demo_grid(demo), start=demo.start, goal=demo.goal)
 
 
 def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
                     path: str | os.PathLike, title: str = '') -> str:
-    """Write a PNG comparing demonstrations with their reproductions, before and after LDS
-    optimization.
+    """
+    Write a PNG comparing demonstrations with their reproductions before and after.
+
+    Before and after LDS optimization.
 
     Rows: position, velocity, acceleration, forcing-term weights; one column per dimension.
     Each demonstration is drawn in black, its reproduction by ``before`` (default LDS
@@ -52,9 +56,14 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
 
     Parameters
     ----------
-    demos : demonstrations of D dimensions (SI units)
-    before, after : models of D dimensions
-    path : PNG file to write (written to a temporary name, then renamed)
+    demos
+        demonstrations of D dimensions (SI units)
+    title
+        figure title; empty: one naming the mean RMSE before and after.
+    before, after
+        models of D dimensions
+    path
+        PNG file to write (written to a temporary name, then renamed)
 
     Returns
     -------
@@ -66,6 +75,7 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
         If matplotlib is not installed.
     ValueError
         If there is no demonstration or the dimensions disagree.
+
     """
     from matplotlib.figure import Figure  # no pyplot: safe off the main thread, no GUI
 
@@ -95,8 +105,8 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
     for d in range(n_dims):
         axes[0, d].set_title(names[d])
         axes[2, d].set_xlabel('t [s]')
-        for model, style, label in ((before, dict(color='tab:blue', ls='--'), 'default LDS'),
-                                    (after, dict(color='tab:red'), 'optimized LDS')):
+        for model, style, label in ((before, {'color': 'tab:blue', 'ls': '--'}, 'default LDS'),
+                                    (after, {'color': 'tab:red'}, 'optimized LDS')):
             if model.dmp.forcing is not None:
                 w = model.dmp.forcing.weights[d]
                 axes[3, d].plot(np.arange(w.size), w, marker='o', ms=3, label=label, **style)
@@ -125,16 +135,25 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
 
 def demo_plot(path: str | os.PathLike, times: np.ndarray, setpoints: np.ndarray, model: Model,
               new_goal: np.ndarray, switch_time: float, bag_name: str) -> str:
-    """Write the demo's PNG: setpoints against the model played towards the trained goal.
+    """
+    Write the demo's PNG: setpoints against the model played towards the trained goal.
 
     Parameters
     ----------
-    times : (N,) s since ``~/execute``.
-    setpoints : (N, D) positions sent, rad.
-    model : the trained model.
-    new_goal : (D,) the goal after the switch.
-    switch_time : when the goal moved, s.
-    bag_name : named in the title.
+    path
+        PNG file to write.
+    times
+        (N,) s since ``~/execute``.
+    setpoints
+        (N, D) positions sent, rad.
+    model
+        the trained model.
+    new_goal
+        (D,) the goal after the switch.
+    switch_time
+        when the goal moved, s.
+    bag_name
+        named in the title.
 
     Returns
     -------
@@ -144,6 +163,7 @@ def demo_plot(path: str | os.PathLike, times: np.ndarray, setpoints: np.ndarray,
     ------
     ImportError
         If matplotlib is not installed.
+
     """
     from matplotlib.figure import Figure
 

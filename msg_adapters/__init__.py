@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Conversions between ROS 2 messages and numpy arrays / core types.
+"""
+Conversions between ROS 2 messages and numpy arrays / core types.
 
 One module per message family: `joint_state`, `pose` (PoseStamped and quaternion helpers),
 `tf` (TFMessage chains), `joint_trajectory`, plus `stamps` for time fields. Readers are duck

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``sensor_msgs/JointState`` <-> numpy.
+"""
+``sensor_msgs/JointState`` <-> numpy.
 
 Works on any object with the JointState field names (``header.stamp``, ``name``,
 ``position``, ...): rosbags-deserialized messages carry numpy arrays, rclpy messages carry
@@ -41,11 +42,13 @@ _STAMP = struct.Struct('<iI')
 
 
 class JointStateSelector:
-    """Pick the positions of named joints, in a fixed order, out of JointState messages.
+    """
+    Pick the positions of named joints, in a fixed order, out of JointState messages.
 
     Parameters
     ----------
-    joint_names : names of the D joints to extract, in output order; ``None`` takes all
+    joint_names
+        names of the D joints to extract, in output order; ``None`` takes all
         joints of the first message, in its order.
 
     Notes
@@ -53,6 +56,7 @@ class JointStateSelector:
     Extra joints in a message are ignored. A message that has none of the selected joints
     (another publisher on the same topic, e.g. a gripper) is reported by `select` returning
     ``None``; one that has only some of them raises.
+
     """
 
     def __init__(self, joint_names: Optional[Sequence[str]] = None) -> None:
@@ -68,7 +72,7 @@ class JointStateSelector:
 
     @property
     def joint_names(self) -> tuple:
-        """The selected joint names (empty until the first message when chosen from it)."""
+        """Return the selected joint names (empty until the first message when chosen from it)."""
         return self._names or ()
 
     def _update_index(self, msg_names: Sequence[str]) -> Optional[np.ndarray]:
@@ -86,19 +90,22 @@ class JointStateSelector:
         return np.array([where[n] for n in self._names], dtype=np.intp)
 
     def index_for(self, names: Sequence[str]) -> Optional[np.ndarray]:
-        """Indices (D,) of the selected joints in ``names``, or None if none is present."""
+        """Return indices (D,) of the selected joints in ``names``, or None if none is present."""
         if names != self._last_msg_names:
             self._index = self._update_index(names)
             self._last_msg_names = list(names)
         return self._index
 
     def select(self, msg: Any, field: str = 'position') -> Optional[np.ndarray]:
-        """Values of ``field`` for the selected joints, shape (D,), or ``None``.
+        """
+        Values of ``field`` for the selected joints, shape (D,), or ``None``.
 
         Parameters
         ----------
-        msg : JointState-like message.
-        field : ``'position'`` (rad or m), ``'velocity'`` or ``'effort'``.
+        msg
+            JointState-like message.
+        field
+            ``'position'`` (rad or m), ``'velocity'`` or ``'effort'``.
 
         Returns
         -------
@@ -110,6 +117,7 @@ class JointStateSelector:
         ValueError
             If the message has only some of the selected joints, or ``field`` is shorter
             than its name list.
+
         """
         names = msg.name
         # List equality on a handful of short strings is far cheaper than rebuilding the map.
@@ -124,7 +132,8 @@ class JointStateSelector:
 
 
 class JointStateCdrDecoder:
-    """Stamp and selected positions straight from the CDR bytes of a JointState.
+    """
+    Stamp and selected positions straight from the CDR bytes of a JointState.
 
     A bag reader only needs ``header.stamp`` and ``position``; decoding those two fields
     from the serialized bytes skips building the whole message object (names, velocity,
@@ -133,7 +142,9 @@ class JointStateCdrDecoder:
 
     Parameters
     ----------
-    joint_names : as for `JointStateSelector`.
+    joint_names
+        as for `JointStateSelector`.
+
     """
 
     def __init__(self, joint_names: Optional[Sequence[str]] = None) -> None:
@@ -147,7 +158,8 @@ class JointStateCdrDecoder:
         return self.selector.joint_names
 
     def decode(self, raw: bytes | memoryview) -> Optional[Tuple[int, Optional[np.ndarray]]]:
-        """``(stamp_ns, positions (D,) or None)`` of one serialized JointState.
+        """
+        ``(stamp_ns, positions (D,) or None)`` of one serialized JointState.
 
         Returns None (the caller then deserializes the message the ordinary way) for
         big-endian data. Positions are None when the message has none of the selected
@@ -159,6 +171,7 @@ class JointStateCdrDecoder:
             If the message has only some of the joints or fewer positions than names.
         struct.error, UnicodeDecodeError
             If the bytes are not a JointState (truncated or corrupted data).
+
         """
         if raw[1] != 1:
             return None
@@ -195,12 +208,14 @@ class JointStateCdrDecoder:
 
 
 def joint_positions(msg: Any, joint_names: Optional[Sequence[str]] = None) -> np.ndarray:
-    """Positions (D,) of ``joint_names`` (default: all, message order) in one JointState.
+    """
+    Positions (D,) of ``joint_names`` (default: all, message order) in one JointState.
 
     Raises
     ------
     ValueError
         If a named joint is missing from the message.
+
     """
     values = JointStateSelector(joint_names).select(msg)
     if values is None:
@@ -212,19 +227,27 @@ def joint_positions(msg: Any, joint_names: Optional[Sequence[str]] = None) -> np
 def build_joint_state(names: Sequence[str], positions: Sequence[float],
                       velocities: Optional[Sequence[float]] = None, stamp_ns: int = 0,
                       frame_id: str = '') -> Any:
-    """An rclpy ``sensor_msgs.msg.JointState``.
+    """
+    Return an rclpy ``sensor_msgs.msg.JointState``.
 
     Parameters
     ----------
-    names : D joint names.
-    positions : (D,) rad or m.
-    velocities : (D,) per s, or None for an empty velocity field.
-    stamp_ns : header stamp, ns.
+    names
+        D joint names.
+    positions
+        (D,) rad or m.
+    velocities
+        (D,) per s, or None for an empty velocity field.
+    stamp_ns
+        header stamp, ns.
+    frame_id
+        header frame.
 
     Raises
     ------
     ValueError
         If the lengths of ``names``, ``positions`` and ``velocities`` differ.
+
     """
     from array import array
 

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``trajectory_msgs/JointTrajectory`` <-> numpy.
+"""
+``trajectory_msgs/JointTrajectory`` <-> numpy.
 
 A planned trajectory can serve as a demonstration (one message = one demonstration), and the
 executor sends its setpoints as JointTrajectory messages.
@@ -28,19 +29,21 @@ from __future__ import annotations
 
 from typing import Any, Optional, Sequence, Tuple
 
-import numpy as np
-
 from msg_adapters.stamps import stamp_to_ns
+import numpy as np
 
 
 def joint_trajectory_to_arrays(msg: Any, joint_names: Optional[Sequence[str]] = None
                                ) -> Tuple[np.ndarray, np.ndarray, tuple]:
-    """Points of a JointTrajectory-like message as arrays.
+    """
+    Points of a JointTrajectory-like message as arrays.
 
     Parameters
     ----------
-    msg : message with ``joint_names`` and ``points[i].positions`` / ``time_from_start``.
-    joint_names : joints to extract, in output order; ``None`` takes all, message order.
+    msg
+        message with ``joint_names`` and ``points[i].positions`` / ``time_from_start``.
+    joint_names
+        joints to extract, in output order; ``None`` takes all, message order.
 
     Returns
     -------
@@ -53,6 +56,7 @@ def joint_trajectory_to_arrays(msg: Any, joint_names: Optional[Sequence[str]] = 
     ValueError
         If the message has no points, a named joint is missing, or a point's positions do
         not match ``joint_names`` in length.
+
     """
     msg_names = [str(n) for n in msg.joint_names]
     names = tuple(msg_names) if joint_names is None else tuple(str(n) for n in joint_names)
@@ -83,20 +87,29 @@ def build_joint_trajectory(names: Sequence[str], times_from_start: np.ndarray,
                            positions: np.ndarray, velocities: Optional[np.ndarray] = None,
                            accelerations: Optional[np.ndarray] = None, stamp_ns: int = 0,
                            frame_id: str = '') -> Any:
-    """An rclpy ``trajectory_msgs.msg.JointTrajectory``.
+    """
+    Return an rclpy ``trajectory_msgs.msg.JointTrajectory``.
 
     Parameters
     ----------
-    names : D joint names.
-    times_from_start : (N,) s, non-negative and increasing.
-    positions : (N, D) rad or m.
-    velocities, accelerations : (N, D) per s and per s^2, or None to leave them empty.
-    stamp_ns : header stamp, ns (0 means "start now" for ros2_control).
+    names
+        D joint names.
+    times_from_start
+        (N,) s, non-negative and increasing.
+    positions
+        (N, D) rad or m.
+    velocities, accelerations
+        (N, D) per s and per s^2, or None to leave them empty.
+    stamp_ns
+        header stamp, ns (0 means "start now" for ros2_control).
+    frame_id
+        header frame.
 
     Raises
     ------
     ValueError
         If shapes disagree or ``times_from_start`` is negative or not increasing.
+
     """
     from array import array
 

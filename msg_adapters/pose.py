@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``geometry_msgs/PoseStamped`` (and ``Pose``, ``Transform``) <-> numpy, quaternion helpers.
+"""
+``geometry_msgs/PoseStamped`` (and ``Pose``, ``Transform``) <-> numpy, quaternion helpers.
 
 Quaternions are (x, y, z, w) arrays, the ROS field order. The helpers are vectorized over a
 leading axis so the bag reader and the nodes share them.
@@ -35,12 +36,14 @@ from dmp_glde_ros.core.preprocessing import quaternion_continuous  # noqa: F401
 
 
 def quaternion_normalize(q: np.ndarray) -> np.ndarray:
-    """Unit quaternions of the same shape (..., 4).
+    """
+    Return unit quaternions of the same shape (..., 4).
 
     Raises
     ------
     ValueError
         If a quaternion has (near) zero norm or is not finite.
+
     """
     q = np.asarray(q, dtype=float)
     if q.shape[-1] != 4:
@@ -93,7 +96,8 @@ def invert(p_ab: np.ndarray, q_ab: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
 
 
 def pose_to_arrays(pose: Any) -> Tuple[np.ndarray, np.ndarray]:
-    """Position (3,) m and quaternion (4,) x y z w of a ``Pose``-like object.
+    """
+    Position (3,) m and quaternion (4,) x y z w of a ``Pose``-like object.
 
     Accepts ``Pose`` (``position``/``orientation``) and ``Transform``
     (``translation``/``rotation``) field names. The quaternion is returned as stored, not
@@ -115,19 +119,25 @@ def pose_stamped_to_arrays(msg: Any) -> Tuple[np.ndarray, np.ndarray, str]:
 
 def build_pose_stamped(position: np.ndarray, quaternion: np.ndarray, frame_id: str,
                        stamp_ns: int = 0) -> Any:
-    """An rclpy ``geometry_msgs.msg.PoseStamped``.
+    """
+    Return an rclpy ``geometry_msgs.msg.PoseStamped``.
 
     Parameters
     ----------
-    position : (3,) m.
-    quaternion : (4,) x y z w; normalized here.
-    frame_id : frame the pose is expressed in.
-    stamp_ns : header stamp, ns.
+    position
+        (3,) m.
+    quaternion
+        (4,) x y z w; normalized here.
+    frame_id
+        frame the pose is expressed in.
+    stamp_ns
+        header stamp, ns.
 
     Raises
     ------
     ValueError
         If the shapes are wrong or the quaternion has zero norm.
+
     """
     from geometry_msgs.msg import PoseStamped
 

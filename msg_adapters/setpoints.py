@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Setpoint messages the executor publishes, and the goal/state messages it reads.
+"""
+Setpoint messages the executor publishes, and the goal/state messages it reads.
 
 Per tick the executor publishes one ``JointTrajectory`` point or one ``PoseStamped``. The
 builders here allocate their message once and then only copy numbers into it: the sequence
@@ -33,9 +34,8 @@ from __future__ import annotations
 from array import array
 from typing import Any, Optional, Sequence, Tuple
 
-import numpy as np
-
 from msg_adapters.stamps import build_duration, build_time, sec_to_ns
+import numpy as np
 
 
 def _buffer_view(values: array) -> np.ndarray:
@@ -44,18 +44,23 @@ def _buffer_view(values: array) -> np.ndarray:
 
 
 class JointSetpointBuilder:
-    """A one-point ``JointTrajectory`` reused every tick.
+    """
+    A one-point ``JointTrajectory`` reused every tick.
 
     Parameters
     ----------
-    names : the D joint names
-    period : ``time_from_start`` of the point, s (one control period: the controller reaches
+    names
+        the D joint names
+    period
+        ``time_from_start`` of the point, s (one control period: the controller reaches
         the setpoint when the next one arrives)
-    frame_id : header frame (controllers ignore it)
+    frame_id
+        header frame (controllers ignore it)
 
     Notes
     -----
     ``header.stamp`` stays 0, which joint_trajectory_controller reads as "start now".
+
     """
 
     def __init__(self, names: Sequence[str], period: float, frame_id: str = '') -> None:
@@ -96,7 +101,8 @@ class JointSetpointBuilder:
 
     def update_serialized(self, positions: np.ndarray, velocities: np.ndarray,
                           accelerations: np.ndarray) -> bytes:
-        """The same setpoint as CDR bytes, for ``Publisher.publish(bytes)``.
+        """
+        Return the same setpoint as CDR bytes, for ``Publisher.publish(bytes)``.
 
         Converting the Python message to C on every publish (names, nested points) costs more
         than the DMP step; the serialized message has a fixed layout for a fixed number of
@@ -157,18 +163,27 @@ class PoseSetpointBuilder:
 
 def build_path(positions: np.ndarray, orientations: Optional[np.ndarray], frame_id: str,
                stamp_ns: int = 0, times: Optional[np.ndarray] = None) -> Any:
-    """A ``nav_msgs/Path`` of N poses (the Cartesian preview).
+    """
+    Return a ``nav_msgs/Path`` of N poses (the Cartesian preview).
 
     Parameters
     ----------
-    positions : (N, 3) m
-    orientations : (N, 4) unit quaternions x y z w, or None (identity)
-    times : (N,) s after ``stamp_ns`` for each pose's header stamp (default: all ``stamp_ns``)
+    positions
+        (N, 3) m
+    orientations
+        (N, 4) unit quaternions x y z w, or None (identity)
+    frame_id
+        header frame of the path and every pose.
+    stamp_ns
+        header stamp of the path, ns.
+    times
+        (N,) s after ``stamp_ns`` for each pose's header stamp (default: all ``stamp_ns``)
 
     Raises
     ------
     ValueError
         If the shapes disagree.
+
     """
     from geometry_msgs.msg import PoseStamped
     from nav_msgs.msg import Path
@@ -203,7 +218,8 @@ def build_path(positions: np.ndarray, orientations: Optional[np.ndarray], frame_
 
 
 def joint_goal(msg: Any, names: Sequence[str]) -> np.ndarray:
-    """Goal positions (D,) for the model's joints ``names`` from a JointState-like ``msg``.
+    """
+    Goal positions (D,) for the model's joints ``names`` from a JointState-like ``msg``.
 
     The message must name every model joint and no other (a goal for a different robot or a
     typo must not be half-applied).
@@ -212,6 +228,7 @@ def joint_goal(msg: Any, names: Sequence[str]) -> np.ndarray:
     ------
     ValueError
         Naming unknown or missing joints, a position list of the wrong length, or NaN/inf.
+
     """
     msg_names = [str(n) for n in msg.name]
     values = np.asarray(msg.position, dtype=float)
@@ -233,7 +250,8 @@ def joint_goal(msg: Any, names: Sequence[str]) -> np.ndarray:
 
 
 def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:
-    """Position (3,) and unit quaternion (4,) of a PoseStamped-like goal in ``frame_id``.
+    """
+    Position (3,) and unit quaternion (4,) of a PoseStamped-like goal in ``frame_id``.
 
     An empty ``header.frame_id`` is taken to mean ``frame_id``.
 
@@ -241,6 +259,7 @@ def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:
     ------
     ValueError
         If the frame differs, a value is NaN/inf, or the quaternion has zero norm.
+
     """
     # The fields are read here rather than through msg_adapters.pose, which imports
     # core.preprocessing and scipy.signal: this runs in goal and state callbacks of the
@@ -261,7 +280,8 @@ def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:
 
 
 class TrajectorySerializer:
-    """Whole ``JointTrajectory`` messages (N points, fixed joints) as CDR bytes, from arrays.
+    """
+    Whole ``JointTrajectory`` messages (N points, fixed joints) as CDR bytes, from arrays.
 
     Building N ``JointTrajectoryPoint`` objects and converting them for publishing costs
     ~70 us per point (~90 ms for a 1200-point plan, measured here): too slow to replan inside
@@ -273,8 +293,11 @@ class TrajectorySerializer:
 
     Parameters
     ----------
-    names : the D joint names
-    frame_id : header frame
+    names
+        the D joint names
+    frame_id
+        header frame
+
     """
 
     def __init__(self, names: Sequence[str], frame_id: str = '') -> None:
@@ -330,13 +353,17 @@ class TrajectorySerializer:
 
     def serialize(self, stamp_ns: int, times: np.ndarray, positions: np.ndarray,
                   velocities: np.ndarray, accelerations: np.ndarray) -> bytes:
-        """CDR bytes of the trajectory: ``times`` (N,) s after ``stamp_ns`` (ns, ROS time;
-        0: "start now"), (N, D) positions, velocities, accelerations.
+        """
+        CDR bytes of the trajectory.
+
+        ``times`` (N,) s after ``stamp_ns`` (ns, ROS time; 0: "start now"), (N, D) positions,
+        velocities, accelerations.
 
         Raises
         ------
         ValueError
             If shapes disagree, N is 0, or times are negative or not increasing.
+
         """
         times = np.asarray(times, dtype=float)
         m, n = times.size, self.n_dims

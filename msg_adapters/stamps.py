@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""ROS time stamps (``builtin_interfaces/Time`` and ``Duration``) <-> seconds and nanoseconds.
+"""
+ROS time stamps (``builtin_interfaces/Time`` and ``Duration``) <-> seconds and nanoseconds.
 
 Duck-typed: anything with integer ``sec`` and ``nanosec`` attributes works, which covers both
 rosbags-deserialized messages and rclpy messages.
@@ -37,12 +38,14 @@ def stamp_to_ns(stamp: Any) -> int:
 
 
 def ns_to_sec_nanosec(ns: int) -> Tuple[int, int]:
-    """Split nanoseconds into ``(sec, nanosec)`` with ``0 <= nanosec < 1e9``.
+    """
+    Split nanoseconds into ``(sec, nanosec)`` with ``0 <= nanosec < 1e9``.
 
     Raises
     ------
     ValueError
         If ``ns`` is negative (ROS ``Time`` cannot represent it).
+
     """
     ns = int(ns)
     if ns < 0:
@@ -56,7 +59,8 @@ def sec_to_ns(seconds: float) -> int:
 
 
 def build_time(ns: int) -> Any:
-    """A ``builtin_interfaces.msg.Time`` (rclpy) for ``ns`` nanoseconds.
+    """
+    Return a ``builtin_interfaces.msg.Time`` (rclpy) for ``ns`` nanoseconds.
 
     Imports the rclpy message class lazily so this module loads without ROS.
     """
@@ -67,7 +71,7 @@ def build_time(ns: int) -> Any:
 
 
 def build_duration(ns: int) -> Any:
-    """A ``builtin_interfaces.msg.Duration`` (rclpy) for ``ns`` >= 0 nanoseconds."""
+    """Return a ``builtin_interfaces.msg.Duration`` (rclpy) for ``ns`` >= 0 nanoseconds."""
     from builtin_interfaces.msg import Duration
 
     sec, nanosec = ns_to_sec_nanosec(ns)

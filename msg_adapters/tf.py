@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``tf2_msgs/TFMessage`` -> poses of a child frame in a parent frame, composing chains.
+"""
+``tf2_msgs/TFMessage`` -> poses of a child frame in a parent frame, composing chains.
 
 tf2_ros is not available from PyPI, and a bag reader needs only the part of it that keeps the
 latest transform of every edge and composes a chain; that is `TransformTree`.
@@ -30,10 +31,9 @@ from __future__ import annotations
 
 from typing import Any, Dict, List, Optional, Set, Tuple
 
-import numpy as np
-
 from msg_adapters.pose import compose, invert, pose_to_arrays
 from msg_adapters.stamps import stamp_to_ns
+import numpy as np
 
 
 def _strip(frame: str) -> str:
@@ -85,8 +85,11 @@ class TransformTree:
         return chain
 
     def chain(self, parent: str, child: str) -> Optional[Tuple[List[str], List[str]]]:
-        """Edges (as child frame names) from the common ancestor down to ``child`` and to
-        ``parent``, or ``None`` when the two frames are not connected."""
+        """
+        Return the edges from the common ancestor down to ``child`` and to ``parent``.
+
+        Edges are child frame names; ``None`` when the two frames are not connected.
+        """
         parent, child = _strip(parent), _strip(child)
         up_child = self._ancestors(child)
         up_parent = self._ancestors(parent)
@@ -105,12 +108,14 @@ class TransformTree:
         return p, q
 
     def lookup(self, parent: str, child: str) -> Tuple[np.ndarray, np.ndarray]:
-        """Latest pose of ``child`` in ``parent``: position (3,) m, quaternion (4,) x y z w.
+        """
+        Latest pose of ``child`` in ``parent``: position (3,) m, quaternion (4,) x y z w.
 
         Raises
         ------
         ValueError
             If either frame is unknown or the two are not connected.
+
         """
         edges = self.chain(parent, child)
         if edges is None:
@@ -140,7 +145,8 @@ class TransformTree:
 
 
 class TfChainSampler:
-    """Samples of the pose of ``child`` in ``parent`` from a stream of TF messages.
+    """
+    Samples of the pose of ``child`` in ``parent`` from a stream of TF messages.
 
     Feed ``/tf`` messages with ``static=False`` and ``/tf_static`` with ``static=True``, in
     bag order. Each call that changes a dynamic edge of the chain yields one sample, stamped

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The rosbags type store pinned to ROS 2 Jazzy, and rclpy messages -> rosbags messages / CDR.
+"""
+The rosbags type store pinned to ROS 2 Jazzy, and rclpy messages -> rosbags messages / CDR.
 
 Message knowledge shared by the bag reader and writer (`dmp_glde_ros.io`) and the setpoint
 serializers (`msg_adapters.setpoints`). Needs no rclpy: rclpy messages are converted field by
@@ -30,13 +31,13 @@ from __future__ import annotations
 from typing import Any, Dict, Optional
 
 import numpy as np
-from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys import get_typestore, Stores
 
 _TYPESTORE = None
 
 
 def jazzy_typestore():
-    """The rosbags type store pinned to ROS 2 Jazzy (its "latest" is a newer distribution)."""
+    """Return the rosbags type store pinned to ROS 2 Jazzy ("latest" is a newer distribution)."""
     global _TYPESTORE
     if _TYPESTORE is None:
         _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
@@ -61,7 +62,8 @@ def rclpy_msgtype(msg: Any) -> Optional[str]:
 
 
 def to_rosbags(msg: Any, typestore=None) -> Any:
-    """Convert an rclpy message to the rosbags message class of the same type.
+    """
+    Convert an rclpy message to the rosbags message class of the same type.
 
     Numeric sequences (``array.array`` in rclpy) become numpy arrays of the same dtype.
     """
@@ -86,7 +88,8 @@ def to_rosbags(msg: Any, typestore=None) -> Any:
 
 
 def serialize_rclpy(msg: Any) -> bytes:
-    """Little-endian CDR bytes of an rclpy message, serialized by rosbags.
+    """
+    Little-endian CDR bytes of an rclpy message, serialized by rosbags.
 
     rosbags' serializer, not rclpy's: rmw_serialize leaves uninitialized padding and 4 extra
     bytes at the end, which strict readers (rosbags) reject in a recorded bag.

@@ -44,7 +44,8 @@ def datasets_dir() -> pathlib.Path:
 
 @pytest.fixture(scope='session')
 def colcon_install(tmp_path_factory) -> pathlib.Path:
-    """Build the package with colcon into a temporary workspace once; return the install prefix.
+    """
+    Build the package with colcon into a temporary workspace once; return the install prefix.
 
     The package is built from the checkout with ``--paths`` (no crawling of .venv), exactly as
     ``colcon build`` in a ROS 2 workspace would, into separate build/install/log folders.

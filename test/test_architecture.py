@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The README's layering holds for the whole import graph, checked statically with `ast`.
+"""
+The README's layering holds for the whole import graph, checked statically with `ast`.
 
 Layers, each importing only itself and the ones below (imports inside functions count):
 core <- msg_adapters <- io <- nodes <- experiments <- cli. ``cli`` and ``experiments`` are the
@@ -62,7 +63,8 @@ def _module_name(path: pathlib.Path) -> str:
 
 
 def _modules() -> Dict[str, pathlib.Path]:
-    return {_module_name(p): p for package in PACKAGES for p in sorted((REPO / package).rglob('*.py'))}
+    return {_module_name(p): p
+            for package in PACKAGES for p in sorted((REPO / package).rglob('*.py'))}
 
 
 MODULES = _modules()
@@ -73,7 +75,7 @@ def _is_package(name: str) -> bool:
 
 
 def _imports(name: str) -> Iterator[Tuple[str, int, bool]]:
-    """(imported module, line, at module level) for every import of module ``name``."""
+    """Return (imported module, line, at module level) for every import of module ``name``."""
     path = MODULES[name]
     tree = ast.parse(path.read_text(encoding='utf-8'), filename=str(path))
     top = {id(node) for node in tree.body}
@@ -94,7 +96,7 @@ def _imports(name: str) -> Iterator[Tuple[str, int, bool]]:
 
 
 def _internal(target: str) -> str:
-    """The module of ours that ``target`` names ('' if it is not ours)."""
+    """Return the module of ours that ``target`` names ('' if it is not ours)."""
     while target and target not in MODULES:
         target = target.rpartition('.')[0]
     return target

@@ -29,11 +29,10 @@ import shutil
 import subprocess
 import sys
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.cli import main
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
+import pytest
 
 DATASETS = pathlib.Path(__file__).resolve().parents[2] / 'shared' / 'datasets'
 DEMO = DATASETS / 'stulp09compact' / 'traj003.txt'

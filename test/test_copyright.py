@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Every source file carries the copyright notice and the license that package.xml declares.
+"""
+Every source file carries the copyright notice and the license that package.xml declares.
 
 In a ROS 2 workspace this is ament_copyright (``ament_copyright . test``). Its wheel is not on
 PyPI, so where it is not installed the test checks what ament_copyright checks for an MIT

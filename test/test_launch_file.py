@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""launch/dmp_glde.launch.xml names a package, executables and parameter files that exist.
+"""
+launch/dmp_glde.launch.xml names a package, executables and parameter files that exist.
 
 ``ros2 launch`` is not installable here, so the test resolves what the file names the way
 launch_ros would: ``$(find-pkg-share dmp_glde_ros)`` through the ament index of the colcon
@@ -33,8 +34,8 @@ import os
 import re
 import xml.etree.ElementTree as ET
 
-import yaml
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
+import yaml
 
 LAUNCH = 'dmp_glde.launch.xml'
 
@@ -89,9 +90,12 @@ def test_executor_yaml_matches_the_schema():
 
 
 def test_launch_file_keeps_the_auto_defaults_of_executor_yaml():
-    """An inline <param> must not replace a '' (follow the model) default of executor.yaml
-    with a fixed value: output_topic fixed to the joint controller sent Cartesian setpoints
-    there too."""
+    """
+    An inline <param> must not replace a '' (follow the model) default of executor.yaml.
+
+    A fixed value would be wrong: output_topic fixed to the joint controller sent Cartesian
+    setpoints there too.
+    """
     here = os.path.dirname(os.path.abspath(__file__))
     with open(os.path.join(here, '..', 'config', 'executor.yaml'), encoding='utf-8') as f:
         values = yaml.safe_load(f)['executor']['ros__parameters']

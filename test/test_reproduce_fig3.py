@@ -19,16 +19,16 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``dmp-glde reproduce fig3``: the paper's Experiment 1 meets its reference checks.
+"""
+``dmp-glde reproduce fig3``: the paper's Experiment 1 meets its reference checks.
 
 The run (3 datasets x 12 trajectories x 3 formulations x coupled/decoupled, ~6 s) prints one
 check per line against the paper's numbers (`fig3.check_targets`); none may be a MISS.
 """
 from __future__ import annotations
 
-import pytest
-
 from dmp_glde_ros.cli import main
+
 
 def test_reproduce_fig3_meets_every_reference_check(datasets_dir, capsys):
     assert main(['reproduce', 'fig3', '--datasets', str(datasets_dir)]) == 0

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The ``dmp-glde`` command: fit, roll out, evaluate and reproduce without a ROS graph.
+"""
+The ``dmp-glde`` command: fit, roll out, evaluate and reproduce without a ROS graph.
 
 Each subcommand lives in its own module of this package, which exposes
 ``register(subparsers)``; the parser calls ``args.run(args)``, which returns the exit code.

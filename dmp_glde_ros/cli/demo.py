@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``python -m dmp_glde_ros.cli.demo``: the whole pipeline on the bundled sample bags.
+"""
+``python -m dmp_glde_ros.cli.demo``: the whole pipeline on the bundled sample bags.
 
     python -m dmp_glde_ros.cli.demo [--out demo_output] [--rate 100] [--no-plot]
 
@@ -50,9 +51,9 @@ def _parser() -> argparse.ArgumentParser:
                    '/joint_states; default: the bundled %(default)s)')
     p.add_argument('--out', default=_DEFAULTS.out, help='folder for the model, the recorded '
                    'setpoint bag, summary.json and demo.png (default: %(default)s)')
-    p.add_argument('--segments', default='0', help="demonstrations of the bag to train on: "
+    p.add_argument('--segments', default='0', help='demonstrations of the bag to train on: '
                    "comma-separated indices, or 'all' for one model of all of them (default: "
-                   "%(default)s, the first)")
+                   '%(default)s, the first)')
     p.add_argument('--rate', type=float, default=_DEFAULTS.rate_hz, help='executor rate, Hz')
     p.add_argument('--goal-shift', type=float, default=_DEFAULTS.goal_shift, help='how far '
                    'the goal moves half way, rad (default: %(default)s)')
@@ -70,12 +71,14 @@ def _segments(text: str) -> Tuple[int, ...]:
 
 
 def settings_from_args(args: argparse.Namespace) -> DemoSettings:
-    """The `DemoSettings` the parsed flags describe.
+    """
+    Return the `DemoSettings` the parsed flags describe.
 
     Raises
     ------
     ValueError
         If ``--segments`` is neither indices nor ``all``.
+
     """
     return DemoSettings(bag=args.bag, out=args.out, segments=_segments(args.segments),
                         rate_hz=args.rate, goal_shift=args.goal_shift, plot=not args.no_plot)
@@ -109,8 +112,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     print(f'setpoint bag: {summary["bag"]}; plot: {summary.get("plot")}; '
           f'took {summary["wall_time_s"]:.1f} s')
     return 0
-
-
 
 
 if __name__ == '__main__':

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The command-line flags that fill a `DemoOptions`: ``add_demo_arguments``, ``demo_options``.
+"""
+The command-line flags that fill a `DemoOptions`: ``add_demo_arguments``, ``demo_options``.
 
 The flags' defaults are `DemoOptions`' own, so the command line, the trainer node and the
 library agree on them.
@@ -92,12 +93,14 @@ def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def demo_options(args: argparse.Namespace) -> DemoOptions:
-    """The `DemoOptions` that the flags of `add_demo_arguments` in ``args`` describe.
+    """
+    Return the `DemoOptions` that the flags of `add_demo_arguments` in ``args`` describe.
 
     Raises
     ------
     ValueError
         As `DemoOptions` does, naming the field.
+
     """
     segments = () if args.segment is None else (args.segment,)
     return DemoOptions(topic=args.topic, joint_names=args.joint_names,

@@ -24,17 +24,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import numpy as np
 
+from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core.dmp import Formulation
-from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
+from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
-from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.io.demos import load_demonstrations
+import numpy as np
 
 
 def parse_vector(text: str, name: str) -> np.ndarray:
@@ -192,8 +192,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     roll = sub.add_parser('rollout', help='integrate a model and write the 10-column format')
     roll.add_argument('model')
-    roll.add_argument('--goal', help='goal position, comma-separated (default: the model\'s)')
-    roll.add_argument('--start', help='start position, comma-separated (default: the model\'s)')
+    roll.add_argument('--goal', help="goal position, comma-separated (default: the model's)")
+    roll.add_argument('--start', help="start position, comma-separated (default: the model's)")
     roll.add_argument('--dt', type=float, default=0.01, help='time step, s')
     roll.add_argument('--duration-factor', type=float, default=1.0,
                       help='integrate this multiple of tau')

@@ -26,25 +26,25 @@ import argparse
 import json
 from typing import List
 
-import numpy as np
-
+from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.cli.fit_evaluate import _space_of, parse_vector
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.core import model_io, parametric as par
 from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.io.demos import load_demonstrations
+import numpy as np
 
 
 def parse_task_parameters(text: str, n_demos: int) -> np.ndarray:
-    """'a,b,c' (one number per demonstration) or 'a1,a2;b1,b2;...' (one vector each) -> (M, P).
+    """
+    'a,b,c' (one number per demonstration) or 'a1,a2;b1,b2;...' (one vector each) -> (M, P).
 
     Raises
     ------
     ValueError
         If a value is malformed or the count does not match the demonstrations.
+
     """
     rows = [r for r in text.split(';') if r.strip()] if ';' in text else None
     if rows is None:
@@ -175,7 +175,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     ev.add_argument('demo')
     ev.add_argument('--task-parameter', metavar='P', help='comma-separated task parameter')
     ev.add_argument('--task-parameter-rule', metavar='RULE',
-                    help="compute it from the demonstration, e.g. x_at_max_z")
+                    help='compute it from the demonstration, e.g. x_at_max_z')
     ev.add_argument('--allow-extrapolation', action='store_true',
                     help='accept a task parameter outside the demonstrated range')
     ev.add_argument('--integrator', default='exact', choices=[i.value for i in Integrator])

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``dmp-glde reproduce EXPERIMENT``: the paper's experiments on ../shared/datasets.
+"""
+``dmp-glde reproduce EXPERIMENT``: the paper's experiments on ../shared/datasets.
 
 Each experiment is a module of ``dmp_glde_ros.experiments`` exposing
 ``register(subparsers)``, which adds its sub-parser and sets ``run``.

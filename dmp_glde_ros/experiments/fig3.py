@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``dmp-glde reproduce fig3``: the paper's Experiment 1 (Figs. 3 and 4).
+"""
+``dmp-glde reproduce fig3``: the paper's Experiment 1 (Figs. 3 and 4).
 
 For 3 datasets x 12 trajectories x IJS, KUL, SCT x coupled/decoupled: optimize the LDS
 parameters with PI^BB (25 updates x 10 samples, covariance decay 0.9, h = 10) and report per
@@ -44,15 +45,15 @@ import sys
 import time
 from typing import Dict, List
 
-import numpy as np
-
-from dmp_glde_ros.core.learning.costs import Cost
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters
-from dmp_glde_ros.core.learning.fitting import fit_forcing_term
 from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.learning.costs import Cost
+from dmp_glde_ros.core.learning.fitting import fit_forcing_term
+from dmp_glde_ros.core.learning.training import (OptimizationSettings, optimize_lds,
+                                                 QUOTIENT_INTERSECTION, QUOTIENT_N_BASIS,
+                                                 quotient_weights)
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.learning.training import QUOTIENT_INTERSECTION, QUOTIENT_N_BASIS
-from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, quotient_weights
+import numpy as np
 
 DATASETS = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
 N_TRAJECTORIES = 12
@@ -92,7 +93,8 @@ def _stats(values) -> tuple:
 
 def run_cell(dataset: str, demos: List[Trajectory], formulation: Formulation, decoupled: bool,
              settings: OptimizationSettings, n_basis: int) -> Dict[str, object]:
-    """One cell of the table: all trajectories of a dataset for one formulation and coupling.
+    """
+    One cell of the table: all trajectories of a dataset for one formulation and coupling.
 
     Trajectory i is optimized with seed ``settings.seed + i``. The returned dict holds the
     JSON keys and, under '_weights', the raw pooled weights for the histograms.
@@ -129,7 +131,7 @@ def run_cell(dataset: str, demos: List[Trajectory], formulation: Formulation, de
 
 
 def check_targets(cells: List[dict]) -> List[str]:
-    """The issue's targets against REFERENCE (only meaningful for the default protocol)."""
+    """Return the issue's targets against REFERENCE (only meaningful for the default protocol)."""
     by = {(c['dataset'], c['formulation'], c['coupling']): c for c in cells}
     lines = []
     for (dataset, form), (c_before, c_after, s_before, s_after) in REFERENCE.items():
@@ -197,8 +199,9 @@ def plot(cells: List[dict], path: str, title: str) -> None:
         labels, x = [], 0
         for form in forms:
             for coupling in ('coupled', 'decoupled'):
-                cell = next((c for c in cells if (c['dataset'], c['formulation'],
-                                                   c['coupling']) == (dataset, form, coupling)),
+                key = (dataset, form, coupling)
+                cell = next((c for c in cells
+                             if (c['dataset'], c['formulation'], c['coupling']) == key),
                             None)
                 if cell is None:
                     continue

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""``dmp-glde reproduce table2``: the paper's Table II (parametric DMPs on coathanger23).
+"""
+``dmp-glde reproduce table2``: the paper's Table II (parametric DMPs on coathanger23).
 
 Protocol of the authors' ``experiment_optimize_contextual_dmp.py`` (spec section 6):
 
@@ -52,14 +53,13 @@ import json
 import os
 from typing import Dict, List, Sequence
 
-import numpy as np
-
-from dmp_glde_ros.core.learning import pibb
 from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
 from dmp_glde_ros.core.dynamics.integration import Integrator
-from dmp_glde_ros.core.parametric import Endpoints, ForcingFit, fit_parametric
-from dmp_glde_ros.core.parametric import task_parameter_from_rule
+from dmp_glde_ros.core.learning import pibb
+from dmp_glde_ros.core.parametric import (Endpoints, fit_parametric, ForcingFit,
+                                          task_parameter_from_rule)
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 TRAIN_CONTEXTS = (0, 2, 4, 6)
 TEST_CONTEXTS = (1, 3, 5)
@@ -96,7 +96,7 @@ class Table2Settings:
 
 
 def load_batch(datasets: str, batch: int) -> List[Trajectory]:
-    """The 7 contexts of one coathanger23 batch."""
+    """Return the 7 contexts of one coathanger23 batch."""
     folder = os.path.join(datasets, 'coathanger23')
     if not os.path.isdir(folder):
         raise ValueError(f'{folder!r} does not exist; --datasets must hold coathanger23/')
@@ -111,7 +111,8 @@ def load_batch(datasets: str, batch: int) -> List[Trajectory]:
 
 def _sct_costs_shared_endpoints(demos: Sequence[Trajectory], space, u: float,
                                 integrator: Integrator):
-    """Vectorized cost of the authors' joint optimization, with its shared start/goal.
+    """
+    Vectorized cost of the authors' joint optimization, with its shared start/goal.
 
     Rollouts without forcing term from demo 2's start to its goal on arange(0, 1.25 max tau,
     dt); for each demo the forcing-target term mean |(tau^2 ydd + k (y - g_hat) + d tau yd)/v|
@@ -209,7 +210,7 @@ def _row(name: str, per_run: List[List[Dict[str, float]]], **extra) -> dict:
 
 
 def run_table2(datasets: str, settings: Table2Settings = Table2Settings()) -> List[dict]:
-    """The rows of Table II (plus the recorded-interpolation column)."""
+    """Return the rows of Table II (plus the recorded-interpolation column)."""
     batches = [load_batch(datasets, b) for b in settings.batches]
     rows = []
     for formulation in (Formulation.IJS, Formulation.KUL):
@@ -275,7 +276,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser('table2', help="Table II: parametric DMPs on coathanger23",
+    p = sub.add_parser('table2', help='Table II: parametric DMPs on coathanger23',
                        description=__doc__.split('\n\n')[0])
     p.add_argument('--datasets', default='../shared/datasets',
                    help='folder holding coathanger23/ (default: %(default)s)')
@@ -291,7 +292,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "as in the authors' code, each demo its own, or both rows (default)")
     p.add_argument('--n-updates', type=int, default=50, help='PI^BB updates (default 50)')
     p.add_argument('--forcing-fit', choices=[f.value for f in ForcingFit], default='quotient',
-                   help="quotient: LS on F/v as the authors; gated: LS on v Psi w = F")
+                   help='quotient: LS on F/v as the authors; gated: LS on v Psi w = F')
     p.add_argument('--endpoints', choices=[e.value for e in Endpoints], default='mean',
-                   help="generated start/goal/tau: mean of the demos (authors) or regressed")
+                   help='generated start/goal/tau: mean of the demos (authors) or regressed')
     p.set_defaults(run=run)

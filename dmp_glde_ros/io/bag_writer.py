@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Writing rosbag2 recordings with rosbags: `BagRecorder`.
+"""
+Writing rosbag2 recordings with rosbags: `BagRecorder`.
 
 Used to make the sample bags and test bags, and by the trainer to record live
 demonstrations. It accepts already-serialized CDR bytes, rosbags message objects, or rclpy
@@ -30,33 +31,38 @@ half-written bag at the requested path.
 from __future__ import annotations
 
 import os
-import shutil
 from pathlib import Path
+import shutil
 from typing import Any, Dict
 
-from rosbags.rosbag2 import StoragePlugin, Writer
-
 from msg_adapters.typestore import jazzy_typestore, normalize_msgtype, rclpy_msgtype, to_rosbags
+from rosbags.rosbag2 import StoragePlugin, Writer
 
 STORAGES = {'sqlite3': StoragePlugin.SQLITE3, 'mcap': StoragePlugin.MCAP}
 COMPRESSIONS = ('none', 'file', 'message')
 
 
 class BagRecorder:
-    """Write messages of declared topics into a new rosbag2 bag.
+    """
+    Write messages of declared topics into a new rosbag2 bag.
 
     Parameters
     ----------
-    path : bag directory to create; must not exist.
-    storage : ``'sqlite3'`` or ``'mcap'``.
-    compression : ``'none'``, ``'file'`` or ``'message'`` (zstd).
-    version : metadata version, 8 or 9 (Jazzy writes 9).
+    path
+        bag directory to create; must not exist.
+    storage
+        ``'sqlite3'`` or ``'mcap'``.
+    compression
+        ``'none'``, ``'file'`` or ``'message'`` (zstd).
+    version
+        metadata version, 8 or 9 (Jazzy writes 9).
 
     Examples
     --------
     >>> with BagRecorder('demo_bag', 'mcap') as bag:          # doctest: +SKIP
     ...     bag.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
     ...     bag.write('/joint_states', stamp_ns, msg)
+
     """
 
     def __init__(self, path: str | os.PathLike, storage: str = 'sqlite3',
@@ -92,8 +98,8 @@ class BagRecorder:
             raise ValueError(f'message type {msgtype!r} is not in the ROS 2 Jazzy typestore')
         if topic in self._connections:
             raise ValueError(f'topic {topic!r} already added')
-        self._connections[topic] = self._writer.add_connection(topic, msgtype,
-                                                                typestore=self.typestore)
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=self.typestore)
         self._types[topic] = msgtype
 
     def serialize(self, topic: str, message: Any) -> bytes | memoryview:
@@ -105,7 +111,8 @@ class BagRecorder:
         return self.typestore.serialize_cdr(message, self._types[topic])
 
     def write(self, topic: str, timestamp_ns: int, message: Any) -> None:
-        """Append ``message`` to ``topic`` with receive time ``timestamp_ns``.
+        """
+        Append ``message`` to ``topic`` with receive time ``timestamp_ns``.
 
         ``message`` is CDR bytes, a rosbags message object or an rclpy message.
         """

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Reading demonstrations from rosbag2 recordings with rosbags (no rclpy needed).
+"""
+Reading demonstrations from rosbag2 recordings with rosbags (no rclpy needed).
 
 Storage: sqlite3 and mcap, bag directories (including bags split over several files and
 the metadata versions Humble and Jazzy write, zstd-compressed where rosbags reads it) or a
@@ -37,14 +38,13 @@ import os
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Sequence
 
-import numpy as np
-
 from msg_adapters.joint_state import JointStateCdrDecoder
 from msg_adapters.joint_trajectory import joint_trajectory_to_arrays
 from msg_adapters.pose import pose_stamped_to_arrays
 from msg_adapters.stamps import stamp_to_ns
 from msg_adapters.tf import TfChainSampler
 from msg_adapters.typestore import jazzy_typestore
+import numpy as np
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
@@ -57,7 +57,8 @@ BAG_SUFFIXES = ('.db3', '.mcap')
 
 @dataclass(frozen=True)
 class RecordedStream:
-    """Raw samples of one demonstration topic, in bag order.
+    """
+    Raw samples of one demonstration topic, in bag order.
 
     Attributes
     ----------
@@ -70,6 +71,7 @@ class RecordedStream:
     time_base : ``'header'`` or ``'receive'``, the one actually used.
     origin_ns : absolute time of ``times == 0`` in the chosen time base, ns.
     n_skipped : messages that carried none of the selected joints.
+
     """
 
     topic: str
@@ -85,8 +87,11 @@ class RecordedStream:
 
 
 def is_bag_path(path: str | os.PathLike) -> bool:
-    """Whether ``path`` looks like a bag: a directory with metadata.yaml or storage files,
-    or a ``.db3``/``.mcap`` file."""
+    """
+    Whether ``path`` looks like a bag.
+
+    A directory with metadata.yaml or storage files, or a ``.db3``/``.mcap`` file.
+    """
     p = Path(path)
     if p.is_dir():
         return (p / 'metadata.yaml').exists() or any(
@@ -96,13 +101,15 @@ def is_bag_path(path: str | os.PathLike) -> bool:
 
 @contextmanager
 def open_bag(path: str | os.PathLike) -> Iterator[object]:
-    """An open ``rosbags.rosbag2.Reader`` for ``path``; storage errors become ValueError.
+    """
+    Return an open ``rosbags.rosbag2.Reader`` for ``path``; storage errors become ValueError.
 
     Raises
     ------
     ValueError
         If the path is missing, not a bag, or the bag is unreadable (truncated, corrupted,
         unsupported version or compression).
+
     """
     from rosbags.rosbag2 import Reader
 
@@ -139,7 +146,7 @@ def list_topics(path: str | os.PathLike) -> Dict[str, str]:
 
 
 def _messages(reader, connections, path) -> Iterator[tuple]:
-    """(connection, receive ns, raw bytes) with storage errors turned into ValueError."""
+    """Return (connection, receive ns, raw bytes) with storage errors turned into ValueError."""
     try:
         yield from reader.messages(connections=connections)
     except Exception as exc:
@@ -161,16 +168,23 @@ def read_streams(path: str | os.PathLike, topic: str, *,
                  joint_names: Optional[Sequence[str]] = None,
                  parent_frame: Optional[str] = None, child_frame: Optional[str] = None,
                  time_base: str = 'header') -> List[RecordedStream]:
-    """Raw demonstration samples of ``topic`` in the bag at ``path``.
+    """
+    Raw demonstration samples of ``topic`` in the bag at ``path``.
 
     Parameters
     ----------
-    topic : a JointState, PoseStamped, TFMessage (``/tf``; ``/tf_static`` is read along)
+    path
+        bag directory or ``.db3``/``.mcap`` file.
+    topic
+        a JointState, PoseStamped, TFMessage (``/tf``; ``/tf_static`` is read along)
         or JointTrajectory topic.
-    joint_names : joints to keep, in this order (JointState, JointTrajectory); default all,
+    joint_names
+        joints to keep, in this order (JointState, JointTrajectory); default all,
         in the order of the first message.
-    parent_frame, child_frame : the frame pair to extract from TF (required for TF).
-    time_base : ``'header'`` stamps (falls back to receive time when a stamp is zero) or
+    parent_frame, child_frame
+        the frame pair to extract from TF (required for TF).
+    time_base
+        ``'header'`` stamps (falls back to receive time when a stamp is zero) or
         ``'receive'`` (bag time).
 
     Returns
@@ -183,6 +197,7 @@ def read_streams(path: str | os.PathLike, topic: str, *,
     ValueError
         Unreadable bag, absent topic (the message lists the topics present), unsupported
         type, missing TF frame options, missing joint or frame, empty topic.
+
     """
     if time_base not in TIME_BASES:
         raise ValueError(f'time_base must be one of {TIME_BASES}, got {time_base!r}')

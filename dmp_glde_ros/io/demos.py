@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Where demonstrations come from: dataset text files or rosbag2 recordings.
+"""
+Where demonstrations come from: dataset text files or rosbag2 recordings.
 
 A bag (directory, ``.db3`` or ``.mcap``) is read with `dmp_glde_ros.io.bags`, cleaned and
 segmented with `dmp_glde_ros.core.preprocessing`; a text file is one demonstration in the
@@ -35,8 +36,8 @@ import os
 from typing import Any, Dict, List, Mapping, Sequence, Tuple
 
 from dmp_glde_ros.core.model_io import Space
-from dmp_glde_ros.core.preprocessing import (CleaningOptions, CleaningReport, Segment,
-                                             SegmentationOptions, clean, find_segments, split)
+from dmp_glde_ros.core.preprocessing import (clean, CleaningOptions, CleaningReport, find_segments,
+                                             Segment, SegmentationOptions, split)
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.bags import (is_bag_path, JOINT_STATE, JOINT_TRAJECTORY, list_topics,
                                   read_streams, SUPPORTED_TYPES, TIME_BASES)
@@ -48,7 +49,8 @@ NON_FINITE = ('drop', 'reject')
 
 @dataclass(frozen=True)
 class DemoOptions:
-    """How demonstrations are selected, cleaned and segmented; the defaults live here.
+    """
+    How demonstrations are selected, cleaned and segmented; the defaults live here.
 
     Empty strings and tuples mean "not given"; the cleaning and segmentation defaults are
     those of `CleaningOptions` and `SegmentationOptions`.
@@ -77,6 +79,7 @@ class DemoOptions:
     ValueError
         Naming the field, for an unknown time base or non-finite policy, a negative segment
         index, a window that is not a (start, end) pair, or only one of the two TF frames.
+
     """
 
     topic: str = ''
@@ -114,7 +117,8 @@ class DemoOptions:
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> 'DemoOptions':
-        """Build from flat values such as the trainer's parameters (unknown keys ignored).
+        """
+        Build from flat values such as the trainer's parameters (unknown keys ignored).
 
         ``windows`` is flat there, ``[t0, t1, t0, t1, ...]``.
 
@@ -122,6 +126,7 @@ class DemoOptions:
         ------
         ValueError
             If ``windows`` has an odd number of values, or as the constructor.
+
         """
         names = {f.name for f in fields(cls)}
         kwargs = {k: v for k, v in values.items() if k in names}
@@ -131,12 +136,12 @@ class DemoOptions:
         return cls(windows=tuple(zip(flat[0::2], flat[1::2])), **kwargs)
 
     def cleaning(self) -> CleaningOptions:
-        """The core's cleaning options."""
+        """Return the core's cleaning options."""
         return CleaningOptions(dt=self.dt, cutoff_hz=self.cutoff_hz or None,
                                non_finite=self.non_finite)
 
     def segmentation(self) -> SegmentationOptions:
-        """The core's segmentation options."""
+        """Return the core's segmentation options."""
         return SegmentationOptions(rest_speed=self.rest_speed or None, min_rest=self.min_rest,
                                    min_duration=self.min_duration, windows=self.windows,
                                    trim=self.trim)
@@ -144,7 +149,8 @@ class DemoOptions:
 
 @dataclass(frozen=True)
 class BagDemonstrations:
-    """What a bag yields: the cleaned recording(s), the segments found and the reports.
+    """
+    What a bag yields: the cleaned recording(s), the segments found and the reports.
 
     ``recordings[k]`` is on the time axis of the topic's first sample (t = 0); each segment
     indexes into the recording of the same position in ``owners``.
@@ -159,7 +165,7 @@ class BagDemonstrations:
     time_base: str
 
     def trajectories(self) -> List[Trajectory]:
-        """The segmented demonstrations, each with times starting at 0."""
+        """Return the segmented demonstrations, each with times starting at 0."""
         out = []
         for seg, k in zip(self.segments, self.owners):
             out.extend(t.with_times_from_zero() for t in split(self.recordings[k], [seg]))
@@ -181,7 +187,8 @@ def _pick_topic(path: str, topic: str) -> str:
 
 def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
                             ) -> BagDemonstrations:
-    """Read, clean and segment the demonstrations of a bag as ``options`` says.
+    """
+    Read, clean and segment the demonstrations of a bag as ``options`` says.
 
     ``options.segments`` is not applied here: every demonstration found is returned.
 
@@ -189,6 +196,7 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
     ------
     ValueError
         For every problem with the bag or the options, with one sentence naming it.
+
     """
     cleaning, segmentation = options.cleaning(), options.segmentation()
     topic = _pick_topic(path, options.topic)
@@ -222,7 +230,8 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
 
 
 def load_demonstrations(path: str, options: DemoOptions = DemoOptions()) -> List[Trajectory]:
-    """Demonstrations from ``path``, a bag or a text file.
+    """
+    Demonstrations from ``path``, a bag or a text file.
 
     A rosbag2 bag (directory, .db3 or .mcap) gives all its segmented demonstrations, or only
     those of ``options.segments``; a text file in the datasets' format gives one.
@@ -231,6 +240,7 @@ def load_demonstrations(path: str, options: DemoOptions = DemoOptions()) -> List
     ------
     ValueError
         With one sentence naming the problem.
+
     """
     if not os.path.exists(path):
         raise ValueError(f'{path!r} does not exist')
@@ -263,13 +273,15 @@ def _space(msgtype: str) -> Space:
 
 def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
               ) -> Demonstrations:
-    """Read, clean and segment every bag; keep ``options.segments`` (counted over all bags).
+    """
+    Read, clean and segment every bag; keep ``options.segments`` (counted over all bags).
 
     Raises
     ------
     ValueError
         If there is no bag, a bag is unusable (the message names bag and problem), bags
         disagree on dimensions or space, or a segment index is out of range.
+
     """
     if not bag_paths:
         raise ValueError('bag_paths is empty; give at least one bag to train from')

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The trainer's pipeline without ROS: bags -> demonstrations -> LDS fit -> forcing term -> Model.
+"""
+The trainer's pipeline without ROS: bags -> demonstrations -> LDS fit -> forcing term -> Model.
 
 `TrainingConfig` holds everything one training run needs (the trainer node builds it from its
 parameters with `TrainingConfig.from_mapping`): the bags, how to read them (`DemoOptions`),
@@ -42,8 +43,6 @@ from dataclasses import dataclass, field, fields, replace
 import os
 from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple
 
-import numpy as np
-
 from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
 from dmp_glde_ros.core.forcing import DEFAULT_N_BASIS
@@ -52,6 +51,7 @@ from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, opti
 from dmp_glde_ros.core.model_io import Model, save, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
+import numpy as np
 
 COSTS = tuple(c.value for c in Cost)
 # Below this fraction of a dimension's range, start and goal count as equal (a movement
@@ -70,7 +70,8 @@ def _known(cls, values: Mapping[str, Any]) -> Dict[str, Any]:
 
 @dataclass(frozen=True)
 class ParametricOptions:
-    """A parametric training run's task parameters and GP (field meanings: the trainer's).
+    """
+    A parametric training run's task parameters and GP (field meanings: the trainer's).
 
     ``task_parameters`` is flat, ``task_parameter_size`` values per demonstration in training
     order; ``task_parameter_rule`` computes them from each demonstration instead (exactly one
@@ -91,7 +92,8 @@ class ParametricOptions:
 
 @dataclass(frozen=True)
 class TrainingConfig:
-    """One training run. Field meanings are those of the trainer node's parameters.
+    """
+    One training run. Field meanings are those of the trainer node's parameters.
 
     ``goal_cost_weight`` < 0 means "the chosen cost's own default weight". The defaults
     ``forcing_targets`` with u = 1e4 were measured with ``bench/bench_trainer_cost_default.py``
@@ -129,7 +131,8 @@ class TrainingConfig:
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> 'TrainingConfig':
-        """Build from flat values such as the node's parameters (unknown keys are ignored).
+        """
+        Build from flat values such as the node's parameters (unknown keys are ignored).
 
         The `DemoOptions` fields are read from the same mapping, and ``parametric`` (a bool
         there) selects whether the `ParametricOptions` fields are.
@@ -138,6 +141,7 @@ class TrainingConfig:
         ------
         ValueError
             Naming the first bad field, or if ``bag_paths`` or ``model_path`` is missing.
+
         """
         kwargs = _known(cls, values)
         if 'bag_paths' not in kwargs or 'model_path' not in kwargs:
@@ -148,7 +152,7 @@ class TrainingConfig:
         return cls(**kwargs)
 
     def settings(self) -> OptimizationSettings:
-        """The LDS optimizer's settings."""
+        """Return the LDS optimizer's settings."""
         weight = None if self.goal_cost_weight < 0 else float(self.goal_cost_weight)
         return OptimizationSettings(cost=Cost(self.cost), goal_weight=weight,
                                     n_updates=self.n_updates, n_samples=self.n_samples,
@@ -164,7 +168,8 @@ def common_endpoints(demos: Sequence[Trajectory]) -> Tuple[np.ndarray, np.ndarra
 
 
 def scale_to(demo: Trajectory, start: np.ndarray, goal: np.ndarray) -> Trajectory:
-    """``demo`` mapped per dimension affinely so that it runs from ``start`` to ``goal``.
+    """
+    ``demo`` mapped per dimension affinely so that it runs from ``start`` to ``goal``.
 
     y' = start + a (y - y0) with a = (goal - start) / (g - y0); velocities and accelerations
     scale by a. Where either amplitude is below `SCALING_MIN_AMPLITUDE` of the dimension's
@@ -199,7 +204,8 @@ def _mean_quaternion(quats: Sequence[np.ndarray]) -> Optional[np.ndarray]:
 
 @dataclass(frozen=True)
 class TrainingResult:
-    """A trained model with what the report and the service reply need.
+    """
+    A trained model with what the report and the service reply need.
 
     ``baseline`` is the model with the default LDS parameters and its own fitted forcing
     term (what "before LDS optimization" means in the report).
@@ -241,7 +247,8 @@ def _fit(formulation: Formulation, lds: LdsParameters, demos: Sequence[Trajector
 def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Space.GENERIC,
           sources: Sequence[Dict[str, Any]] = (), progress: Optional[Progress] = None
           ) -> TrainingResult:
-    """Two-phase training on ``demos`` (evenly sampled, all of the same dimensions).
+    """
+    Two-phase training on ``demos`` (evenly sampled, all of the same dimensions).
 
     Phase 1 optimizes the LDS parameters on the sum of the per-demonstration costs (skipped
     when ``config.optimize_lds`` is false); phase 2 fits one forcing term to all demos
@@ -306,12 +313,14 @@ def _check_model_folder(config: TrainingConfig) -> None:
 
 
 def run(config: TrainingConfig, progress: Optional[Progress] = None) -> TrainingResult:
-    """Load the bags, train, write the model atomically and (optionally) the report PNG.
+    """
+    Load the bags, train, write the model atomically and (optionally) the report PNG.
 
     Raises
     ------
     ValueError
         For any problem with the configuration, the bags or the output path.
+
     """
     emit = progress or (lambda event: None)
     _check_model_folder(config)
@@ -327,7 +336,7 @@ def run(config: TrainingConfig, progress: Optional[Progress] = None) -> Training
 
 
 def report_path_for(model_path: str) -> str:
-    """The report PNG next to the model: ``model.json`` -> ``model.report.png``."""
+    """Return the report PNG next to the model: ``model.json`` -> ``model.report.png``."""
     root, _ = os.path.splitext(model_path)
     return root + '.report.png'
 
@@ -354,7 +363,8 @@ def train_parametric(formulation, demos: Sequence[Trajectory], task_parameters,
                      max_covariance: float = par.DEFAULT_MAX_COVARIANCE,
                      length_scale: float = par.DEFAULT_LENGTH_SCALE, noise: float = 0.0,
                      training: Optional[Dict[str, Any]] = None, **model_fields) -> Model:
-    """Train a parametric model in two phases and return it as a `Model`.
+    """
+    Train a parametric model in two phases and return it as a `Model`.
 
     The shared LDS parameters are optimized on all demonstrations (``settings``; None keeps
     the defaults), then `fit_parametric` fits one forcing term per demonstration and the GP;
@@ -365,6 +375,7 @@ def train_parametric(formulation, demos: Sequence[Trajectory], task_parameters,
     ------
     ValueError
         With fewer than 2 demonstrations, or as `fit_parametric`.
+
     """
     formulation = Formulation.parse(formulation)
     if len(demos) < 2:
@@ -383,7 +394,8 @@ def train_parametric(formulation, demos: Sequence[Trajectory], task_parameters,
 
 
 def run_parametric(config: TrainingConfig, progress: Optional[Progress] = None) -> Model:
-    """Load the bags, train a parametric model (``config.parametric``), write it atomically.
+    """
+    Load the bags, train a parametric model (``config.parametric``), write it atomically.
 
     ``progress`` receives the same optimizer events as in `run`.
 
@@ -392,6 +404,7 @@ def run_parametric(config: TrainingConfig, progress: Optional[Progress] = None) 
     ValueError
         If ``config.parametric`` is None, or for any problem with the configuration, the
         bags, the task parameters or the output path.
+
     """
     options = config.parametric
     if options is None:

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The demo's ROS graph: trainer, executor and a client node in one process, on sample bags.
+"""
+The demo's ROS graph: trainer, executor and a client node in one process, on sample bags.
 
 `run_demo` (the command is ``python -m dmp_glde_ros.cli.demo``, what ``bash .ci/demo`` runs):
 
@@ -41,6 +42,12 @@ import threading
 import time
 from typing import List, Tuple
 
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.nodes import executor_params, qos, trainer_params
+from dmp_glde_ros.nodes.executor import ExecutorNode
+from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.report import demo_plot
 import numpy as np
 import rclpy
 from rclpy.context import Context
@@ -53,20 +60,14 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-from dmp_glde_ros.io.bag_writer import BagRecorder
-from dmp_glde_ros.nodes import executor_params, qos, trainer_params
-from dmp_glde_ros.nodes.executor import ExecutorNode
-from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC
-from dmp_glde_ros.nodes.trainer import TrainerNode
-from dmp_glde_ros.report import demo_plot
-
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_BAG = REPO / 'bags' / 'joint_demos'
 
 
 @dataclass(frozen=True)
 class DemoSettings:
-    """What the demo runs on.
+    """
+    What the demo runs on.
 
     Attributes
     ----------
@@ -76,6 +77,7 @@ class DemoSettings:
     rate_hz : executor rate, Hz.
     goal_shift : how far the goal moves half way, rad.
     plot : write demo.png (needs matplotlib).
+
     """
 
     bag: str = str(DEFAULT_BAG)
@@ -87,7 +89,8 @@ class DemoSettings:
 
 
 def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
-    """Run the pipeline; return the summary (also written to ``out/summary.json``).
+    """
+    Run the pipeline; return the summary (also written to ``out/summary.json``).
 
     Raises
     ------
@@ -95,6 +98,7 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
         For user errors (a missing bag).
     RuntimeError
         If a service fails or does not reply, or the movement does not end in time.
+
     """
     segments = list(settings.segments)
     bag = Path(settings.bag)
@@ -188,7 +192,8 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
         tau = model.dmp.tau
         time.sleep(0.5 * tau)
         shift = np.zeros(model.dmp.n_dims)
-        shift[: min(3, shift.size)] = [settings.goal_shift, -settings.goal_shift, settings.goal_shift][
+        moves = [settings.goal_shift, -settings.goal_shift, settings.goal_shift]
+        shift[: min(3, shift.size)] = moves[
             : min(3, shift.size)]
         new_goal = model.dmp.goal + shift
         goal_pub.publish(JointState(name=list(model.names),

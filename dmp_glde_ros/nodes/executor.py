@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The executor node: plays a trained DMP at a fixed rate, towards a goal that may move.
+"""
+The executor node: plays a trained DMP at a fixed rate, towards a goal that may move.
 
 ``~/execute`` starts a movement from the robot's current state (``state_topic``) towards the
 current goal (``goal_topic``, else the model's); a wall timer at ``rate_hz`` advances the
@@ -33,24 +34,23 @@ from __future__ import annotations
 
 import sys
 
-import rclpy
-from rclpy.executors import MultiThreadedExecutor
-from rclpy.executors import SingleThreadedExecutor
-
 from dmp_glde_ros.nodes.executor_loop import ExecutorNode
 from dmp_glde_ros.nodes.executor_params import EXECUTOR_TYPES, SCHEMA
 from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
+from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 
 __all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor']
 
 
 def make_executor(kind: str, context=None):
-    """The rclpy executor named by the ``executor_type`` parameter.
+    """
+    Return the rclpy executor named by the ``executor_type`` parameter.
 
     Raises
     ------
     ValueError
         For an unknown kind.
+
     """
     if kind == 'single_threaded':
         return SingleThreadedExecutor(context=context)

@@ -22,14 +22,25 @@
 """`ExecutorNode`: parameters, model handling, services, the tick. See ``executor.py``."""
 from __future__ import annotations
 
+# Every message type a callback may touch is imported here, with the node, never in a callback:
+# a first import inside the tick, a goal or a state callback stalls the control loop.
 import math
 import time
 from typing import Any, Dict, Optional
 
-# Every message type a callback may touch is imported with the node, never in a callback:
-# a first import inside the tick, a goal or a state callback stalls the control loop.
 from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.stamps)
+from dmp_glde_ros.core import model_io, parametric
+from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
+from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower
+from dmp_glde_ros.nodes import params, qos
+from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
+from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
+                                                POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
 from geometry_msgs.msg import PoseStamped
+from msg_adapters.joint_state import JointStateSelector
+from msg_adapters.setpoints import (joint_goal, JointSetpointBuilder, pose_goal,
+                                    PoseSetpointBuilder, TrajectorySerializer)
 from nav_msgs.msg import Path
 import numpy as np
 from rclpy.clock import Clock, ClockType
@@ -39,26 +50,16 @@ from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-from dmp_glde_ros.core import model_io, parametric
-from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
-from dmp_glde_ros.core.model_io import Model, Space
-from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower
-from dmp_glde_ros.nodes import params, qos
-from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
-from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
-                                               POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
-from msg_adapters.joint_state import JointStateSelector
-from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder,
-                                    TrajectorySerializer)
-from msg_adapters.setpoints import joint_goal, pose_goal
 
 class ExecutorNode(ExecutorOutputs, Node):
-    """Plays DMP models; see the module docstring of ``executor.py`` for the interface.
+    """
+    Plays DMP models; see the module docstring of ``executor.py`` for the interface.
 
     Raises
     ------
     ValueError
         At construction, for invalid parameters (the caller logs it and exits non-zero).
+
     """
 
     def __init__(self, node_name: str = 'executor', **kwargs) -> None:

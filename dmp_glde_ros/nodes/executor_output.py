@@ -19,22 +19,25 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""What the executor node publishes besides its state machine: setpoints, holds, plans, the
-preview and ~/status (a mixin of `ExecutorNode`, which owns every attribute used here)."""
+"""
+What the executor node publishes besides its state machine.
+
+Setpoints, holds, plans, the preview and ~/status (a mixin of `ExecutorNode`, which owns every
+attribute used here).
+"""
 from __future__ import annotations
 
 import json
 import time
 from typing import Any, Dict
 
+from dmp_glde_ros.nodes import qos
+from msg_adapters.joint_trajectory import build_joint_trajectory
+from msg_adapters.setpoints import build_path
 from nav_msgs.msg import Path
 import numpy as np
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
-
-from dmp_glde_ros.nodes import qos
-from msg_adapters.joint_trajectory import build_joint_trajectory
-from msg_adapters.setpoints import build_path
 
 
 class ExecutorOutputs:
@@ -68,9 +71,12 @@ class ExecutorOutputs:
         return pub
 
     def _ros_time_of_step(self, step_index: int) -> int:
-        """ROS time (ns) at which step ``step_index`` of the schedule was due: the stamp of a
-        plan whose t = 0 is that step's state, so a controller that receives it late still
-        plays it on time (joint_trajectory_controller starts a trajectory at header.stamp)."""
+        """
+        ROS time (ns) at which step ``step_index`` of the schedule was due.
+
+        The stamp of a plan whose t = 0 is that step's state, so a controller that receives it late
+        still plays it on time (joint_trajectory_controller starts a trajectory at header.stamp).
+        """
         now_ros = self.get_clock().now().nanoseconds
         late = time.monotonic_ns() - (self.schedule.t0_ns
                                       + step_index * self.schedule.period_ns)
@@ -88,8 +94,12 @@ class ExecutorOutputs:
                 self._plan_writer.serialize(0, times, y, yd, ydd))
 
     def _publish_plan(self, plan, stamp_ns: int) -> None:
-        """Publish ``plan`` (from `OnlineStepper.plan`) as one JointTrajectory whose t = 0
-        is the stepper's current state, stamped ``stamp_ns`` (ROS time of that state)."""
+        """
+        Publish ``plan`` (from `OnlineStepper.plan`) as one JointTrajectory.
+
+        Its t = 0 is the stepper's current state, stamped ``stamp_ns`` (ROS time of that
+        state).
+        """
         times, y, yd, ydd, prog = plan
         y, yd, ydd, _ = self._limits.check_plan(y, yd, ydd, self.period)
         # The plan ends (practically) at rest; say so exactly: joint_trajectory_controller at
@@ -101,7 +111,7 @@ class ExecutorOutputs:
             stamp_ns, times - self.stepper.time, y, yd, ydd))
 
     def status(self) -> Dict[str, Any]:
-        """What ~/status publishes, as a dict."""
+        """Return what ~/status publishes, as a dict."""
         out: Dict[str, Any] = {'state': self.state, 'message': self.message,
                                'model': self.model_source, 'output_kind': self._kind,
                                'rate_hz': 1.0 / self.period,

@@ -57,7 +57,7 @@ SCHEMA = (
               'the current setpoint, s; 0: two control periods', 0.0, 60.0),
     ParamSpec('state_warn_age', Kind.DOUBLE, 1.0, '~/execute while idle starts from the '
               'latest robot state, with a warning if it is older than this, s', 0.0, 3600.0),
-    ParamSpec('frame_id', Kind.STRING, '', "frame of Cartesian setpoints and goals; empty: "
+    ParamSpec('frame_id', Kind.STRING, '', 'frame of Cartesian setpoints and goals; empty: '
               "the model's", read_only=True),
     ParamSpec('time_scale', Kind.DOUBLE, 1.0, 'multiplies the model duration tau (2: twice '
               'as slow)', 0.05, 20.0),

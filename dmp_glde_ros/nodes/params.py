@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""One declarative parameter schema per node, in the spirit of generate_parameter_library.
+"""
+One declarative parameter schema per node, in the spirit of generate_parameter_library.
 
 A node lists its parameters once as ``ParamSpec``s; ``declare(node, schema)`` declares them
 with descriptions and ranges, ``read(node, schema)`` returns validated values as a dict, and
@@ -33,8 +34,8 @@ import enum
 import math
 from typing import Any, Dict, Iterable, Optional, Sequence, Tuple
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rcl_interfaces.msg import SetParametersResult
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -54,7 +55,8 @@ class Kind(enum.Enum):
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One parameter: name, type, default, description and constraints.
+    """
+    One parameter: name, type, default, description and constraints.
 
     ``minimum``/``maximum`` bound numbers (and every element of numeric arrays);
     ``choices`` restricts strings; ``read_only`` parameters can only be set at start-up.
@@ -85,12 +87,14 @@ class ParamSpec:
         return desc
 
     def check(self, value: Any) -> Any:
-        """Return ``value`` converted to this parameter's Python type.
+        """
+        Return ``value`` converted to this parameter's Python type.
 
         Raises
         ------
         ValueError
             Naming the parameter and the bad value.
+
         """
         name = self.name
         kind = self.kind
@@ -138,7 +142,8 @@ class ParamSpec:
 
 
 def declare(node: Node, schema: Sequence[ParamSpec]) -> None:
-    """Declare every parameter of ``schema`` on ``node`` (overrides from --params-file apply).
+    """
+    Declare every parameter of ``schema`` on ``node`` (overrides from --params-file apply).
 
     Overrides that name no parameter of the schema (a typo in a params file) are logged as a
     warning rather than silently ignored.
@@ -164,12 +169,14 @@ def declare(node: Node, schema: Sequence[ParamSpec]) -> None:
 
 
 def read(node: Node, schema: Iterable[ParamSpec]) -> Dict[str, Any]:
-    """Current values of ``schema``'s parameters, validated.
+    """
+    Return current values of ``schema``'s parameters, validated.
 
     Raises
     ------
     ValueError
         Naming the first invalid parameter.
+
     """
     values = {}
     for spec in schema:
@@ -200,7 +207,8 @@ def install_validation(node: Node, schema: Sequence[ParamSpec]) -> None:
 
 
 def schema_table(schema: Sequence[ParamSpec]) -> str:
-    """The schema as the README's markdown table, one row per parameter.
+    """
+    Return the schema as the README's markdown table, one row per parameter.
 
     The ``runtime`` column says whether ``ros2 param set`` can change the parameter while
     the node runs (``no`` for ``read_only`` ones, which are set at start-up only).

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The one way our nodes start and stop (the ros2/demos pattern, shared by every executable).
+"""
+The one way our nodes start and stop (the ros2/demos pattern, shared by every executable).
 
 ``rclpy.init`` (a params file that is not valid YAML fails here), build the node, spin,
 leave quietly on Ctrl-C or an external shutdown, and always destroy the node and shut rclpy
@@ -40,7 +41,8 @@ SPIN_SLICE_S = 0.5
 
 
 def spin_until_shutdown(executor, context=None, slice_s: float = SPIN_SLICE_S) -> None:
-    """Spin ``executor`` until its context shuts down, in waits of at most ``slice_s``.
+    """
+    Spin ``executor`` until its context shuts down, in waits of at most ``slice_s``.
 
     ``Executor.spin()`` waits without a timeout, and a SIGTERM that shuts the context down
     while a ``MultiThreadedExecutor`` is inside that wait was missed now and then (the
@@ -63,13 +65,20 @@ def spin_until_shutdown(executor, context=None, slice_s: float = SPIN_SLICE_S) -
 
 def run_node(name: str, make_node: Callable[[], Node],
              spin: Callable[[Node], None], args: Optional[List[str]] = None) -> int:
-    """Run one node until shutdown; return the process exit code (0, or 1 on a config error).
+    """
+    Run one node until shutdown; return the process exit code (0, or 1 on a config error).
 
     Parameters
     ----------
-    name : logger name for errors raised before the node exists
-    make_node : builds the node (after rclpy.init); raises a CONFIG_ERRORS on bad parameters
-    spin : spins the node until shutdown (chooses the executor)
+    name
+        logger name for errors raised before the node exists
+    make_node
+        builds the node (after rclpy.init); raises a CONFIG_ERRORS on bad parameters
+    args
+        command-line arguments for ``rclpy.init`` (default: ``sys.argv``).
+    spin
+        spins the node until shutdown (chooses the executor)
+
     """
     logger = rclpy.logging.get_logger(name)
     try:

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The ``trainer`` node: train DMPs from rosbag2 recordings through a service.
+"""
+The ``trainer`` node: train DMPs from rosbag2 recordings through a service.
 
 Services (``std_srvs/Trigger``):
     ``~/train``         train on the configured bags (plus the ones recorded live); the reply
@@ -47,15 +48,6 @@ import time
 import traceback
 from typing import Any, Dict, List, Optional
 
-import rclpy
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import String
-from std_srvs.srv import Trigger
-
 from dmp_glde_ros.core import parametric
 from dmp_glde_ros.core.model_io import dumps, Model
 from dmp_glde_ros.io import training_job
@@ -65,10 +57,18 @@ from dmp_glde_ros.nodes import params
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
 from dmp_glde_ros.nodes.trainer_params import SCHEMA
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 NODE_NAME = 'trainer'
 RECORDABLE_TYPES = ('sensor_msgs/msg/JointState', 'geometry_msgs/msg/PoseStamped',
                     'tf2_msgs/msg/TFMessage', 'trajectory_msgs/msg/JointTrajectory')
+
 
 @dataclass(frozen=True)
 class TrainedParametric:
@@ -78,7 +78,7 @@ class TrainedParametric:
     message: str
 
     def summary(self) -> str:
-        """The reply's one line."""
+        """Return the reply's one line."""
         return self.message
 
 
@@ -88,7 +88,8 @@ def _message_class(msgtype: str):
 
 
 class _Recording:
-    """One live recording: raw-CDR subscriptions feeding a `BagRecorder` on its own thread.
+    """
+    One live recording: raw-CDR subscriptions feeding a `BagRecorder` on its own thread.
 
     sqlite3 connections may only be used by the thread that opened them, and the executor
     runs callbacks on any of its threads, so one writer thread owns the bag.
@@ -157,12 +158,14 @@ class _Recording:
 
 
 class TrainerNode(Node):
-    """Trains a model on ``~/train``; see the module docstring.
+    """
+    Trains a model on ``~/train``; see the module docstring.
 
     Raises
     ------
     ValueError
         From the constructor, if the parameters (e.g. from --params-file) are invalid.
+
     """
 
     def __init__(self, **kwargs: Any) -> None:

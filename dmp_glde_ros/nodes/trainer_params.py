@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The trainer node's parameters: one schema, declared, validated and documented from here.
+"""
+The trainer node's parameters: one schema, declared, validated and documented from here.
 
 The defaults of the demonstration, optimization and parametric parameters are those of
 `DemoOptions`, `TrainingConfig` and `ParametricOptions` (`dmp_glde_ros.io`), so that the node,
@@ -49,68 +50,90 @@ SCHEMA = (
               'to train from; ~/record_stop appends the bag it recorded'),
     ParamSpec('topic', Kind.STRING, _DEMO.topic, 'demonstration topic (empty: the only '
               'demonstration topic of each bag); also the topic ~/record_start records'),
-    ParamSpec('joint_names', Kind.STRING_ARRAY, list(_DEMO.joint_names), 'JointState/JointTrajectory: joints to '
+    ParamSpec('joint_names', Kind.STRING_ARRAY, list(_DEMO.joint_names),
+              'JointState/JointTrajectory: joints to '
               'use, in this order (empty: all, in the order of the first message)'),
-    ParamSpec('parent_frame', Kind.STRING, _DEMO.parent_frame, '/tf: frame the demonstrated pose is '
+    ParamSpec('parent_frame', Kind.STRING, _DEMO.parent_frame,
+              '/tf: frame the demonstrated pose is '
               'expressed in'),
-    ParamSpec('child_frame', Kind.STRING, _DEMO.child_frame, '/tf: frame whose pose is demonstrated'),
+    ParamSpec('child_frame', Kind.STRING, _DEMO.child_frame,
+              '/tf: frame whose pose is demonstrated'),
     ParamSpec('time_base', Kind.STRING, _DEMO.time_base, 'header stamps (receive time where zero) '
               'or bag receive time', choices=TIME_BASES),
     ParamSpec('dt', Kind.DOUBLE, _DEMO.dt, 'resampling step, s', minimum=1e-4, maximum=1.0),
     ParamSpec('cutoff_hz', Kind.DOUBLE, _DEMO.cutoff_hz, 'low-pass cutoff (Butterworth 3rd order, '
               'zero-phase), Hz; 0 turns filtering off', minimum=0.0),
-    ParamSpec('non_finite', Kind.STRING, _DEMO.non_finite, 'drop NaN/inf samples or refuse the bag',
+    ParamSpec('non_finite', Kind.STRING, _DEMO.non_finite,
+              'drop NaN/inf samples or refuse the bag',
               choices=NON_FINITE),
-    ParamSpec('rest_speed', Kind.DOUBLE, _DEMO.rest_speed, 'speed below which the demonstrator is at '
+    ParamSpec('rest_speed', Kind.DOUBLE, _DEMO.rest_speed,
+              'speed below which the demonstrator is at '
               'rest, rad/s or m/s (0: 5 % of the peak speed)', minimum=0.0),
     ParamSpec('min_rest', Kind.DOUBLE, _DEMO.min_rest, 'shortest rest that separates two '
               'demonstrations, s', minimum=1e-3),
-    ParamSpec('min_duration', Kind.DOUBLE, _DEMO.min_duration, 'ignore movements shorter than this, s',
+    ParamSpec('min_duration', Kind.DOUBLE, _DEMO.min_duration,
+              'ignore movements shorter than this, s',
               minimum=0.0),
-    ParamSpec('windows', Kind.DOUBLE_ARRAY, [t for w in _DEMO.windows for t in w], 'explicit demonstration windows '
+    ParamSpec('windows', Kind.DOUBLE_ARRAY, [t for w in _DEMO.windows for t in w],
+              'explicit demonstration windows '
               '[t0, t1, t0, t1, ...], s from the first sample, instead of rest detection'),
     ParamSpec('trim', Kind.BOOL, _DEMO.trim, 'cut the rest at both ends of each demonstration'),
-    ParamSpec('segments', Kind.INTEGER_ARRAY, list(_DEMO.segments), 'indices of the demonstrations to use, '
+    ParamSpec('segments', Kind.INTEGER_ARRAY, list(_DEMO.segments),
+              'indices of the demonstrations to use, '
               'counted over all bags in order (empty: all)', minimum=0),
     ParamSpec('formulation', Kind.STRING, _default('formulation').value, 'DMP formulation',
               choices=tuple(f.value for f in Formulation)),
-    ParamSpec('optimize_lds', Kind.BOOL, _default('optimize_lds'), 'optimize the LDS parameters (PI^BB) before '
+    ParamSpec('optimize_lds', Kind.BOOL, _default('optimize_lds'),
+              'optimize the LDS parameters (PI^BB) before '
               'fitting the forcing term'),
-    ParamSpec('decoupled', Kind.BOOL, _default('decoupled'), 'one LDS parameter set per dimension (false: '
+    ParamSpec('decoupled', Kind.BOOL, _default('decoupled'),
+              'one LDS parameter set per dimension (false: '
               'one shared set)'),
     ParamSpec('n_basis', Kind.INTEGER, _default('n_basis'), 'basis functions of the forcing term',
               minimum=1, maximum=200),
-    ParamSpec('n_updates', Kind.INTEGER, _default('n_updates'), 'PI^BB updates', minimum=1, maximum=1000),
-    ParamSpec('n_samples', Kind.INTEGER, _default('n_samples'), 'PI^BB samples per update', minimum=2,
+    ParamSpec('n_updates', Kind.INTEGER, _default('n_updates'), 'PI^BB updates', minimum=1,
+              maximum=1000),
+    ParamSpec('n_samples', Kind.INTEGER, _default('n_samples'), 'PI^BB samples per update',
+              minimum=2,
               maximum=1000),
     ParamSpec('cost', Kind.STRING, _default('cost'), 'LDS optimization cost',
               choices=COSTS),
-    ParamSpec('goal_cost_weight', Kind.DOUBLE, _default('goal_cost_weight'), 'weight u of the goal term (negative: '
+    ParamSpec('goal_cost_weight', Kind.DOUBLE, _default('goal_cost_weight'),
+              'weight u of the goal term (negative: '
               "the cost's own default, 1e4 for acceleration, 1000 for forcing_targets)",
               minimum=-1.0),
-    ParamSpec('seed', Kind.INTEGER, _default('seed'), 'optimizer seed (same seed, same model)', minimum=0,
+    ParamSpec('seed', Kind.INTEGER, _default('seed'), 'optimizer seed (same seed, same model)',
+              minimum=0,
               maximum=2 ** 31 - 1),
-    ParamSpec('forcing_scaling', Kind.BOOL, _default('forcing_scaling'), 'scale each demonstration to the mean '
+    ParamSpec('forcing_scaling', Kind.BOOL, _default('forcing_scaling'),
+              'scale each demonstration to the mean '
               'start and goal before fitting one forcing term to all of them'),
     ParamSpec('model_path', Kind.STRING, 'model.json', 'model file written (atomically) by '
               '~/train; the report PNG goes next to it'),
-    ParamSpec('report', Kind.BOOL, _default('report'), 'write the training report PNG (needs matplotlib)'),
+    ParamSpec('report', Kind.BOOL, _default('report'),
+              'write the training report PNG (needs matplotlib)'),
     ParamSpec('record_dir', Kind.STRING, '', 'folder for bags recorded by ~/record_start '
               "(empty: the model's folder)"),
     ParamSpec('record_storage', Kind.STRING, 'sqlite3', 'storage of recorded bags',
               choices=('sqlite3', 'mcap')),
     ParamSpec('parametric', Kind.BOOL, False, 'train a parametric model: shared LDS, one '
               'forcing term per demonstration, GP from task parameter to DMP'),
-    ParamSpec('task_parameters', Kind.DOUBLE_ARRAY, list(_PARAMETRIC.task_parameters), 'parametric: task_parameter_size '
+    ParamSpec('task_parameters', Kind.DOUBLE_ARRAY, list(_PARAMETRIC.task_parameters),
+              'parametric: task_parameter_size '
               'values per demonstration, in training order (or use task_parameter_rule)'),
-    ParamSpec('task_parameter_size', Kind.INTEGER, _PARAMETRIC.task_parameter_size, 'parametric: values per task parameter',
+    ParamSpec('task_parameter_size', Kind.INTEGER, _PARAMETRIC.task_parameter_size,
+              'parametric: values per task parameter',
               minimum=1, maximum=64),
-    ParamSpec('task_parameter_rule', Kind.STRING, _PARAMETRIC.task_parameter_rule, "parametric: compute each task parameter "
+    ParamSpec('task_parameter_rule', Kind.STRING, _PARAMETRIC.task_parameter_rule,
+              'parametric: compute each task parameter '
               "from its demonstration, e.g. 'x_at_max_z', 'goal_y' (instead of the list)"),
-    ParamSpec('gp_length_scale', Kind.DOUBLE, _PARAMETRIC.gp_length_scale, 'parametric: GP length scale, task '
+    ParamSpec('gp_length_scale', Kind.DOUBLE, _PARAMETRIC.gp_length_scale,
+              'parametric: GP length scale, task '
               'parameter units', minimum=1e-9),
-    ParamSpec('gp_max_covariance', Kind.DOUBLE, _PARAMETRIC.gp_max_covariance, 'parametric: GP maximum covariance',
+    ParamSpec('gp_max_covariance', Kind.DOUBLE, _PARAMETRIC.gp_max_covariance,
+              'parametric: GP maximum covariance',
               minimum=1e-9),
-    ParamSpec('gp_noise', Kind.DOUBLE, _PARAMETRIC.gp_noise, 'parametric: GP noise variance (0: interpolate)',
+    ParamSpec('gp_noise', Kind.DOUBLE, _PARAMETRIC.gp_noise,
+              'parametric: GP noise variance (0: interpolate)',
               minimum=0.0),
 )

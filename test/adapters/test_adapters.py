@@ -22,17 +22,16 @@
 """msg_adapters on rosbags messages and on real rclpy messages (same field names)."""
 from __future__ import annotations
 
-import numpy as np
-import pytest
-from scipy.spatial.transform import Rotation
-
-from msg_adapters.typestore import jazzy_typestore, to_rosbags
-from msg_adapters.joint_state import JointStateSelector, build_joint_state, joint_positions
+from msg_adapters.joint_state import build_joint_state, joint_positions, JointStateSelector
 from msg_adapters.joint_trajectory import build_joint_trajectory, joint_trajectory_to_arrays
 from msg_adapters.pose import (build_pose_stamped, compose, invert, pose_stamped_to_arrays,
                                quaternion_continuous, quaternion_multiply, quaternion_rotate)
 from msg_adapters.stamps import ns_to_sec_nanosec, stamp_to_ns
 from msg_adapters.tf import TfChainSampler, TransformTree
+from msg_adapters.typestore import jazzy_typestore, to_rosbags
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
 
 RNG = np.random.default_rng(7)
 

@@ -20,16 +20,15 @@
 # THE SOFTWARE.
 
 """Setpoint builders and goal readers (msg_adapters/setpoints.py), with rclpy and rosbags."""
+from geometry_msgs.msg import PoseStamped
+from msg_adapters.setpoints import (build_path, joint_goal, JointSetpointBuilder, pose_goal,
+                                    PoseSetpointBuilder)
+from msg_adapters.typestore import jazzy_typestore
 import numpy as np
 import pytest
-from geometry_msgs.msg import PoseStamped
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
-
-from msg_adapters.typestore import jazzy_typestore
-from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder, build_path,
-                                    joint_goal, pose_goal)
 
 NAMES = [f'joint{i}' for i in range(1, 8)]
 

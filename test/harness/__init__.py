@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Test helpers shared by the node, replay and adapter tests (not tests themselves).
+"""
+Test helpers shared by the node, replay and adapter tests (not tests themselves).
 
 `harness.data`: the sample bags and models built from them; `harness.ros`: a private rclpy
 graph with a client node and the wait helpers; `harness.executor_graph`: an executor node with

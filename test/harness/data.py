@@ -25,8 +25,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import List
 
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.core import model_io, parametric as par
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -40,22 +39,22 @@ JOINTS = [f'joint{i}' for i in range(1, 8)]
 
 
 def joint_demos() -> List[Trajectory]:
-    """The demonstrations of the joint-space sample bag."""
+    """Return the demonstrations of the joint-space sample bag."""
     return load_demonstrations(str(JOINT_BAG), DemoOptions(topic='/joint_states'))
 
 
 def cartesian_demos() -> List[Trajectory]:
-    """The demonstrations of the Cartesian sample bag."""
+    """Return the demonstrations of the Cartesian sample bag."""
     return load_demonstrations(str(CART_BAG), DemoOptions(topic='/demo_pose'))
 
 
 def joint_model(demo: Trajectory, formulation='sct') -> Model:
-    """A model fitted with the core (default LDS parameters) on one joint demonstration."""
+    """Return a model fitted with the core (default LDS parameters) on one joint demonstration."""
     return Model(fit_dmp(formulation, demo), Space.JOINT, tuple(demo.names))
 
 
 def cartesian_model(demo: Trajectory) -> Model:
-    """A Cartesian model fitted on one demonstration, with its start and goal orientation."""
+    """Return a Cartesian model fitted on one demonstration, with its end orientations."""
     return Model(fit_dmp('sct', demo), Space.CARTESIAN, ('x', 'y', 'z'), demo.frame_id,
                  demo.orientations[0], demo.orientations[-1])
 

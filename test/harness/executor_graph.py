@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""An executor node and a client node on background executors, for the executor tests.
+"""
+An executor node and a client node on background executors, for the executor tests.
 
 The client records every setpoint (optionally into a rosbag2 bag with rosbags), the status and
 the preview, calls the services and publishes goals and robot states: what a robot's
@@ -33,9 +34,17 @@ import threading
 import time
 from typing import Any, List, Optional, Tuple
 
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.nodes.executor import ExecutorNode
+from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC as OUTPUT,
+                                                SCHEMA as EXECUTOR_SCHEMA)
+from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
 from geometry_msgs.msg import PoseStamped
 from harness.data import JOINTS
 from harness.ros import typed, wait_for, wait_future
+from msg_adapters.typestore import jazzy_typestore
 from nav_msgs.msg import Path as PathMsg
 import numpy as np
 import rclpy
@@ -46,15 +55,6 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
-
-from dmp_glde_ros.io.bag_writer import BagRecorder
-from dmp_glde_ros.nodes.executor import ExecutorNode
-from dmp_glde_ros.nodes.executor_params import JOINT_OUTPUT_TOPIC as OUTPUT
-from dmp_glde_ros.nodes.executor_params import SCHEMA as EXECUTOR_SCHEMA
-from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
-from dmp_glde_ros.nodes.trainer import TrainerNode
-from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
-from msg_adapters.typestore import jazzy_typestore
 
 
 class ExecutorGraph:
@@ -130,7 +130,7 @@ class ExecutorGraph:
 
     @property
     def setpoints(self) -> List[Any]:
-        """The setpoints received so far, deserialized."""
+        """Return the setpoints received so far, deserialized."""
         from rclpy.serialization import deserialize_message
 
         with self._lock:

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""A private rclpy graph for tests: a Context, a client node, nodes on a background executor.
+"""
+A private rclpy graph for tests: a Context, a client node, nodes on a background executor.
 
 Each test owns its Context (rclpy's habit), so tests never share middleware state.
 """
@@ -29,22 +30,23 @@ import threading
 import time
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
 
+from dmp_glde_ros.nodes.params import ParamSpec
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 from std_srvs.srv import Trigger
 
-from dmp_glde_ros.nodes.params import ParamSpec
-
 
 def wait_for(predicate: Callable[[], Any], timeout: float = 10.0, what: str = 'condition'):
-    """Poll ``predicate`` until it returns something true; return that value.
+    """
+    Poll ``predicate`` until it returns something true; return that value.
 
     Raises
     ------
     AssertionError
         After ``timeout`` s, naming ``what``.
+
     """
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -56,7 +58,7 @@ def wait_for(predicate: Callable[[], Any], timeout: float = 10.0, what: str = 'c
 
 
 def wait_future(future, timeout: float = 60.0, what: str = 'a service reply'):
-    """The result of an rclpy future, waited for without spinning (an executor spins)."""
+    """Return the result of an rclpy future, waited for without spinning (an executor spins)."""
     wait_for(future.done, timeout, what)
     return future.result()
 

@@ -26,11 +26,10 @@ import importlib.util
 from pathlib import Path
 from typing import Optional, Sequence
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from msg_adapters.typestore import jazzy_typestore
+import numpy as np
+import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE_BAGS = REPO / 'bags'
@@ -49,7 +48,7 @@ GEN = _load_generator()
 
 @pytest.fixture(scope='session')
 def gen():
-    """The module that generates bags/ (its schedules are the ground truth)."""
+    """Return the module that generates bags/ (its schedules are the ground truth)."""
     return GEN
 
 
@@ -67,7 +66,7 @@ def joint_state(names: Sequence[str], positions, stamp_ns: int):
 def write_joint_bag(path, times_s, positions, names=('a', 'b'), storage='sqlite3',
                     stamps_s: Optional[np.ndarray] = None, topic='/joint_states',
                     compression='none', version=9) -> Path:
-    """A bag with one JointState per row of positions; receive times ``times_s`` (s)."""
+    """Return a bag with one JointState per row of positions; receive times ``times_s`` (s)."""
     t0 = 1_700_000_000 * 10**9
     stamps_s = times_s if stamps_s is None else stamps_s
     with BagRecorder(path, storage, compression=compression, version=version) as bag:

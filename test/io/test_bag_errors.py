@@ -19,23 +19,24 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Every bad input gives a ValueError whose message names the problem (and the CLI turns it
-into one line on stderr with exit code 2)."""
+"""
+Every bad input gives a ValueError whose message names the problem.
+
+The CLI turns it into one line on stderr with exit code 2.
+"""
 from __future__ import annotations
 
 import json
 import shutil
 
-import numpy as np
-import pytest
-
+from conftest import reach, SAMPLE_BAGS, write_joint_bag
 from dmp_glde_ros.cli import main
 from dmp_glde_ros.io.bag_writer import BagRecorder
-from msg_adapters.typestore import jazzy_typestore
 from dmp_glde_ros.io.bags import read_streams
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
-
-from conftest import SAMPLE_BAGS, reach, write_joint_bag
+from msg_adapters.typestore import jazzy_typestore
+import numpy as np
+import pytest
 
 JOINTS = str(SAMPLE_BAGS / 'joint_demos')
 CART = str(SAMPLE_BAGS / 'cartesian_demos')
@@ -87,7 +88,7 @@ def test_empty_storage_file(tmp_path):
 
 def test_absent_topic_lists_topics_present():
     with pytest.raises(ValueError, match=r"'/arm/joint_states' is not in bag.*"
-                                         r"/chatter \(std_msgs/msg/String\).*/joint_states"):
+                                         r'/chatter \(std_msgs/msg/String\).*/joint_states'):
         _load(JOINTS, topic='/arm/joint_states')
 
 

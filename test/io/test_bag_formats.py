@@ -19,23 +19,25 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Storage variants: split bags, Humble metadata, compression, raw storage files, message
-variants (changing name order, JointTrajectory, zero stamps), and BagRecorder with rclpy."""
+"""
+Storage variants.
+
+Split bags, Humble metadata, compression, raw storage files, message variants (changing name order,
+JointTrajectory, zero stamps), and BagRecorder with rclpy.
+"""
 from __future__ import annotations
 
 import shutil
 import sqlite3
 
+from conftest import joint_state, reach, write_joint_bag
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.io.bags import read_streams
+from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
+from msg_adapters.typestore import jazzy_typestore
 import numpy as np
 import pytest
 from ruamel.yaml import YAML
-
-from dmp_glde_ros.io.bag_writer import BagRecorder
-from msg_adapters.typestore import jazzy_typestore
-from dmp_glde_ros.io.bags import read_streams
-from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
-
-from conftest import joint_state, reach, write_joint_bag
 
 T0 = 1_700_000_000 * 10**9
 

@@ -19,19 +19,20 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The sample bags, and the same bags regenerated in both storage formats, segment into the
-demonstrations their generator wrote."""
+"""
+The sample bags segment into the demonstrations their generator wrote.
+
+So do the same bags regenerated in both storage formats.
+"""
 from __future__ import annotations
 
 
-import numpy as np
-import pytest
-
+from conftest import GEN, SAMPLE_BAGS
 from dmp_glde_ros.io.bags import list_topics, read_streams
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations, read_bag_demonstrations
 from msg_adapters.pose import quaternion_multiply
-
-from conftest import GEN, SAMPLE_BAGS
+import numpy as np
+import pytest
 
 
 def _check_joint(path):

@@ -27,6 +27,11 @@ from pathlib import Path
 import sys
 import threading
 
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.nodes.qos import LATCHED
+from harness.data import joint_demos, joint_model, joint_parametric_model, JOINTS, write_model
+from harness.executor_graph import ExecutorGraph
+from harness.ros import wait_for
 import numpy as np
 import pytest
 import rclpy
@@ -34,13 +39,6 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
-
-from harness.data import JOINTS, joint_demos, joint_model, joint_parametric_model, write_model
-from harness.executor_graph import ExecutorGraph
-from harness.ros import wait_for
-
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.nodes.qos import LATCHED
 
 
 @pytest.fixture(scope='module')
@@ -174,10 +172,14 @@ def test_limits_clamp_or_stop(graph_factory, model_file, demo):
     assert g.status()['state'] == 'finished'
 
 
-def test_velocity_clamp_limits_the_motion_and_status_reports_what_was_sent(graph_factory,
-                                                                          model_file, demo):
-    """velocity_max 0.1 with clamp: positions move at most 0.1 rad/s (the demo: 1.3 rad/s),
-    the velocity sent is the step taken / dt, and ~/status judges the setpoints sent."""
+def test_velocity_clamp_limits_the_motion_and_status_reports_what_was_sent(
+        graph_factory, model_file, demo):
+    """
+    velocity_max 0.1 with clamp.
+
+    Positions move at most 0.1 rad/s (the demo: 1.3 rad/s), the velocity sent is the step taken /
+    dt, and ~/status judges the setpoints sent.
+    """
     g = graph_factory(model_path=model_file, velocity_max=[0.1], rate_hz=100.0)
     assert g.call('execute').success
     status = g.wait_state('finished', timeout=15.0)
@@ -217,8 +219,12 @@ def test_start_or_goal_outside_the_position_limits_is_refused(graph_factory, mod
 
 
 def test_a_joint_held_at_a_limit_is_not_reported_at_the_goal(graph_factory, model_file, demo):
-    """A live goal beyond a limit (clamp): the joint is held at the bound, and ~/status and
-    the finished message give the distance of what was sent, not of the DMP's state."""
+    """
+    A live goal beyond a limit (clamp).
+
+    The joint is held at the bound, and ~/status and the finished message give the distance of what
+    was sent, not of the DMP's state.
+    """
     hi = float(demo.goal[0]) + 0.05
     g = graph_factory(model_path=model_file, time_scale=2.0,
                       position_max=[hi] + [10.0] * 6)
@@ -250,8 +256,11 @@ def test_trajectory_mode_replans_when_the_goal_moves(graph_factory, model_file, 
 
 def test_trajectory_mode_replan_is_stamped_with_the_time_of_its_start(graph_factory,
                                                                       model_file, demo):
-    """At 500 Hz a replan is stamped with the ROS time its t = 0 refers to, so it joins the
-    old plan on time (it used to be stamped 0 and start ~40 ms in the past)."""
+    """
+    At 500 Hz a replan is stamped with the ROS time its t = 0 refers to.
+
+    So it joins the old plan on time (it used to be stamped 0 and start ~40 ms in the past).
+    """
     g = graph_factory(model_path=model_file, output_mode='trajectory', rate_hz=500.0,
                       time_scale=2.0)
     g.wait_subscribers(g.goal_pub)
@@ -316,8 +325,11 @@ def test_config_errors_exit_non_zero(tmp_path):
 
 @pytest.mark.parametrize('executor_type', ['events', 'multi_threaded'])
 def test_installed_executor_runs_with_each_executor_type(executor_type, model_file, tmp_path):
-    """The console script spins with the chosen rclpy executor and answers ~/execute
-    (rclpy 7.1.6's EventsExecutor needs bounded spinning: see nodes/executor.py)."""
+    """
+    The console script spins with the chosen rclpy executor and answers ~/execute.
+
+    rclpy 7.1.6's EventsExecutor needs bounded spinning: see nodes/executor.py.
+    """
     import subprocess
 
     exe = Path(sys.executable).with_name('executor')
@@ -400,7 +412,10 @@ def test_a_queued_model_keeps_the_finished_information(graph_factory, model_file
 
 def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_factory,
                                                                      model_file, demo):
-    """A second ~/execute while moving restarts from the setpoint being commanded when the
+    """
+    A second ~/execute restarts from the commanded setpoint unless the state is fresh.
+
+    While moving, it restarts from the setpoint being commanded when the
     robot state is old (it restarted 0.26 rad back from a 0.7 s old state), from the state
     when one arrived within state_timeout; an old state at an idle ~/execute is warned of.
 
@@ -425,7 +440,7 @@ def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_facto
     previews = len(g.previews)
     reply = g.call('execute')
     assert reply.success and 'current setpoint' in reply.message, reply.message
-    wait_for(lambda: len(g.previews) > previews, 5.0, 'the restarted movement\'s preview')
+    wait_for(lambda: len(g.previews) > previews, 5.0, "the restarted movement's preview")
     first = np.array(list(g.previews[-1].points[0].positions))
     sent = g.positions()
     # One DMP step at this time scale moves at most peak speed x period (+ margin).

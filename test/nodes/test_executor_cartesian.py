@@ -22,18 +22,15 @@
 """The executor with a Cartesian model: PoseStamped setpoints, slerped orientation, Path."""
 from __future__ import annotations
 
-from pathlib import Path
 import sys
 
-import numpy as np
-import pytest
+from dmp_glde_ros.core.stepper import slerp
 from geometry_msgs.msg import PoseStamped
-
 from harness.data import cartesian_demos, cartesian_model, write_model
 from harness.executor_graph import ExecutorGraph
 from harness.ros import wait_for
-
-from dmp_glde_ros.core.stepper import slerp
+import numpy as np
+import pytest
 
 POSE_TOPIC = '/executor/pose_setpoint'
 
@@ -103,7 +100,7 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
         g.close()
 
 
-_NO_IMPORTS_SCRIPT = r'''
+_NO_IMPORTS_SCRIPT = r"""
 import sys
 import numpy as np
 import rclpy
@@ -137,13 +134,16 @@ assert node.rejected_goals == 0 and node.measured is not None
 print('NEW', ' '.join(new))
 node.destroy_node()
 rclpy.shutdown(context=ctx)
-'''
+"""
 
 
 def test_cartesian_callbacks_import_nothing(demo, tmp_path):
-    """The first state, goal and tick of a Cartesian model import no module: a first import
-    in a callback stalled the 500 Hz loop ~0.8 s (msg_adapters.pose -> scipy.signal), then
-    jumped. Run in a fresh interpreter so nothing is preloaded by other tests."""
+    """
+    The first state, goal and tick of a Cartesian model import no module.
+
+    A first import in a callback stalled the 500 Hz loop ~0.8 s (msg_adapters.pose ->
+    scipy.signal), then jumped. Run in a fresh interpreter so nothing is preloaded by other tests.
+    """
     import subprocess
 
     path = write_model(cartesian_model(demo), tmp_path / 'cart.json')

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Parametric mode of the trainer and task-parameter input of the executor, with real rclpy.
+"""
+Parametric mode of the trainer and task-parameter input of the executor, with real rclpy.
 
 Each test owns a Context; nodes spin on a MultiThreadedExecutor in a background thread.
 """
@@ -27,17 +28,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from dmp_glde_ros.core import model_io, parametric as par
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
 from harness.data import JOINT_BAG, joint_parametric_model
 from harness.executor_graph import ExecutorGraph
 from harness.ros import Graph, typed, wait_for
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core import parametric as par
-from dmp_glde_ros.nodes.trainer import TrainerNode
-from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
 
 FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
 

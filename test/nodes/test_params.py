@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The parameter schemas: on a real node, against their option dataclasses and the README.
+"""
+The parameter schemas: on a real node, against their option dataclasses and the README.
 
 Empty-list defaults are readable, typos are reported, nodes start without optional parameters
 (e.g. a trainer with no bags yet); the trainer's defaults are those of the io options; the
@@ -30,15 +31,14 @@ from __future__ import annotations
 from pathlib import Path
 import re
 
-import pytest
-import rclpy
-from rclpy.context import Context
-from rclpy.parameter import Parameter
-
 from dmp_glde_ros.io.demos import DemoOptions
 from dmp_glde_ros.io.training_job import ParametricOptions, TrainingConfig
 from dmp_glde_ros.nodes import executor_params, params, trainer_params
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.parameter import Parameter
 
 README = Path(__file__).resolve().parents[2] / 'README.md'
 

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The trainer node with real rclpy: ~/train, the latched model, bad input, refusal, recording.
+"""
+The trainer node with real rclpy: ~/train, the latched model, bad input, refusal, recording.
 
 Each test owns a Context; the trainer and a client node spin in a MultiThreadedExecutor on a
 background thread, as in a running system.
@@ -27,20 +28,9 @@ background thread, as in a running system.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 import shutil
 import time
-
-from harness.data import CART_BAG, JOINT_BAG, JOINTS, REPO
-from harness.ros import Graph, typed, wait_future
-import numpy as np
-import pytest
-import rclpy
-from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
-from sensor_msgs.msg import JointState
-from std_msgs.msg import String
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.io.bag_writer import BagRecorder
@@ -49,6 +39,15 @@ from dmp_glde_ros.nodes import params
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes.trainer import TrainerNode
 from dmp_glde_ros.nodes.trainer_params import SCHEMA
+from harness.data import CART_BAG, JOINT_BAG, JOINTS, REPO
+from harness.ros import Graph, typed, wait_future
+import numpy as np
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 JOINT_BAG = str(JOINT_BAG)
 CART_BAG = str(CART_BAG)
@@ -74,12 +73,12 @@ class TrainerGraph(Graph):
     def call(self, name: str, timeout: float = 60.0):
         return self.trigger(f'/trainer/{name}', timeout)
 
-    def set(self, **values) -> None:
+    def configure(self, **values) -> None:
         results = self.trainer.set_parameters(typed(SCHEMA, values))
         assert all(r.successful for r in results), [r.reason for r in results]
 
     def latched_model(self, timeout: float = 10.0) -> str:
-        """The model text a subscriber created now receives on /trainer/model."""
+        """Return the model text a subscriber created now receives on /trainer/model."""
         got = []
         sub = self.client.create_subscription(String, '/trainer/model',
                                               lambda m: got.append(m.data), LATCHED)
@@ -100,7 +99,7 @@ def graph(tmp_path):
 
 def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
     # The full default optimization (25 x 10): a few updates leave the LDS far from converged.
-    graph.set(report=True, n_updates=25, n_samples=10)
+    graph.configure(report=True, n_updates=25, n_samples=10)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 3 demonstration(s)' in reply.message
@@ -125,7 +124,7 @@ def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
 
 
 def test_cartesian_bag_and_segment_selection(graph, tmp_path):
-    graph.set(bag_paths=[CART_BAG], topic='/demo_pose', segments=[1], optimize_lds=False)
+    graph.configure(bag_paths=[CART_BAG], topic='/demo_pose', segments=[1], optimize_lds=False)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
@@ -159,26 +158,26 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
     db.write_bytes(db.read_bytes()[:3000])
     short = _short_bag(tmp_path / 'short', 5)
     cases = [
-        (dict(bag_paths=[]), 'bag_paths is empty'),
-        (dict(bag_paths=[str(tmp_path / 'missing')]), 'does not exist'),
-        (dict(bag_paths=[str(not_a_bag)]), 'is not a bag'),
-        (dict(bag_paths=[str(empty_dir)]), 'not a bag'),
-        (dict(bag_paths=[str(corrupted)]), 'corrupted'),
-        (dict(topic='/absent'), "topic '/absent' is not in bag"),
-        (dict(topic='/chatter'), 'cannot be a demonstration'),
-        (dict(bag_paths=[short], joint_names=[]), 'samples'),
-        (dict(joint_names=['joint1', 'wrist_9']), 'wrist_9'),
-        (dict(bag_paths=[CART_BAG], topic='/tf', parent_frame='base_link',
-              child_frame='gripper_x'), 'gripper_x'),
-        (dict(segments=[7]), 'out of range'),
-        (dict(model_path=str(tmp_path / 'no' / 'model.json')), 'does not exist'),
-        (dict(parent_frame='base_link'), 'parent_frame and child_frame'),
+        ({'bag_paths': []}, 'bag_paths is empty'),
+        ({'bag_paths': [str(tmp_path / 'missing')]}, 'does not exist'),
+        ({'bag_paths': [str(not_a_bag)]}, 'is not a bag'),
+        ({'bag_paths': [str(empty_dir)]}, 'not a bag'),
+        ({'bag_paths': [str(corrupted)]}, 'corrupted'),
+        ({'topic': '/absent'}, "topic '/absent' is not in bag"),
+        ({'topic': '/chatter'}, 'cannot be a demonstration'),
+        ({'bag_paths': [short], 'joint_names': []}, 'samples'),
+        ({'joint_names': ['joint1', 'wrist_9']}, 'wrist_9'),
+        ({'bag_paths': [CART_BAG], 'topic': '/tf', 'parent_frame': 'base_link',
+          'child_frame': 'gripper_x'}, 'gripper_x'),
+        ({'segments': [7]}, 'out of range'),
+        ({'model_path': str(tmp_path / 'no' / 'model.json')}, 'does not exist'),
+        ({'parent_frame': 'base_link'}, 'parent_frame and child_frame'),
     ]
-    defaults = dict(bag_paths=[JOINT_BAG], topic='/joint_states', joint_names=JOINTS,
-                    parent_frame='', child_frame='', segments=[0],
-                    model_path=str(tmp_path / 'model.json'))
+    defaults = {'bag_paths': [JOINT_BAG], 'topic': '/joint_states', 'joint_names': JOINTS,
+                'parent_frame': '', 'child_frame': '', 'segments': [0],
+                'model_path': str(tmp_path / 'model.json')}
     for values, expected in cases:
-        graph.set(**dict(defaults, **values))
+        graph.configure(**dict(defaults, **values))
         reply = graph.call('train')
         assert not reply.success, values
         assert expected in reply.message, (values, reply.message)
@@ -188,7 +187,7 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
     for name, value in (('formulation', 'dmp2000'), ('n_basis', 0), ('cost', 'jerk')):
         result = graph.trainer.set_parameters([Parameter(name, value=value)])[0]
         assert not result.successful and name in result.reason
-    graph.set(**defaults)
+    graph.configure(**defaults)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
@@ -196,7 +195,7 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
 
 def test_second_train_while_one_runs_is_refused(graph):
     # Long enough (about a second) that the second call surely lands while the first runs.
-    graph.set(n_updates=200, n_samples=60)
+    graph.configure(n_updates=200, n_samples=60)
     events = []
     graph.client.create_subscription(String, '/trainer/progress',
                                      lambda m: events.append(json.loads(m.data)), RELIABLE)
@@ -227,7 +226,7 @@ def _reach(t: np.ndarray) -> np.ndarray:
 
 
 def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
-    graph.set(bag_paths=[], topic='/demo_joints', joint_names=[])
+    graph.configure(bag_paths=[], topic='/demo_joints', joint_names=[])
     assert not graph.call('record_stop').success  # not recording yet
     publisher = graph.client.create_publisher(JointState, '/demo_joints', RELIABLE)
     reply = graph.call('record_start')
@@ -263,7 +262,7 @@ def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
 
 
 def test_record_without_publisher_fails_clearly(graph):
-    graph.set(topic='/nobody_publishes_here')
+    graph.configure(topic='/nobody_publishes_here')
     reply = graph.call('record_start')
     assert not reply.success and '/nobody_publishes_here' in reply.message
 

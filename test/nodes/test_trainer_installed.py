@@ -19,8 +19,11 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The colcon-installed ``trainer``, found through the ament index as ``ros2 run`` finds it,
-starts with the installed config file and answers ``~/train``."""
+"""
+The colcon-installed ``trainer`` starts with the installed config and answers ``~/train``.
+
+It is found through the ament index, as ``ros2 run`` finds it.
+"""
 from __future__ import annotations
 
 import os
@@ -29,13 +32,12 @@ import signal
 import subprocess
 import sys
 
+from dmp_glde_ros.core import model_io
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from std_srvs.srv import Trigger
-
-from dmp_glde_ros.core import model_io
 
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = REPO / 'bags' / 'joint_demos'

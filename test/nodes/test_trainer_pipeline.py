@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The trainer's ROS-free pipeline (dmp_glde_ros.io.training_job, io.demos.load_bags).
+"""
+The trainer's ROS-free pipeline (dmp_glde_ros.io.training_job, io.demos.load_bags).
 
 Configuration checks, demonstration selection over several bags, forcing-term scaling, the
 training record, the parametric pipeline.
@@ -29,17 +30,15 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-import pytest
-
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
+from dmp_glde_ros.core import model_io, parametric as par
 from dmp_glde_ros.core.dmp import LdsParameters
-from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import OptimizationSettings
+from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import training_job as tj
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
+import numpy as np
+import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = str(REPO / 'bags' / 'joint_demos')
@@ -54,14 +53,14 @@ def _reach(amplitude, start, duration=1.0, n=101, wiggle=0.0) -> Trajectory:
 
 
 def test_config_checks_name_the_field(tmp_path):
-    base = dict(bag_paths=(JOINT_BAG,), model_path=str(tmp_path / 'm.json'))
-    for bad, word in ((dict(cost='jerk'), 'cost'), (dict(model_path=''), 'model_path'),
-                      (dict(windows=(0.0, 1.0, 2.0)), 'windows'),
-                      (dict(segments=(-1,)), 'segments'),
-                      (dict(child_frame='tool0'), 'parent_frame'),
-                      (dict(formulation='dmp'), 'formulation'),
-                      (dict(time_base='gps'), 'time_base'),
-                      (dict(non_finite='keep'), 'non_finite')):
+    base = {'bag_paths': (JOINT_BAG,), 'model_path': str(tmp_path / 'm.json')}
+    for bad, word in (({'cost': 'jerk'}, 'cost'), ({'model_path': ''}, 'model_path'),
+                      ({'windows': (0.0, 1.0, 2.0)}, 'windows'),
+                      ({'segments': (-1,)}, 'segments'),
+                      ({'child_frame': 'tool0'}, 'parent_frame'),
+                      ({'formulation': 'dmp'}, 'formulation'),
+                      ({'time_base': 'gps'}, 'time_base'),
+                      ({'non_finite': 'keep'}, 'non_finite')):
         with pytest.raises(ValueError, match=word):
             tj.TrainingConfig.from_mapping(dict(base, **bad))
     with pytest.raises(ValueError, match='bag_paths and model_path'):

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Bag replay with real rclpy: train -> execute -> record; goal sequences; robot state.
+"""
+Bag replay with real rclpy: train -> execute -> record; goal sequences; robot state.
 
 (1) The trainer trains on the sample joint bag through ~/train; the executor gets the model
     from the trainer's latched topic and executes; a recorder writes every setpoint into a bag
@@ -31,17 +32,16 @@
 """
 from __future__ import annotations
 
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from harness.data import JOINT_BAG, joint_demos, joint_model, JOINTS, write_model
+from harness.executor_graph import bag_joint_states, ExecutorGraph, OUTPUT, replay
+from harness.ros import wait_for
+from msg_adapters.typestore import jazzy_typestore
 import numpy as np
 import pytest
 from rosbags.rosbag2 import Reader
 from sensor_msgs.msg import JointState
-
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.io.bag_writer import BagRecorder
-from msg_adapters.typestore import jazzy_typestore
-from harness.data import JOINT_BAG, JOINTS, joint_demos, joint_model, write_model
-from harness.executor_graph import bag_joint_states, ExecutorGraph, OUTPUT, replay
-from harness.ros import wait_for
 
 FAST_TRAINING = {'n_updates': 3, 'n_samples': 4, 'report': False}
 
