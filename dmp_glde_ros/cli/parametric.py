@@ -33,6 +33,7 @@ from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import load_demonstrations
+from dmp_glde_ros.io.training_job import train_parametric
 import numpy as np
 
 
@@ -89,7 +90,7 @@ def run_fit(args: argparse.Namespace) -> int:
                                     'n_samples': d.n_samples} for i, d in enumerate(demos)],
                 'sources': list(args.demos), 'task_parameter_rule': args.task_parameter_rule}
     first = demos[0]
-    model = par.train_parametric_model(
+    model = train_parametric(
         formulation, demos, q, settings, None, args.n_basis, args.intersection,
         par.ForcingFit(args.forcing_fit), par.Endpoints(args.endpoints), args.max_covariance,
         args.length_scale, args.noise, training, space=_space_of(first), names=first.names,

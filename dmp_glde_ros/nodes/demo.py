@@ -193,8 +193,7 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
         time.sleep(0.5 * tau)
         shift = np.zeros(model.dmp.n_dims)
         moves = [settings.goal_shift, -settings.goal_shift, settings.goal_shift]
-        shift[: min(3, shift.size)] = moves[
-            : min(3, shift.size)]
+        shift[: min(3, shift.size)] = moves[: min(3, shift.size)]
         new_goal = model.dmp.goal + shift
         goal_pub.publish(JointState(name=list(model.names),
                                     position=[float(v) for v in new_goal]))
