@@ -20,7 +20,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Throughput of reading + converting JointState messages, against rosbags alone.
+"""
+Throughput of reading + converting JointState messages, against rosbags alone.
 
     python bench/bench_bag_read.py [--messages 100000] [--repeats 3]
 
@@ -48,14 +49,13 @@ import sys
 import tempfile
 import time
 
+from dmp_glde_ros.core.preprocessing import clean
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.io.bags import read_streams
+from msg_adapters.typestore import jazzy_typestore
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-
-from dmp_glde_ros.core.preprocessing import clean  # noqa: E402
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore  # noqa: E402
-from dmp_glde_ros.io.bags import read_streams  # noqa: E402
 
 TOPIC = '/joint_states'
 MSGTYPE = 'sensor_msgs/msg/JointState'
@@ -93,7 +93,7 @@ def baseline(path: Path) -> int:
 
 
 def objects(path: Path) -> int:
-    """The message-object path the nodes use: deserialize, then JointStateSelector."""
+    """Return the message-object path the nodes use: deserialize, then JointStateSelector."""
     from rosbags.rosbag2 import Reader
 
     from msg_adapters.joint_state import JointStateSelector

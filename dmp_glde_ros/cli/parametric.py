@@ -26,24 +26,26 @@ import argparse
 import json
 from typing import List
 
-import numpy as np
-
+from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.cli.fit_evaluate import _space_of, parse_vector
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.core import model_io, parametric as par
 from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
+from dmp_glde_ros.io.demos import load_demonstrations
+from dmp_glde_ros.io.training_job import train_parametric
+import numpy as np
 
 
 def parse_task_parameters(text: str, n_demos: int) -> np.ndarray:
-    """'a,b,c' (one number per demonstration) or 'a1,a2;b1,b2;...' (one vector each) -> (M, P).
+    """
+    'a,b,c' (one number per demonstration) or 'a1,a2;b1,b2;...' (one vector each) -> (M, P).
 
     Raises
     ------
     ValueError
         If a value is malformed or the count does not match the demonstrations.
+
     """
     rows = [r for r in text.split(';') if r.strip()] if ';' in text else None
     if rows is None:
@@ -63,7 +65,7 @@ def parse_task_parameters(text: str, n_demos: int) -> np.ndarray:
 def _load_all(paths: List[str], args: argparse.Namespace) -> List[Trajectory]:
     demos = []
     for path in paths:
-        demos.extend(load_demonstrations(path, args))
+        demos.extend(load_demonstrations(path, demo_options(args)))
     return demos
 
 
@@ -88,7 +90,7 @@ def run_fit(args: argparse.Namespace) -> int:
                                     'n_samples': d.n_samples} for i, d in enumerate(demos)],
                 'sources': list(args.demos), 'task_parameter_rule': args.task_parameter_rule}
     first = demos[0]
-    model = par.train_parametric_model(
+    model = train_parametric(
         formulation, demos, q, settings, None, args.n_basis, args.intersection,
         par.ForcingFit(args.forcing_fit), par.Endpoints(args.endpoints), args.max_covariance,
         args.length_scale, args.noise, training, space=_space_of(first), names=first.names,
@@ -104,7 +106,7 @@ def run_fit(args: argparse.Namespace) -> int:
 def run_evaluate(args: argparse.Namespace) -> int:
     model = model_io.load(args.model)
     pdmp = par.from_model(model)
-    demos = load_demonstrations(args.demo, args)
+    demos = load_demonstrations(args.demo, demo_options(args))
     if len(demos) != 1:
         raise ValueError(f'{args.demo!r} holds {len(demos)} demonstrations; choose one with '
                          '--segment N')
@@ -174,7 +176,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     ev.add_argument('demo')
     ev.add_argument('--task-parameter', metavar='P', help='comma-separated task parameter')
     ev.add_argument('--task-parameter-rule', metavar='RULE',
-                    help="compute it from the demonstration, e.g. x_at_max_z")
+                    help='compute it from the demonstration, e.g. x_at_max_z')
     ev.add_argument('--allow-extrapolation', action='store_true',
                     help='accept a task parameter outside the demonstrated range')
     ev.add_argument('--integrator', default='exact', choices=[i.value for i in Integrator])

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Writing rosbag2 recordings with rosbags: `BagRecorder`.
+"""
+Writing rosbag2 recordings with rosbags: `BagRecorder`.
 
 Used to make the sample bags and test bags, and by the trainer to record live
 demonstrations. It accepts already-serialized CDR bytes, rosbags message objects, or rclpy
@@ -30,85 +31,38 @@ half-written bag at the requested path.
 from __future__ import annotations
 
 import os
-import shutil
 from pathlib import Path
-from typing import Any, Dict, Optional
+import shutil
+from typing import Any, Dict
 
-import numpy as np
+from msg_adapters.typestore import jazzy_typestore, normalize_msgtype, rclpy_msgtype, to_rosbags
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore
 
 STORAGES = {'sqlite3': StoragePlugin.SQLITE3, 'mcap': StoragePlugin.MCAP}
 COMPRESSIONS = ('none', 'file', 'message')
 
-_TYPESTORE = None
-
-
-def jazzy_typestore():
-    """The rosbags type store pinned to ROS 2 Jazzy (its "latest" is a newer distribution)."""
-    global _TYPESTORE
-    if _TYPESTORE is None:
-        _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-    return _TYPESTORE
-
-
-def normalize_msgtype(msgtype: str) -> str:
-    """``'pkg/Type'`` or ``'pkg/msg/Type'`` -> ``'pkg/msg/Type'``."""
-    parts = str(msgtype).split('/')
-    if len(parts) == 2:
-        return f'{parts[0]}/msg/{parts[1]}'
-    return str(msgtype)
-
-
-def rclpy_msgtype(msg: Any) -> Optional[str]:
-    """``'pkg/msg/Type'`` of an rclpy message object, or None if it is not one."""
-    cls = type(msg)
-    if not hasattr(cls, 'get_fields_and_field_types'):
-        return None
-    package = cls.__module__.split('.')[0]
-    return f'{package}/msg/{cls.__name__}'
-
-
-def to_rosbags(msg: Any, typestore=None) -> Any:
-    """Convert an rclpy message to the rosbags message class of the same type.
-
-    Numeric sequences (``array.array`` in rclpy) become numpy arrays of the same dtype.
-    """
-    typestore = typestore or jazzy_typestore()
-    msgtype = rclpy_msgtype(msg)
-    if msgtype is None:
-        raise ValueError(f'{type(msg).__name__} is not an rclpy message')
-    cls = typestore.types[msgtype]
-    values: Dict[str, Any] = {}
-    for name in type(msg).get_fields_and_field_types():
-        value = getattr(msg, name)
-        if rclpy_msgtype(value) is not None:
-            value = to_rosbags(value, typestore)
-        elif isinstance(value, (list, tuple)) and value and rclpy_msgtype(value[0]):
-            value = [to_rosbags(v, typestore) for v in value]
-        elif isinstance(value, (bytes, bytearray)):
-            value = np.frombuffer(value, dtype=np.uint8).copy()
-        elif not isinstance(value, (str, list, tuple, bool, int, float)):
-            value = np.array(value)
-        values[name] = value
-    return cls(**values)
-
 
 class BagRecorder:
-    """Write messages of declared topics into a new rosbag2 bag.
+    """
+    Write messages of declared topics into a new rosbag2 bag.
 
     Parameters
     ----------
-    path : bag directory to create; must not exist.
-    storage : ``'sqlite3'`` or ``'mcap'``.
-    compression : ``'none'``, ``'file'`` or ``'message'`` (zstd).
-    version : metadata version, 8 or 9 (Jazzy writes 9).
+    path
+        bag directory to create; must not exist.
+    storage
+        ``'sqlite3'`` or ``'mcap'``.
+    compression
+        ``'none'``, ``'file'`` or ``'message'`` (zstd).
+    version
+        metadata version, 8 or 9 (Jazzy writes 9).
 
     Examples
     --------
     >>> with BagRecorder('demo_bag', 'mcap') as bag:          # doctest: +SKIP
     ...     bag.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
     ...     bag.write('/joint_states', stamp_ns, msg)
+
     """
 
     def __init__(self, path: str | os.PathLike, storage: str = 'sqlite3',
@@ -144,8 +98,8 @@ class BagRecorder:
             raise ValueError(f'message type {msgtype!r} is not in the ROS 2 Jazzy typestore')
         if topic in self._connections:
             raise ValueError(f'topic {topic!r} already added')
-        self._connections[topic] = self._writer.add_connection(topic, msgtype,
-                                                                typestore=self.typestore)
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=self.typestore)
         self._types[topic] = msgtype
 
     def serialize(self, topic: str, message: Any) -> bytes | memoryview:
@@ -157,7 +111,8 @@ class BagRecorder:
         return self.typestore.serialize_cdr(message, self._types[topic])
 
     def write(self, topic: str, timestamp_ns: int, message: Any) -> None:
-        """Append ``message`` to ``topic`` with receive time ``timestamp_ns``.
+        """
+        Append ``message`` to ``topic`` with receive time ``timestamp_ns``.
 
         ``message`` is CDR bytes, a rosbags message object or an rclpy message.
         """

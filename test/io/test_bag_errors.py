@@ -19,30 +19,31 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Every bad input gives a ValueError whose message names the problem (and the CLI turns it
-into one line on stderr with exit code 2)."""
+"""
+Every bad input gives a ValueError whose message names the problem.
+
+The CLI turns it into one line on stderr with exit code 2.
+"""
 from __future__ import annotations
 
-import argparse
 import json
 import shutil
 
+from conftest import reach, SAMPLE_BAGS, write_joint_bag
+from dmp_glde_ros.cli import main
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.io.bags import read_streams
+from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
+from msg_adapters.typestore import jazzy_typestore
 import numpy as np
 import pytest
-
-from dmp_glde_ros.cli import main
-from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
-from dmp_glde_ros.io.bags import read_streams
-from dmp_glde_ros.io.demos import load_demonstrations
-
-from conftest import SAMPLE_BAGS, reach, write_joint_bag
 
 JOINTS = str(SAMPLE_BAGS / 'joint_demos')
 CART = str(SAMPLE_BAGS / 'cartesian_demos')
 
 
 def _load(path, **kw):
-    return load_demonstrations(str(path), argparse.Namespace(**kw))
+    return load_demonstrations(str(path), DemoOptions(**kw))
 
 
 def test_missing_path(tmp_path):
@@ -87,7 +88,7 @@ def test_empty_storage_file(tmp_path):
 
 def test_absent_topic_lists_topics_present():
     with pytest.raises(ValueError, match=r"'/arm/joint_states' is not in bag.*"
-                                         r"/chatter \(std_msgs/msg/String\).*/joint_states"):
+                                         r'/chatter \(std_msgs/msg/String\).*/joint_states'):
         _load(JOINTS, topic='/arm/joint_states')
 
 
@@ -164,8 +165,8 @@ def test_non_finite_samples_dropped_or_rejected(tmp_path):
 
 
 def test_segment_out_of_range():
-    with pytest.raises(ValueError, match='--segment 7 is out of range.*3 demonstrations'):
-        _load(JOINTS, segment=7)
+    with pytest.raises(ValueError, match='segment 7 is out of range.*3 demonstrations'):
+        _load(JOINTS, segments=(7,))
 
 
 def test_no_movement(tmp_path):

@@ -22,17 +22,15 @@
 """The executor with a Cartesian model: PoseStamped setpoints, slerped orientation, Path."""
 from __future__ import annotations
 
-from pathlib import Path
 import sys
 
+from dmp_glde_ros.core.stepper import slerp
+from geometry_msgs.msg import PoseStamped
+from harness.data import cartesian_demos, cartesian_model, write_model
+from harness.executor_graph import ExecutorGraph
+from harness.ros import wait_for
 import numpy as np
 import pytest
-from geometry_msgs.msg import PoseStamped
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
-from dmp_glde_ros.core.stepper import slerp  # noqa: E402
-from executor_harness import (ExecutorGraph, cartesian_demos, cartesian_model,  # noqa: E402
-                              wait_for, write_model)
 
 POSE_TOPIC = '/executor/pose_setpoint'
 
@@ -102,9 +100,8 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
         g.close()
 
 
-_NO_IMPORTS_SCRIPT = r'''
+_NO_IMPORTS_SCRIPT = r"""
 import sys
-sys.path.insert(0, sys.argv[2])
 import numpy as np
 import rclpy
 from geometry_msgs.msg import PoseStamped
@@ -137,18 +134,20 @@ assert node.rejected_goals == 0 and node.measured is not None
 print('NEW', ' '.join(new))
 node.destroy_node()
 rclpy.shutdown(context=ctx)
-'''
+"""
 
 
 def test_cartesian_callbacks_import_nothing(demo, tmp_path):
-    """The first state, goal and tick of a Cartesian model import no module: a first import
-    in a callback stalled the 500 Hz loop ~0.8 s (msg_adapters.pose -> scipy.signal), then
-    jumped. Run in a fresh interpreter so nothing is preloaded by other tests."""
+    """
+    The first state, goal and tick of a Cartesian model import no module.
+
+    A first import in a callback stalled the 500 Hz loop ~0.8 s (msg_adapters.pose ->
+    scipy.signal), then jumped. Run in a fresh interpreter so nothing is preloaded by other tests.
+    """
     import subprocess
 
     path = write_model(cartesian_model(demo), tmp_path / 'cart.json')
-    repo = str(Path(__file__).resolve().parents[2])
-    result = subprocess.run([sys.executable, '-c', _NO_IMPORTS_SCRIPT, path, repo],
+    result = subprocess.run([sys.executable, '-c', _NO_IMPORTS_SCRIPT, path],
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     line = [x for x in result.stdout.splitlines() if x.startswith('NEW')][-1]

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The trainer node with real rclpy: ~/train, the latched model, bad input, refusal, recording.
+"""
+The trainer node with real rclpy: ~/train, the latched model, bad input, refusal, recording.
 
 Each test owns a Context; the trainer and a client node spin in a MultiThreadedExecutor on a
 background thread, as in a running system.
@@ -27,78 +28,57 @@ background thread, as in a running system.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 import shutil
-import threading
 import time
 
+from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io.bag_writer import BagRecorder
+from dmp_glde_ros.io.demos import DemoOptions
+from dmp_glde_ros.nodes import params
+from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
+from dmp_glde_ros.nodes.trainer import TrainerNode
+from dmp_glde_ros.nodes.trainer_params import SCHEMA
+from harness.data import CART_BAG, JOINT_BAG, JOINTS, REPO
+from harness.ros import Graph, typed, wait_future
 import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from std_srvs.srv import Trigger
 
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.io.bag_writer import BagRecorder
-from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
-from dmp_glde_ros.nodes import params
-from dmp_glde_ros.nodes.trainer import SCHEMA, TrainerNode
-
-REPO = Path(__file__).resolve().parents[2]
-JOINT_BAG = str(REPO / 'bags' / 'joint_demos')
-CART_BAG = str(REPO / 'bags' / 'cartesian_demos')
-JOINTS = [f'joint{i}' for i in range(1, 8)]
+JOINT_BAG = str(JOINT_BAG)
+CART_BAG = str(CART_BAG)
 # Few optimizer updates: the tests check the node, not the optimizer.
 FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
 
 
-KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
-
-
-def typed(name: str, value) -> Parameter:
-    """A parameter of the schema's type (rclpy cannot infer the type of an empty list)."""
-    return Parameter(name, KINDS[name], value)
-
-
-class Graph:
+class TrainerGraph(Graph):
     """A trainer and a client node spinning on a background MultiThreadedExecutor."""
 
     def __init__(self, tmp_path: Path, **overrides) -> None:
-        self.ctx = Context()
-        rclpy.init(context=self.ctx)
+        super().__init__('trainer_test_client')
         values = dict(FAST, bag_paths=[JOINT_BAG], topic='/joint_states',
                       model_path=str(tmp_path / 'model.json'))
         values.update(overrides)
-        self.trainer = TrainerNode(context=self.ctx, parameter_overrides=[
-            typed(k, v) for k, v in values.items()])
-        self.client = rclpy.create_node('trainer_test_client', context=self.ctx)
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
-        self.executor.add_node(self.trainer)
-        self.executor.add_node(self.client)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
-        self.clients = {name: self.client.create_client(Trigger, f'/trainer/{name}')
-                        for name in ('train', 'record_start', 'record_stop')}
+        self.trainer = self.add(TrainerNode(context=self.ctx,
+                                            parameter_overrides=typed(SCHEMA, values)))
+        self.start()
 
     def call_async(self, name: str):
-        client = self.clients[name]
-        assert client.wait_for_service(timeout_sec=10.0), f'/trainer/{name} not available'
-        return client.call_async(Trigger.Request())
+        return self.trigger_async(f'/trainer/{name}')
 
-    def call(self, name: str, timeout: float = 60.0) -> Trigger.Response:
-        return wait(self.call_async(name), timeout)
+    def call(self, name: str, timeout: float = 60.0):
+        return self.trigger(f'/trainer/{name}', timeout)
 
-    def set(self, **values) -> None:
-        results = self.trainer.set_parameters([typed(k, v) for k, v in values.items()])
+    def configure(self, **values) -> None:
+        results = self.trainer.set_parameters(typed(SCHEMA, values))
         assert all(r.successful for r in results), [r.reason for r in results]
 
     def latched_model(self, timeout: float = 10.0) -> str:
-        """The model text a subscriber created now receives on /trainer/model."""
+        """Return the model text a subscriber created now receives on /trainer/model."""
         got = []
         sub = self.client.create_subscription(String, '/trainer/model',
                                               lambda m: got.append(m.data), LATCHED)
@@ -109,32 +89,17 @@ class Graph:
         assert got, 'no model received on the latched topic'
         return got[-1]
 
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.thread.join(timeout=5.0)
-        self.trainer.destroy_node()
-        self.client.destroy_node()
-        rclpy.shutdown(context=self.ctx)
-
-
-def wait(future, timeout: float = 60.0):
-    deadline = time.monotonic() + timeout
-    while not future.done():
-        assert time.monotonic() < deadline, 'service call timed out'
-        time.sleep(0.01)
-    return future.result()
-
 
 @pytest.fixture
 def graph(tmp_path):
-    g = Graph(tmp_path)
+    g = TrainerGraph(tmp_path)
     yield g
     g.close()
 
 
 def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
     # The full default optimization (25 x 10): a few updates leave the LDS far from converged.
-    graph.set(report=True, n_updates=25, n_samples=10)
+    graph.configure(report=True, n_updates=25, n_samples=10)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 3 demonstration(s)' in reply.message
@@ -159,7 +124,7 @@ def test_train_on_sample_bag_writes_and_latches_the_same_model(graph, tmp_path):
 
 
 def test_cartesian_bag_and_segment_selection(graph, tmp_path):
-    graph.set(bag_paths=[CART_BAG], topic='/demo_pose', segments=[1], optimize_lds=False)
+    graph.configure(bag_paths=[CART_BAG], topic='/demo_pose', segments=[1], optimize_lds=False)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
@@ -193,26 +158,26 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
     db.write_bytes(db.read_bytes()[:3000])
     short = _short_bag(tmp_path / 'short', 5)
     cases = [
-        (dict(bag_paths=[]), 'bag_paths is empty'),
-        (dict(bag_paths=[str(tmp_path / 'missing')]), 'does not exist'),
-        (dict(bag_paths=[str(not_a_bag)]), 'is not a bag'),
-        (dict(bag_paths=[str(empty_dir)]), 'not a bag'),
-        (dict(bag_paths=[str(corrupted)]), 'corrupted'),
-        (dict(topic='/absent'), "topic '/absent' is not in bag"),
-        (dict(topic='/chatter'), 'cannot be a demonstration'),
-        (dict(bag_paths=[short], joint_names=[]), 'samples'),
-        (dict(joint_names=['joint1', 'wrist_9']), 'wrist_9'),
-        (dict(bag_paths=[CART_BAG], topic='/tf', parent_frame='base_link',
-              child_frame='gripper_x'), 'gripper_x'),
-        (dict(segments=[7]), 'out of range'),
-        (dict(model_path=str(tmp_path / 'no' / 'model.json')), 'does not exist'),
-        (dict(parent_frame='base_link'), 'parent_frame and child_frame'),
+        ({'bag_paths': []}, 'bag_paths is empty'),
+        ({'bag_paths': [str(tmp_path / 'missing')]}, 'does not exist'),
+        ({'bag_paths': [str(not_a_bag)]}, 'is not a bag'),
+        ({'bag_paths': [str(empty_dir)]}, 'not a bag'),
+        ({'bag_paths': [str(corrupted)]}, 'corrupted'),
+        ({'topic': '/absent'}, "topic '/absent' is not in bag"),
+        ({'topic': '/chatter'}, 'cannot be a demonstration'),
+        ({'bag_paths': [short], 'joint_names': []}, 'samples'),
+        ({'joint_names': ['joint1', 'wrist_9']}, 'wrist_9'),
+        ({'bag_paths': [CART_BAG], 'topic': '/tf', 'parent_frame': 'base_link',
+          'child_frame': 'gripper_x'}, 'gripper_x'),
+        ({'segments': [7]}, 'out of range'),
+        ({'model_path': str(tmp_path / 'no' / 'model.json')}, 'does not exist'),
+        ({'parent_frame': 'base_link'}, 'parent_frame and child_frame'),
     ]
-    defaults = dict(bag_paths=[JOINT_BAG], topic='/joint_states', joint_names=JOINTS,
-                    parent_frame='', child_frame='', segments=[0],
-                    model_path=str(tmp_path / 'model.json'))
+    defaults = {'bag_paths': [JOINT_BAG], 'topic': '/joint_states', 'joint_names': JOINTS,
+                'parent_frame': '', 'child_frame': '', 'segments': [0],
+                'model_path': str(tmp_path / 'model.json')}
     for values, expected in cases:
-        graph.set(**dict(defaults, **values))
+        graph.configure(**dict(defaults, **values))
         reply = graph.call('train')
         assert not reply.success, values
         assert expected in reply.message, (values, reply.message)
@@ -222,7 +187,7 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
     for name, value in (('formulation', 'dmp2000'), ('n_basis', 0), ('cost', 'jerk')):
         result = graph.trainer.set_parameters([Parameter(name, value=value)])[0]
         assert not result.successful and name in result.reason
-    graph.set(**defaults)
+    graph.configure(**defaults)
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
@@ -230,7 +195,7 @@ def test_bad_configurations_and_bags_fail_clearly_then_training_works(graph, tmp
 
 def test_second_train_while_one_runs_is_refused(graph):
     # Long enough (about a second) that the second call surely lands while the first runs.
-    graph.set(n_updates=200, n_samples=60)
+    graph.configure(n_updates=200, n_samples=60)
     events = []
     graph.client.create_subscription(String, '/trainer/progress',
                                      lambda m: events.append(json.loads(m.data)), RELIABLE)
@@ -244,7 +209,7 @@ def test_second_train_while_one_runs_is_refused(graph):
     assert not second.success
     assert 'still running' in second.message
     assert not first.done()
-    reply = wait(first)
+    reply = wait_future(first)
     assert reply.success, reply.message
     time.sleep(0.2)
     stages = [e.get('stage') for e in events]
@@ -261,7 +226,7 @@ def _reach(t: np.ndarray) -> np.ndarray:
 
 
 def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
-    graph.set(bag_paths=[], topic='/demo_joints', joint_names=[])
+    graph.configure(bag_paths=[], topic='/demo_joints', joint_names=[])
     assert not graph.call('record_stop').success  # not recording yet
     publisher = graph.client.create_publisher(JointState, '/demo_joints', RELIABLE)
     reply = graph.call('record_start')
@@ -297,7 +262,7 @@ def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
 
 
 def test_record_without_publisher_fails_clearly(graph):
-    graph.set(topic='/nobody_publishes_here')
+    graph.configure(topic='/nobody_publishes_here')
     reply = graph.call('record_start')
     assert not reply.success and '/nobody_publishes_here' in reply.message
 
@@ -350,9 +315,9 @@ def test_training_works_without_matplotlib(tmp_path, monkeypatch):
     for name in [m for m in sys.modules if m.split('.')[0] == 'matplotlib']:
         monkeypatch.delitem(sys.modules, name)
     monkeypatch.setitem(sys.modules, 'matplotlib', None)  # import matplotlib -> ImportError
-    config = training_job.TrainingConfig(bag_paths=(JOINT_BAG,), topic='/joint_states',
-                                         model_path=str(tmp_path / 'm.json'), segments=(0,),
-                                         optimize_lds=False, report=True)
+    config = training_job.TrainingConfig(
+        bag_paths=(JOINT_BAG,), model_path=str(tmp_path / 'm.json'),
+        demo=DemoOptions(topic='/joint_states', segments=(0,)), optimize_lds=False, report=True)
     result = training_job.run(config)
     assert 'no report: matplotlib is not installed' in result.summary()
     assert (tmp_path / 'm.json').exists() and not (tmp_path / 'm.report.png').exists()

@@ -19,8 +19,11 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The colcon-installed ``trainer``, found through the ament index as ``ros2 run`` finds it,
-starts with the installed config file and answers ``~/train``."""
+"""
+The colcon-installed ``trainer`` starts with the installed config and answers ``~/train``.
+
+It is found through the ament index, as ``ros2 run`` finds it.
+"""
 from __future__ import annotations
 
 import os
@@ -29,25 +32,20 @@ import signal
 import subprocess
 import sys
 
+from dmp_glde_ros.core import model_io
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from std_srvs.srv import Trigger
 
-from dmp_glde_ros.core import model_io
-
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = REPO / 'bags' / 'joint_demos'
 
 
 @pytest.fixture
-def install_prefix(request, monkeypatch) -> Path:
-    try:
-        install = request.getfixturevalue('colcon_install')
-    except pytest.FixtureLookupError:
-        pytest.skip('test/conftest.py has no colcon_install fixture (the lead provides it)')
-    prefix = Path(install) / 'dmp_glde_ros'
+def install_prefix(colcon_install, monkeypatch) -> Path:
+    prefix = Path(colcon_install) / 'dmp_glde_ros'
     monkeypatch.setenv('AMENT_PREFIX_PATH', str(prefix))
     return prefix
 
