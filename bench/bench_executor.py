@@ -291,8 +291,10 @@ def goal_latency(tmp: Path, rate: float, kind: str, n_goals: int) -> dict:
     from sensor_msgs.msg import JointState
     from trajectory_msgs.msg import JointTrajectory
 
-    from dmp_glde_ros.core import model_io
-    from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+    from dmp_glde_ros.io import model_files
+    from dmp_glde_ros.core.dmp import Dmp
+    from dmp_glde_ros.core.formulations import Formulation
+    from dmp_glde_ros.core.lds import LdsParameters
     from dmp_glde_ros.core.model_io import Model, Space
     from dmp_glde_ros.nodes.qos import RELIABLE
 
@@ -302,7 +304,7 @@ def goal_latency(tmp: Path, rate: float, kind: str, n_goals: int) -> dict:
     model = Model(Dmp(Formulation.IJS, tau, np.zeros(7), np.full(7, 0.1), lds), Space.JOINT,
                   tuple(names))
     path = tmp / 'latency_model.json'
-    model_io.save(model, path)
+    model_files.save(model, path)
     proc = _start_executor(str(path), rate, kind, goal_filter_time_constant=0.0)
     client = _Client(proc)
     received = []
@@ -388,7 +390,6 @@ def main() -> int:
     parser.add_argument('--calls', type=int, default=20000)
     args = parser.parse_args()
     confine_to_loopback([sys.executable, *sys.argv])
-    from dmp_glde_ros.core import model_io
     from dmp_glde_ros.core.learning.fitting import fit_dmp
     from dmp_glde_ros.core.model_io import Model, Space
 
@@ -412,7 +413,7 @@ def main() -> int:
         tmp = Path(tmp)
         demo = _demo()
         model = Model(fit_dmp('sct', demo), Space.JOINT, tuple(demo.names))
-        model_io.save(model, tmp / 'model.json')
+        model_files.save(model, tmp / 'model.json')
         print('2. rate and tick timing of the executor node vs an empty timer', flush=True)
         out['rate_timing'] = rate_timing(str(tmp / 'model.json'), (100.0, 500.0, 1000.0),
                                          ('single_threaded', 'events'), duration,

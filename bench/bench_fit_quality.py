@@ -34,7 +34,7 @@ import os
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.trajectory import Trajectory
 

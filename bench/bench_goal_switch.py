@@ -36,7 +36,11 @@ import os
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+
+from dmp_glde_ros.core.formulations import Formulation
+
+from dmp_glde_ros.core.lds import LdsParameters
 
 START = np.array([0.0, 0.5])
 GOAL = np.array([1.0, -0.3])

@@ -55,7 +55,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from dmp_glde_ros.core.dmp import Formulation  # noqa: E402
+from dmp_glde_ros.core.formulations import Formulation  # noqa: E402
 from dmp_glde_ros.core.dynamics.integration import Integrator  # noqa: E402
 from dmp_glde_ros.core.trajectory import Trajectory  # noqa: E402
 from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, train  # noqa: E402

@@ -31,53 +31,6 @@ from typing import Any, Tuple
 import numpy as np
 
 # Re-exported: the core needs it for cleaning and may not import this package.
-from dmp_glde_ros.core.preprocessing import quaternion_continuous  # noqa: F401
-
-
-def quaternion_normalize(q: np.ndarray) -> np.ndarray:
-    """Unit quaternions of the same shape (..., 4).
-
-    Raises
-    ------
-    ValueError
-        If a quaternion has (near) zero norm or is not finite.
-    """
-    q = np.asarray(q, dtype=float)
-    if q.shape[-1] != 4:
-        raise ValueError(f'quaternions must have 4 components (x, y, z, w), got {q.shape}')
-    norms = np.linalg.norm(q, axis=-1, keepdims=True)
-    if not np.all(np.isfinite(norms)) or np.any(norms < 1e-9):
-        raise ValueError('quaternion with zero norm or non-finite components')
-    return q / norms
-
-
-def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product a * b of (..., 4) quaternions (x, y, z, w), broadcasting."""
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    ax, ay, az, aw = np.moveaxis(a, -1, 0)
-    bx, by, bz, bw = np.moveaxis(b, -1, 0)
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw,
-                     aw * bw - ax * bx - ay * by - az * bz], axis=-1)
-
-
-def quaternion_conjugate(q: np.ndarray) -> np.ndarray:
-    """Conjugate (the inverse for unit quaternions), (..., 4)."""
-    q = np.array(q, dtype=float)
-    q[..., :3] *= -1.0
-    return q
-
-
-def quaternion_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotate vectors v (..., 3) by unit quaternions q (..., 4)."""
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
-    u = q[..., :3]
-    w = q[..., 3:4]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
 
 
 def compose(p_ab: np.ndarray, q_ab: np.ndarray, p_bc: np.ndarray, q_bc: np.ndarray

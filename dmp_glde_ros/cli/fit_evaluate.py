@@ -26,8 +26,8 @@ import argparse
 import json
 import numpy as np
 
-from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.io import model_files
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.model_io import Model, Space
@@ -102,7 +102,7 @@ def run_fit(args: argparse.Namespace) -> int:
                   None if demo.orientations is None else demo.orientations[0],
                   None if demo.orientations is None else demo.orientations[-1],
                   training=training)
-    model_io.save(model, args.out)
+    model_files.save(model, args.out)
     report = evaluate(dmp, demo)
     extra = ''
     if fit is not None:
@@ -115,7 +115,7 @@ def run_fit(args: argparse.Namespace) -> int:
 
 
 def run_rollout(args: argparse.Namespace) -> int:
-    model = model_io.load(args.model)
+    model = model_files.load(args.model)
     dmp = model.dmp
     goal = None if args.goal is None else parse_vector(args.goal, '--goal')
     start = None if args.start is None else parse_vector(args.start, '--start')
@@ -135,7 +135,7 @@ def run_rollout(args: argparse.Namespace) -> int:
 
 
 def run_evaluate(args: argparse.Namespace) -> int:
-    model = model_io.load(args.model)
+    model = model_files.load(args.model)
     demo = _one_demo(args.demo, args)
     report = evaluate(model.dmp, demo, Integrator(args.integrator)).as_dict()
     report.update(_training_figures(model))

@@ -29,9 +29,9 @@ from typing import List
 import numpy as np
 
 from dmp_glde_ros.cli.fit_evaluate import _space_of, parse_vector
-from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core import parametric as par
-from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import add_demo_arguments, load_demonstrations
@@ -94,7 +94,7 @@ def run_fit(args: argparse.Namespace) -> int:
         args.length_scale, args.noise, training, space=_space_of(first), names=first.names,
         frame_id=first.frame_id)
     pdmp = par.from_model(model)
-    model_io.save(model, args.out)
+    model_files.save(model, args.out)
     low, high = pdmp.parameter_range
     print(f'wrote {args.out}: parametric {formulation.value}, {len(demos)} demonstrations, '
           f'task parameter range {np.round(low, 6).tolist()} .. {np.round(high, 6).tolist()}')
@@ -102,7 +102,7 @@ def run_fit(args: argparse.Namespace) -> int:
 
 
 def run_evaluate(args: argparse.Namespace) -> int:
-    model = model_io.load(args.model)
+    model = model_files.load(args.model)
     pdmp = par.from_model(model)
     demos = load_demonstrations(args.demo, args)
     if len(demos) != 1:

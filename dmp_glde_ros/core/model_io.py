@@ -32,24 +32,26 @@ The file is one JSON object::
      "start_orientation": [x, y, z, w] | null, "goal_orientation": [x, y, z, w] | null,
      "parametric": {...} | null, "training": {...}}
 
-Floats are written with ``repr`` precision, so a save/load round trip is exact. Loading
-validates every field and names the first one that is wrong; files are written atomically
-(temporary file in the same directory, then rename), so a reader never sees half a model.
+Floats are written with ``repr`` precision, so a dumps/loads round trip is exact. Loading
+validates every field and names the first one that is wrong. Reading and writing files
+(atomically) is ``dmp_glde_ros.io.model_files``; this module only converts.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 import enum
 import json
 import math
-import os
-import tempfile
 from typing import Any, Dict, Optional
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
+from dmp_glde_ros.core.formulations import Formulation, LDS_FIELDS
+from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.rotations import check_unit
+from dmp_glde_ros.core.validation import check_finite_array
 
 FORMAT = 'dmp_glde_ros/model'
 VERSION = 1
@@ -99,18 +101,9 @@ class Model:
         for attr in ('start_orientation', 'goal_orientation'):
             q = getattr(self, attr)
             if q is not None:
-                q = np.asarray(q, dtype=float)
-                if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 1e-9:
-                    raise ValueError(f'{attr} must be a finite non-zero quaternion [x, y, z, w]')
-                q = q / np.linalg.norm(q)
+                q = check_unit(attr, q)
                 q.setflags(write=False)
                 object.__setattr__(self, attr, q)
-
-    def with_dmp(self, dmp: Dmp) -> 'Model':
-        return replace(self, dmp=dmp)
-
-
-# ------------------------------------------------------------------ to / from dict
 
 
 def model_to_dict(model: Model) -> Dict[str, Any]:
@@ -144,16 +137,10 @@ def _field(data: Dict[str, Any], key: str, where: str = ''):
 
 
 def _floats(value, key: str, ndim: int, length: Optional[int] = None) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f'model field {key!r} must be numbers, got {value!r:.80}') from None
-    if arr.ndim != ndim or arr.size == 0:
+    shape = (length,) + (None,) * (ndim - 1) if length is not None else (None,) * ndim
+    arr = check_finite_array(f'model field {key!r}', value, shape)
+    if arr.size == 0:
         raise ValueError(f'model field {key!r} must be a non-empty {ndim}-D list of numbers')
-    if length is not None and arr.shape[0] != length:
-        raise ValueError(f'model field {key!r} must have {length} entries, got {arr.shape[0]}')
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f'model field {key!r} contains NaN or inf')
     return arr
 
 
@@ -186,8 +173,7 @@ def model_from_dict(data: Any) -> Model:
     if not isinstance(lds_data, dict):
         raise ValueError('model field \'lds\' must be an object')
     lds_values = {name: _floats(_field(lds_data, name, 'lds.'), f'lds.{name}', 1, n)
-                  for name in ('spring_constant', 'damping', 'goal_rate', 'inflection_ratio',
-                               'goal_shape')}
+                  for name in LDS_FIELDS}
     try:
         lds = LdsParameters(**lds_values)
     except ValueError as exc:
@@ -249,55 +235,3 @@ def loads(text: str) -> Model:
     except (json.JSONDecodeError, TypeError) as exc:
         raise ValueError(f'model is not valid JSON: {exc}') from None
     return model_from_dict(data)
-
-
-def save(model: Model, path: str | os.PathLike) -> None:
-    """Write ``model`` to ``path`` atomically (temporary file in the same folder + rename).
-
-    Raises
-    ------
-    ValueError
-        If the folder does not exist or is not writable.
-    """
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f'cannot write model {path!r}: folder {folder!r} does not exist')
-    text = dumps(model)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix='.model-', suffix='.tmp', dir=folder)
-    except OSError as exc:
-        raise ValueError(f'cannot write model {path!r}: {exc.strerror}') from None
-    try:
-        with os.fdopen(fd, 'w', encoding='utf-8') as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except OSError as exc:
-        raise ValueError(f'cannot write model {path!r}: {exc.strerror}') from None
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
-def load(path: str | os.PathLike) -> Model:
-    """Read and validate a model file.
-
-    Raises
-    ------
-    ValueError
-        If the file is missing, unreadable, not JSON, or any field is invalid.
-    """
-    path = os.fspath(path)
-    if not os.path.isfile(path):
-        raise ValueError(f'model file {path!r} does not exist')
-    try:
-        with open(path, encoding='utf-8') as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f'cannot read model file {path!r}: {exc}') from None
-    try:
-        return loads(text)
-    except ValueError as exc:
-        raise ValueError(f'model file {path!r}: {exc}') from None

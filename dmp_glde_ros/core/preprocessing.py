@@ -26,7 +26,7 @@ Pipeline for one recorded stream (arrays in arrival order, as read from a bag):
 1. `clean`: reject large backward time jumps, drop or reject non-finite samples, sort, drop
    duplicate stamps, resample to an even step, low-pass filter (Butterworth, zero-phase),
    differentiate. Returns the `Trajectory` and a `CleaningReport` saying what was dropped.
-2. `find_segments` / `segment`: split at rest periods (speed below a threshold for a minimum
+2. ``core.segmentation``: split at rest periods (speed below a threshold for a minimum
    time) or by explicit time windows, trimming the rest at both ends.
 3. `align` (optional): dynamic time warping of several demonstrations onto one time base.
 """
@@ -38,12 +38,9 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
+from dmp_glde_ros.core import rotations
 from dmp_glde_ros.core.trajectory import Trajectory
-
-
-def _positive(name: str, value: float) -> None:
-    if not (np.isfinite(value) and value > 0.0):
-        raise ValueError(f'{name} must be a positive number, got {value!r}')
+from dmp_glde_ros.core.validation import check_positive
 
 
 @dataclass(frozen=True)
@@ -71,9 +68,9 @@ class CleaningOptions:
     min_samples: int = 20
 
     def __post_init__(self) -> None:
-        _positive('dt', self.dt)
+        check_positive('dt', self.dt)
         if self.cutoff_hz is not None:
-            _positive('cutoff_hz', self.cutoff_hz)
+            check_positive('cutoff_hz', self.cutoff_hz)
             if self.cutoff_hz >= 0.5 / self.dt:
                 raise ValueError(f'cutoff_hz={self.cutoff_hz!r} must be below the Nyquist '
                                  f'frequency 1/(2 dt) = {0.5 / self.dt:g} Hz')
@@ -107,24 +104,6 @@ class CleaningReport:
                 f'{self.n_duplicates} duplicate stamps dropped, {self.n_out_of_order} '
                 f'reordered, largest gap {self.max_gap_s:.3g} s; {self.n_output} out at '
                 f'dt={self.dt:g} s, low-pass {cutoff}')
-
-
-def quaternion_continuous(q: np.ndarray) -> np.ndarray:
-    """Flip signs along axis 0 so consecutive quaternions (N, 4) lie in one hemisphere.
-
-    q and -q are the same rotation; sensors and TF publishers switch between them, which
-    would look like a jump to a filter or a DMP. Returns a new array.
-    """
-    q = np.array(q, dtype=float)
-    if q.ndim != 2 or q.shape[1] != 4:
-        raise ValueError(f'quaternions must have shape (N, 4), got {q.shape}')
-    if q.shape[0] < 2:
-        return q
-    dots = np.einsum('ij,ij->i', q[1:], q[:-1])
-    # A flip at step i flips every later sample relative to the first: cumulative parity.
-    flips = np.concatenate([[False], np.cumsum(dots < 0.0) % 2 == 1])
-    q[flips] *= -1.0
-    return q
 
 
 def _interp_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
@@ -212,7 +191,7 @@ def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.nd
 
     d = positions.shape[1]
     if orientations is not None:
-        data[:, d:] = quaternion_continuous(data[:, d:]
+        data[:, d:] = rotations.continuous(data[:, d:]
                                             / np.linalg.norm(data[:, d:], axis=1)[:, None])
     steps = np.diff(times)
     # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
@@ -242,144 +221,8 @@ def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.nd
 
 
 # ------------------------------------------------------------------------------ segmenting
-@dataclass(frozen=True)
-class SegmentationOptions:
-    """How `find_segments` splits a recording into demonstrations.
-
-    Attributes
-    ----------
-    rest_speed : speed (norm of the velocity over all dimensions) below which the recording
-        is at rest, units/s; None uses ``rest_fraction`` times the peak speed.
-    rest_fraction : see ``rest_speed``.
-    min_rest : shortest rest period that separates two demonstrations, s.
-    min_duration : movements shorter than this are ignored (bumps, noise), s.
-    windows : explicit (start, end) time windows, s, in the trajectory's time base; when
-        given, rest detection only trims their ends.
-    trim : cut the rest at both ends of each demonstration; otherwise boundaries lie in
-        the middle of the rest periods and the first and last samples are kept.
-    """
-
-    rest_speed: Optional[float] = None
-    rest_fraction: float = 0.05
-    min_rest: float = 0.3
-    min_duration: float = 0.2
-    windows: Tuple[Tuple[float, float], ...] = ()
-    trim: bool = True
-
-    def __post_init__(self) -> None:
-        if self.rest_speed is not None:
-            _positive('rest_speed', self.rest_speed)
-        if not 0.0 < self.rest_fraction < 1.0:
-            raise ValueError(f'rest_fraction must be in (0, 1), got {self.rest_fraction!r}')
-        _positive('min_rest', self.min_rest)
-        if not (self.min_duration >= 0.0):
-            raise ValueError(f'min_duration must be >= 0, got {self.min_duration!r}')
-        windows = tuple((float(a), float(b)) for a, b in self.windows)
-        for i, (a, b) in enumerate(windows):
-            if not (np.isfinite(a) and np.isfinite(b) and b > a):
-                raise ValueError(f'window {i} ({a!r}, {b!r}) must have end > start')
-        object.__setattr__(self, 'windows', windows)
 
 
-@dataclass(frozen=True)
-class Segment:
-    """One demonstration inside a trajectory: samples ``start_index..end_index`` inclusive."""
-
-    start_index: int
-    end_index: int
-    start_time: float
-    end_time: float
-
-    @property
-    def duration(self) -> float:
-        return self.end_time - self.start_time
-
-
-def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
-    """(first, last) index of every run of True in a 1-D boolean array."""
-    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
-    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1))
-
-
-def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
-    """The speed below which `find_segments` considers ``trajectory`` at rest, units/s."""
-    if options.rest_speed is not None:
-        return float(options.rest_speed)
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
-    return float(options.rest_fraction * speed.max())
-
-
-def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
-                  ) -> List[Segment]:
-    """Demonstrations found in ``trajectory`` (see `SegmentationOptions`).
-
-    Raises
-    ------
-    ValueError
-        If a window lies outside the trajectory or holds fewer than 2 samples.
-    """
-    t = trajectory.times
-    n = t.size
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
-    threshold = rest_threshold(trajectory, options)
-    moving = speed > threshold
-    # Hysteresis: once a movement is detected, its ends extend out to where the speed falls
-    # to a quarter of the threshold, so trimming keeps the slow start and end of a reach.
-    slow = speed < 0.25 * threshold
-    grow_left = np.flatnonzero(moving[1:] & ~moving[:-1]) + 1
-    grow_right = np.flatnonzero(moving[:-1] & ~moving[1:])
-    for i in grow_left:
-        while i > 0 and not slow[i - 1]:
-            i -= 1
-            moving[i] = True
-    for i in grow_right:
-        while i < n - 1 and not slow[i + 1]:
-            i += 1
-            moving[i] = True
-    spans: List[Tuple[int, int]] = []
-    if options.windows:
-        for i, (a, b) in enumerate(options.windows):
-            inside = np.flatnonzero((t >= a) & (t <= b))
-            if inside.size < 2:
-                raise ValueError(f'window {i} ({a:g}, {b:g}) s holds {inside.size} samples; '
-                                 f'the recording spans {t[0]:g} to {t[-1]:g} s')
-            lo, hi = int(inside[0]), int(inside[-1])
-            active = np.flatnonzero(moving[lo:hi + 1])
-            if options.trim and active.size:
-                lo, hi = max(lo, lo + int(active[0]) - 1), min(hi, lo + int(active[-1]) + 1)
-            spans.append((lo, hi))
-    else:
-        # A short pause inside a movement does not split it.
-        rests = [(a, b) for a, b in _runs(~moving)
-                 if t[b] - t[a] >= options.min_rest or a == 0 or b == n - 1]
-        bounds = [(-1, -1)] + rests + [(n, n)]
-        for (_, prev_end), (next_start, _) in zip(bounds[:-1], bounds[1:]):
-            if next_start - prev_end < 2:
-                continue
-            lo, hi = max(prev_end, 0), min(next_start, n - 1)
-            spans.append((lo, hi))
-        spans = [(a, b) for a, b in spans if t[b] - t[a] >= options.min_duration]
-        if not options.trim and spans:
-            # Cut in the middle of each rest instead, keeping the recording's ends.
-            cuts = [0] + [(b + a) // 2 for (_, b), (a, _) in zip(spans[:-1], spans[1:])]
-            ends = cuts[1:] + [n - 1]
-            spans = list(zip(cuts, ends))
-    return [Segment(int(a), int(b), float(t[a]), float(t[b])) for a, b in spans]
-
-
-def split(trajectory: Trajectory, segments: Sequence[Segment]) -> List[Trajectory]:
-    """The sub-trajectories of ``segments``, keeping the derivatives computed on the whole."""
-    out = []
-    for s in segments:
-        part = slice(s.start_index, s.end_index + 1)
-        quats = None if trajectory.orientations is None else trajectory.orientations[part]
-        out.append(Trajectory(trajectory.times[part], trajectory.positions[part],
-                              trajectory.velocities[part], trajectory.accelerations[part],
-                              quats, trajectory.names, trajectory.frame_id))
-    return out
-
-
-# ------------------------------------------------------------------------------ alignment
 def dtw_path(a: np.ndarray, b: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
     """Dynamic-time-warping path between sequences a (N, D) and b (M, D).
 
@@ -456,7 +299,7 @@ def align(trajectories: Sequence[Trajectory], reference: int = 0) -> List[Trajec
         positions = _interp_rows(index, traj.positions, where)
         quats = None
         if traj.orientations is not None:
-            quats = _interp_rows(index, quaternion_continuous(traj.orientations), where)
+            quats = _interp_rows(index, rotations.continuous(traj.orientations), where)
         out.append(Trajectory.from_positions(ref.times, positions, quats, traj.names,
                                              traj.frame_id))
     return out

@@ -56,8 +56,11 @@ from typing import Tuple
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, check_vector, gating, goal_progress, phase
-from dmp_glde_ros.core.dynamics.integration import Integrator, discretize
+from dmp_glde_ros.core.dmp import Dmp
+from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
+from dmp_glde_ros.core.validation import check_finite_array
+
+__all__ = ['OnlineStepper']
 
 # Filter transients shorter than this fraction of the goal step are snapped to the goal.
 _FILTER_SNAP = 1e-13
@@ -88,25 +91,24 @@ class OnlineStepper:
         self.dmp = dmp
         self.dt = float(dt)
         self.formulation = dmp.formulation
-        self._sct = dmp.formulation is Formulation.SCT
+        spec = self._spec = dmp.formulation.spec
+        # g_hat = y0 + p (g - y0): the goal input is p g, the start's share (1 - p) y0.
+        self._from_progress = spec.goal_hat_from_progress
         n = dmp.n_dims
         self.n_dims = n
         tau = dmp.tau
         k = dmp.lds.spring_constant
         d = dmp.lds.damping
-        self._filtered = (goal_filter_time_constant > 0.0
-                          and self.formulation is not Formulation.KUL)
+        self._filtered = goal_filter_time_constant > 0.0 and self._from_progress
         self._alpha = (-math.expm1(-self.dt / goal_filter_time_constant)
                        if self._filtered else 1.0)
         if self._alpha >= 1.0:
             self._filtered, self._alpha = False, 1.0
         disc = discretize(tau, k, d, self.dt, Integrator.EXACT)
         g10, g11 = disc.g1[:, 0], disc.g1[:, 1]
-        if self.formulation is Formulation.KUL:
-            decay = np.exp(-dmp.lds.goal_rate * self.dt / tau)
-            ch, cg = np.diag(decay), np.diag(1.0 - decay)
-        else:
-            ch, cg = np.zeros((n, n)), np.eye(n)
+        # g_hat[n+1] = decay g_hat[n] + (1 - decay) g_in[n+1] (decay 0 but for KUL).
+        decay = spec.goal_hat_decay(dmp.lds, tau, self.dt)
+        ch, cg = np.diag(decay), np.diag(1.0 - decay)
         # Outputs [y, yd, u, g_hat, ydd] from inputs [y, yd, u, g_hat, g_in] (yd = z / tau).
         zero = np.zeros((n, n))
         ghat = np.hstack([zero, zero, zero, ch, cg])
@@ -151,12 +153,12 @@ class OnlineStepper:
         dmp = self.dmp
         times = np.arange(n_points) * self.dt
         with np.errstate(over='ignore'):  # KUL's logistic gating saturates to 0 far past tau
-            s = phase(self.formulation, dmp.tau, times)
-            v = gating(self.formulation, dmp.tau, times)
-        p = goal_progress(self.formulation, dmp.lds, dmp.tau, times)
+            s = self._spec.phase(dmp.tau, times)
+            v = self._spec.gating(dmp.tau, times)
+        p = self._spec.goal_progress(dmp.lds, dmp.tau, times)
         f = (v[:, None] * dmp.forcing.evaluate(s) if dmp.forcing is not None
              else np.zeros((n_points, self.n_dims)))
-        e = (1.0 - p) * self._start if self.formulation is Formulation.SCT else 0.0 * p
+        e = (1.0 - p) * self._start if self._from_progress else 0.0 * p
         const = (e[:, None, :] * self._e_rows + f[:, None, :] * self._f_rows)
         self._const = const.reshape(n_points, -1)
         # Row views made once: indexing a 2-D array per step costs more than the add itself.
@@ -174,9 +176,10 @@ class OnlineStepper:
             If a vector has the wrong size or is not finite.
         """
         n = self.n_dims
-        start = check_vector(start, n, 'start')
-        goal = check_vector(goal, n, 'goal')
-        velocity = np.zeros(n) if velocity is None else check_vector(velocity, n, 'velocity')
+        start = check_finite_array('start', start, (n,))
+        goal = check_finite_array('goal', goal, (n,))
+        velocity = (np.zeros(n) if velocity is None
+                    else check_finite_array('velocity', velocity, (n,)))
         self._start = start.copy()
         self._extend_tables(max(self._n_table, int(math.ceil(2.0 * self.dmp.tau / self.dt)) + 2))
         self._n = 0
@@ -205,7 +208,7 @@ class OnlineStepper:
         ValueError
             If ``goal`` has the wrong size or is not finite.
         """
-        goal = check_vector(goal, self.n_dims, 'goal')
+        goal = check_finite_array('goal', goal, (self.n_dims,))
         self._goal[:] = goal
         self._filter_steps = 0 if self._filtered else -1
         if not self._filtered:
@@ -223,7 +226,7 @@ class OnlineStepper:
         if self._filter_steps >= 0:
             self._filter_step()
         cur = self._views[self._cur]
-        if self._sct:
+        if self._from_progress:
             np.multiply(self._progress_rows[n1], self._goal_stage[1], out=cur['goal_input'])
         else:
             np.copyto(cur['goal_input'], self._goal_stage[1])
@@ -280,9 +283,8 @@ class OnlineStepper:
     @property
     def mean_progress(self) -> float:
         """What drives orientation: mean p, or 1 - s for IJS (whose p is 1 from the start)."""
-        if self.formulation is Formulation.IJS:
-            return 1.0 - float(self._phase[self._n])
-        return float(self._progress[self._n].mean())
+        return float(self._spec.orientation_progress(self._phase[self._n],
+                                                     self._progress[self._n]))
 
     @property
     def position(self) -> np.ndarray:
@@ -324,17 +326,6 @@ class OnlineStepper:
         return self._alpha
 
     # ---------------------------------------------------------------- planning
-    def copy(self) -> 'OnlineStepper':
-        """An independent stepper in the same state (for planning ahead)."""
-        other = object.__new__(OnlineStepper)
-        other.__dict__.update(self.__dict__)
-        other._buffers = tuple(b.copy() for b in self._buffers)
-        other._views = tuple(other._make_views(b) for b in other._buffers)
-        other._goal = self._goal.copy()
-        other._goal_stage = tuple(s.copy() for s in self._goal_stage)
-        other._tmp = self._tmp.copy()
-        return other
-
     def plan(self, n_steps: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           np.ndarray]:
         """The next ``n_steps`` states from the current one, without changing this stepper.
@@ -370,7 +361,7 @@ class OnlineStepper:
                                             + m * a * (first - self._goal))
         else:
             goal_in = np.broadcast_to(second, (n_steps, n))
-        if self._sct:
+        if self._from_progress:
             goal_in = self._progress[idx] * goal_in
         const = self._const[idx]
         matrix = self._matrix
@@ -386,78 +377,7 @@ class OnlineStepper:
         acc = states[:-1] @ matrix[big:, :big].T + goal_in @ matrix[big:, big:].T \
             + const[:, big:]
         times = idx * self.dt
-        if self.formulation is Formulation.IJS:
-            prog = 1.0 - self._phase[idx]
-        else:
-            prog = self._progress[idx].mean(axis=1)
+        prog = self._spec.orientation_progress(self._phase[idx], self._progress[idx])
         return (times, states[1:, :n].copy(), states[1:, n:2 * n].copy(), acc,
                 np.asarray(prog, dtype=float))
 
-
-def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> Tuple[float, float, float, float]:
-    """Spherical interpolation between unit quaternions (x, y, z, w), the short way round.
-
-    Returns the normalized quaternion as a tuple of floats (cheap to put into a message).
-    """
-    x0, y0, z0, w0 = (float(c) for c in q0)
-    x1, y1, z1, w1 = (float(c) for c in q1)
-    dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
-    if dot < 0.0:
-        x1, y1, z1, w1, dot = -x1, -y1, -z1, -w1, -dot
-    if dot > 0.9995:
-        # Nearly parallel (under 1.8 deg apart): normalized linear interpolation, within 1e-6 rad
-        # of slerp, avoids dividing by sin(theta) -> 0.
-        a, b = 1.0 - fraction, fraction
-    else:
-        theta = math.acos(dot)
-        sin_theta = math.sin(theta)
-        a = math.sin((1.0 - fraction) * theta) / sin_theta
-        b = math.sin(fraction * theta) / sin_theta
-    x, y, z, w = a * x0 + b * x1, a * y0 + b * y1, a * z0 + b * z1, a * w0 + b * w1
-    norm = math.sqrt(x * x + y * y + z * z + w * w)
-    return x / norm, y / norm, z / norm, w / norm
-
-
-class OrientationFollower:
-    """Orientation that goes from a start to a (moving) goal orientation with the DMP's progress.
-
-    q(t) = slerp(q_start, q_goal_filtered, progress(t)); a goal change passes through the same
-    two-stage filter as the positions (slerp by the stage gain each step), so the orientation
-    stays continuous. Quaternions are (x, y, z, w) and stay normalized.
-    """
-
-    def __init__(self, start, goal, alpha: float = 1.0) -> None:
-        self.start = _unit(start, 'start orientation')
-        self.goal = _unit(goal, 'goal orientation')
-        self._stages = [self.goal.copy(), self.goal.copy()]
-        self.alpha = float(alpha)
-
-    def set_goal(self, goal) -> None:
-        self.goal = _unit(goal, 'goal orientation')
-        if self.alpha >= 1.0:
-            self._stages = [self.goal.copy(), self.goal.copy()]
-
-    def step(self) -> None:
-        """Advance the goal filter by one step."""
-        if self.alpha < 1.0:
-            self._stages[0] = np.array(slerp(self._stages[0], self.goal, self.alpha))
-            self._stages[1] = np.array(slerp(self._stages[1], self._stages[0], self.alpha))
-
-    def at(self, progress: float) -> Tuple[float, float, float, float]:
-        """Orientation at delayed-goal progress ``progress`` in [0, 1]."""
-        return slerp(self.start, self._stages[1], min(max(progress, 0.0), 1.0))
-
-
-def _unit(q, name: str) -> np.ndarray:
-    q = np.asarray(q, dtype=float)
-    if q.shape != (4,) or not np.all(np.isfinite(q)):
-        raise ValueError(f'{name} must be 4 finite numbers (x, y, z, w), got {q.tolist()}')
-    norm = float(np.linalg.norm(q))
-    if norm < 1e-9:
-        raise ValueError(f'{name} has zero norm')
-    return q / norm
-
-
-def filter_gain(dt: float, time_constant: float) -> float:
-    """Per-step gain of one first-order goal-filter stage (1 when filtering is off)."""
-    return 1.0 if time_constant <= 0.0 else -math.expm1(-dt / time_constant)

@@ -47,7 +47,8 @@ from typing import Dict, List
 import numpy as np
 
 from dmp_glde_ros.core.learning.costs import Cost
-from dmp_glde_ros.core.dmp import Formulation, LdsParameters
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import fit_forcing_term
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory

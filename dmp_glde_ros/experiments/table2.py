@@ -55,11 +55,14 @@ from typing import Dict, List, Sequence
 import numpy as np
 
 from dmp_glde_ros.core.learning import pibb
-from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.parametric import Endpoints, ForcingFit, fit_parametric
 from dmp_glde_ros.core.parametric import task_parameter_from_rule
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.validation import steps_for_duration
 
 TRAIN_CONTEXTS = (0, 2, 4, 6)
 TEST_CONTEXTS = (1, 3, 5)
@@ -120,7 +123,7 @@ def _sct_costs_shared_endpoints(demos: Sequence[Trajectory], space, u: float,
     """
     ref = demos[len(demos) // 2]
     dt = float(np.mean(np.diff(ref.times)))
-    n_steps = int(np.ceil(1.25 * max(d.duration for d in demos) / dt - 1e-9))
+    n_steps = steps_for_duration(1.25 * max(d.duration for d in demos), dt)
     times = np.arange(n_steps) * dt
 
     def costs_of(vectors: np.ndarray) -> np.ndarray:

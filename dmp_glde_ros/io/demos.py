@@ -32,8 +32,8 @@ from dataclasses import dataclass, replace
 import os
 from typing import List, Optional, Tuple
 
-from dmp_glde_ros.core.preprocessing import (CleaningOptions, CleaningReport, Segment,
-                                             SegmentationOptions, clean, find_segments, split)
+from dmp_glde_ros.core.preprocessing import CleaningOptions, CleaningReport, clean
+from dmp_glde_ros.core.segmentation import Segment, SegmentationOptions, find_segments, split
 from dmp_glde_ros.core.trajectory import Trajectory
 
 _DEFAULT_CLEANING = CleaningOptions()

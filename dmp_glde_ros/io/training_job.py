@@ -42,9 +42,14 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+
+from dmp_glde_ros.core.formulations import Formulation
+
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
-from dmp_glde_ros.core.model_io import Model, Space, save
+from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.io.model_files import save
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
 

@@ -22,7 +22,6 @@
 """`ExecutorNode`: parameters, model handling, services, the tick. See ``executor.py``."""
 from __future__ import annotations
 
-import math
 import time
 from typing import Any, Dict, Optional
 
@@ -40,9 +39,13 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from dmp_glde_ros.core import model_io, parametric
+
+from dmp_glde_ros.core.validation import steps_for_duration
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
 from dmp_glde_ros.core.model_io import Model, Space
-from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower
+from dmp_glde_ros.core.rotations import OrientationFollower
+from dmp_glde_ros.core.stepper import OnlineStepper
 from dmp_glde_ros.nodes import params, qos
 from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
 from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
@@ -120,7 +123,7 @@ class ExecutorNode(ExecutorOutputs, Node):
     def _load_path(self, path: str) -> bool:
         self._loaded_path = path
         try:
-            model = model_io.load(path)
+            model = model_files.load(path)
             self._install(model, f'file {path}')
         except ValueError as exc:
             self.get_logger().error(f'cannot use model_path: {exc}; keeping '
@@ -363,7 +366,7 @@ class ExecutorNode(ExecutorOutputs, Node):
                                               stepper.filter_gain)
         self._run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
                      'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
-        n_plan = int(math.ceil(self._run['end'] / self.period - 1e-9))
+        n_plan = steps_for_duration(self._run['end'], self.period)
         plan = stepper.plan(n_plan)
         problem = self._limits.check_plan(plan[1], plan[2], plan[3], self.period)[3]
         if problem and limits.action.value == 'stop':
@@ -431,7 +434,7 @@ class ExecutorNode(ExecutorOutputs, Node):
             self._publish_setpoint(position, velocity, acceleration)
         elif self._replan:
             self._replan = False
-            remaining = int(math.ceil((self._run['end'] - stepper.time) / self.period - 1e-9))
+            remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
             self._publish_plan(stepper.plan(max(remaining, 1)),
                                self._ros_time_of_step(stepper.step_index))
         t = stepper.time

@@ -298,7 +298,7 @@ class TrainerNode(Node):
     def _train_parametric(self, config: training_job.TrainingConfig):
         """Parametric mode of ~/train: the same bags, one task parameter per demonstration."""
         from dmp_glde_ros.core import parametric
-        from dmp_glde_ros.core.model_io import save
+        from dmp_glde_ros.io.model_files import save
 
         values = params.read(self, SCHEMA)
         loaded = training_job.load_demonstrations(config)

@@ -27,7 +27,11 @@ import pathlib
 import numpy as np
 import pytest
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+
+from dmp_glde_ros.core.formulations import Formulation
+
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory

@@ -28,7 +28,9 @@ import numpy as np
 import pytest
 
 from dmp_glde_ros.core import model_io
-from dmp_glde_ros.core.dmp import Formulation
+
+from dmp_glde_ros.io import model_files
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -46,8 +48,8 @@ def model():
 
 def test_round_trip_is_exact(model, tmp_path):
     path = tmp_path / 'm.json'
-    model_io.save(model, path)
-    loaded = model_io.load(path)
+    model_files.save(model, path)
+    loaded = model_files.load(path)
     assert model_io.model_to_dict(loaded) == model_io.model_to_dict(model)
     np.testing.assert_array_equal(loaded.dmp.forcing.weights, model.dmp.forcing.weights)
     assert loaded.dmp.lds.as_dict() == model.dmp.lds.as_dict()
@@ -78,19 +80,19 @@ def _mutated(model, tmp_path, mutate):
 def test_invalid_fields_are_named(model, tmp_path, mutate, message):
     path = _mutated(model, tmp_path, mutate)
     with pytest.raises(ValueError, match=message):
-        model_io.load(path)
+        model_files.load(path)
 
 
 def test_corrupted_and_missing_files(tmp_path, model):
     path = tmp_path / 'm.json'
-    model_io.save(model, path)
+    model_files.save(model, path)
     path.write_text(path.read_text()[:200])
     with pytest.raises(ValueError, match='not valid JSON'):
-        model_io.load(path)
+        model_files.load(path)
     with pytest.raises(ValueError, match='does not exist'):
-        model_io.load(tmp_path / 'missing.json')
+        model_files.load(tmp_path / 'missing.json')
     with pytest.raises(ValueError, match='folder'):
-        model_io.save(model, tmp_path / 'no' / 'such' / 'dir' / 'm.json')
+        model_files.save(model, tmp_path / 'no' / 'such' / 'dir' / 'm.json')
     path.write_bytes(b'\xff\xfe\x00garbage')
     with pytest.raises(ValueError):
-        model_io.load(path)
+        model_files.load(path)

@@ -29,8 +29,10 @@ import pytest
 
 from dmp_glde_ros.cli import main
 from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core import parametric as par
-from dmp_glde_ros.core.dmp import Formulation, LdsParameters
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.experiments import table2
 
@@ -122,8 +124,8 @@ def test_extrapolation_only_when_allowed(pdmp):
 def test_parametric_model_round_trips_through_a_file(pdmp, tmp_path):
     model = par.to_model(pdmp, {'note': 'test'}, names=('x', 'y', 'z'))
     path = tmp_path / 'parametric.json'
-    model_io.save(model, path)
-    loaded = par.from_model(model_io.load(path))
+    model_files.save(model, path)
+    loaded = par.from_model(model_files.load(path))
     assert loaded.to_dict() == pdmp.to_dict()
     q = 0.5 * (pdmp.task_parameters[0] + pdmp.task_parameters[1])
     a, b = pdmp.dmp_for(q), loaded.dmp_for(q)

@@ -25,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dmp_glde_ros.core.preprocessing import (CleaningOptions, SegmentationOptions, align,
-                                             clean, dtw_path, find_segments, split)
+from dmp_glde_ros.core.preprocessing import align, clean, CleaningOptions, dtw_path
+from dmp_glde_ros.core.segmentation import find_segments, SegmentationOptions, split
 from dmp_glde_ros.core.trajectory import Trajectory
 
 RNG = np.random.default_rng(11)

@@ -23,9 +23,14 @@
 import numpy as np
 import pytest
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+
+from dmp_glde_ros.core.formulations import Formulation
+
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import fit_dmp
-from dmp_glde_ros.core.stepper import OnlineStepper, OrientationFollower, slerp
+from dmp_glde_ros.core.rotations import OrientationFollower, slerp
+from dmp_glde_ros.core.stepper import OnlineStepper
 from dmp_glde_ros.core.trajectory import Trajectory
 
 FORMULATIONS = list(Formulation)

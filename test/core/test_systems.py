@@ -32,6 +32,12 @@ from dmp_glde_ros.core.dynamics.integration import Integrator, simulate
 TAU = 1.5
 
 
+def _richards_rhs(d, tau, alpha, nu, asymptote):
+    """dd/dt of eq. 9 with the sign that makes d rise from 0 to 1 (the oracle for solve_ivp)."""
+    ratio = (d - asymptote) / (1.0 - asymptote)
+    return alpha / tau * (d - asymptote) * (1.0 - ratio ** nu)
+
+
 @pytest.mark.parametrize('alpha,nu,ratio', [(10.0, 1.0, 0.3), (12.2, 1.18, 0.3),
                                             (5.0, 4.0, 0.6), (20.0, 8.0, 0.1)])
 def test_generalized_logistic_closed_form_matches_integration(alpha, nu, ratio):
@@ -39,7 +45,7 @@ def test_generalized_logistic_closed_form_matches_integration(alpha, nu, ratio):
     one = np.ones(1)
     closed = systems.richards_solution(t, TAU, alpha * one, nu * one, ratio * one)[:, 0]
     a = float(systems.richards_asymptote(alpha, nu, ratio))
-    sol = solve_ivp(lambda _, d: systems.richards_rhs(d, TAU, alpha, nu, a), (0.0, t[-1]),
+    sol = solve_ivp(lambda _, d: _richards_rhs(d, TAU, alpha, nu, a), (0.0, t[-1]),
                     [0.0], t_eval=t, rtol=1e-11, atol=1e-13)
     # Tolerance: the integrator's, 1e-8 of the unit range of d.
     np.testing.assert_allclose(sol.y[0], closed, atol=1e-8)

@@ -28,7 +28,9 @@ import pytest
 
 from dmp_glde_ros.core.learning import pibb
 from dmp_glde_ros.core.learning.costs import Cost, DemoCost
-from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.learning.fitting import extended_grid
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -219,11 +221,20 @@ def test_cli_fit_optimize_then_evaluate_json(tmp_path, capsys):
     assert 'needs --optimize' in capsys.readouterr().err
 
 
+def _matrix_powers(phi: np.ndarray, n: int):
+    """Entries (p00, p01, p10, p11), each (..., n), of phi^m, m < n, by repeated products."""
+    powers = np.empty(phi.shape[:-2] + (n, 2, 2))
+    powers[..., 0, :, :] = np.eye(2)
+    for m in range(1, n):
+        powers[..., m, :, :] = powers[..., m - 1, :, :] @ phi
+    return tuple(powers[..., i, j] for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+
+
 @pytest.mark.parametrize('integrator', list(Integrator))
 def test_transition_sequence_equals_repeated_2x2_products(integrator):
     """The (alpha, beta) doubling behind the fast rollouts, against plain matrix products,
     in every damping regime (critical included) and over long grids."""
-    from dmp_glde_ros.core.dynamics.integration import discretize, matrix_powers, transition_sequence
+    from dmp_glde_ros.core.dynamics.integration import discretize, transition_sequence
     from dmp_glde_ros.core.dynamics.integration import _powers_from_sequence, _sigma_q
     rng = np.random.default_rng(2)
     k = rng.uniform(10.0, 200.0, 200)
@@ -231,7 +242,7 @@ def test_transition_sequence_equals_repeated_2x2_products(integrator):
     for n, ratio in ((175, 1 / 137), (1500, 1 / 1200)):
         phi = discretize(1.0, k, d, ratio, integrator).phi
         fast = _powers_from_sequence(phi, *transition_sequence(*_sigma_q(phi), n), -1)
-        for got, want in zip(fast, matrix_powers(phi, n)):
+        for got, want in zip(fast, _matrix_powers(phi, n)):
             scale = np.abs(want).max(axis=1, keepdims=True)
             assert np.max(np.abs(got - want) / scale) < 1e-12
 

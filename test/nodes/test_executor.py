@@ -40,6 +40,8 @@ from executor_harness import (ExecutorGraph, JOINTS, joint_demos, joint_model,  
                               wait_for, write_model)
 
 from dmp_glde_ros.core import model_io  # noqa: E402
+
+from dmp_glde_ros.io import model_files  # noqa: E402
 from dmp_glde_ros.nodes.qos import LATCHED  # noqa: E402
 
 
@@ -74,7 +76,7 @@ def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_f
     assert reply.success, reply.message
     assert "model's start" in reply.message
     status = g.wait_state('finished', timeout=15.0)
-    model = model_io.load(model_file)
+    model = model_files.load(model_file)
     ref = model.dmp.rollout(model.dmp.time_grid(0.01, 3.0)).positions
     y = g.positions()
     assert len(y) == status['ticks'] - status['early_ticks']
@@ -369,7 +371,7 @@ def test_status_counts_refused_task_parameters(tmp_path):
     from dmp_glde_ros.core import parametric as par
 
     path = joint_parametric_model(tmp_path)
-    low, _ = par.from_model(model_io.load(path)).parameter_range
+    low, _ = par.from_model(model_files.load(path)).parameter_range
     g = ExecutorGraph(model_path=path)
     try:
         g.wait_state('idle')
@@ -432,7 +434,7 @@ def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_facto
     first = np.array(list(g.previews[-1].points[0].positions))
     sent = g.positions()
     # One DMP step at this time scale moves at most peak speed x period (+ margin).
-    model = model_io.load(model_file)
+    model = model_files.load(model_file)
     slow = model.dmp.with_tau(model.dmp.tau * 3.0)
     step_bound = 1.5 * np.abs(slow.rollout(slow.time_grid(0.01, 2.0)).velocities).max() * 0.01
     gap = np.abs(sent - first[None, :]).max(axis=1)

@@ -30,7 +30,7 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'replay'))
-from dmp_glde_ros.core.stepper import slerp  # noqa: E402
+from dmp_glde_ros.core.rotations import slerp  # noqa: E402
 from executor_harness import (ExecutorGraph, cartesian_demos, cartesian_model,  # noqa: E402
                               wait_for, write_model)
 

@@ -37,7 +37,7 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 from std_srvs.srv import Trigger
 
-from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.nodes.trainer import SCHEMA as TRAINER_SCHEMA, TrainerNode
 
@@ -113,7 +113,7 @@ def test_trainer_parametric_mode_writes_a_parametric_model(graph, tmp_path):
     reply = graph.trigger('/trainer/train')
     assert reply.success, reply.message
     assert 'parametric model on 3 demonstrations' in reply.message
-    pdmp = par.from_model(model_io.load(tmp_path / 'parametric.json'))
+    pdmp = par.from_model(model_files.load(tmp_path / 'parametric.json'))
     assert pdmp.task_parameters.ravel().tolist() == [0.0, 1.0, 2.0]
     assert pdmp.n_dims == 7
 
@@ -146,7 +146,7 @@ def joint_parametric_model(tmp_path: Path) -> str:
     model = par.train_parametric_model('sct', demos, q, space=Space.JOINT,
                                        names=demos[0].names)
     path = tmp_path / 'parametric.json'
-    model_io.save(model, path)
+    model_files.save(model, path)
     return str(path)
 
 
@@ -159,7 +159,7 @@ def test_executor_generates_and_executes_for_a_task_parameter_from_its_topic(tmp
     from executor_harness import ExecutorGraph, wait_for
 
     path = joint_parametric_model(tmp_path)
-    pdmp = par.from_model(model_io.load(path))
+    pdmp = par.from_model(model_files.load(path))
     low, high = pdmp.parameter_range
     q = [float(0.5 * (low[0] + high[0]))]
     expected = pdmp.dmp_for(q)

@@ -44,6 +44,8 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from dmp_glde_ros.core import model_io
+
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes import params
@@ -163,7 +165,7 @@ def test_cartesian_bag_and_segment_selection(graph, tmp_path):
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
-    model = model_io.load(tmp_path / 'model.json')
+    model = model_files.load(tmp_path / 'model.json')
     assert model.space is model_io.Space.CARTESIAN
     assert model.frame_id == 'base_link'
     assert model.start_orientation is not None and model.goal_orientation is not None
@@ -290,7 +292,7 @@ def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
     reply = graph.call('train')
     assert reply.success, reply.message
     assert 'trained on 1 demonstration(s)' in reply.message
-    model = model_io.load(tmp_path / 'model.json')
+    model = model_files.load(tmp_path / 'model.json')
     assert list(model.names) == ['shoulder', 'elbow']
     assert model.training['demonstrations'][0]['bag'] == str(bags[0])
     np.testing.assert_allclose(model.dmp.goal, [0.9, -0.2], atol=0.02)

@@ -37,6 +37,8 @@ from std_srvs.srv import Trigger
 
 from dmp_glde_ros.core import model_io
 
+from dmp_glde_ros.io import model_files
+
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = REPO / 'bags' / 'joint_demos'
 
@@ -85,7 +87,7 @@ def test_installed_trainer_resolves_through_ament_index_and_trains(install_prefi
         assert reply is not None, 'no reply from the installed trainer'
         assert reply.success, reply.message
         assert 'trained on 3 demonstration(s)' in reply.message
-        assert model_io.load(model).space is model_io.Space.JOINT
+        assert model_files.load(model).space is model_io.Space.JOINT
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)

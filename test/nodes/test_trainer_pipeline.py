@@ -30,8 +30,10 @@ import numpy as np
 import pytest
 
 from dmp_glde_ros.core import model_io
+
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
-from dmp_glde_ros.core.dmp import LdsParameters
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import training_job as tj
 
@@ -145,7 +147,7 @@ def test_run_records_cost_before_and_after_and_writes_the_model(tmp_path):
     result = tj.run(config, events.append)
     assert [e['update'] for e in events if 'update' in e] == list(range(5))
     assert events[0]['stage'] == 'loading' and events[-1]['stage'] == 'done'
-    model = model_io.load(tmp_path / 'm.json')
+    model = model_files.load(tmp_path / 'm.json')
     record = model.training['optimization']
     assert record['optimized'] is True
     assert record['cost_before'] == pytest.approx(result.cost_before)

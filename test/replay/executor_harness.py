@@ -46,7 +46,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.io.bag_writer import BagRecorder
@@ -88,7 +88,7 @@ def cartesian_model(demo) -> Model:
 
 
 def write_model(model: Model, path: Path) -> str:
-    model_io.save(model, path)
+    model_files.save(model, path)
     return str(path)
 
 

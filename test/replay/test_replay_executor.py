@@ -36,7 +36,7 @@ import pytest
 from rosbags.rosbag2 import Reader
 from sensor_msgs.msg import JointState
 
-from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.bag_writer import BagRecorder, jazzy_typestore
 from executor_harness import (ExecutorGraph, JOINT_BAG, JOINTS, OUTPUT, bag_joint_states,
                               joint_demos, joint_model, replay, wait_for, write_model)
@@ -82,7 +82,7 @@ def test_train_execute_record_matches_the_demonstration(tmp_path, demos):
     path_error = np.min(np.linalg.norm(y[:, None, :] - demo.positions[None], axis=2), axis=1)
     # Time-aligned: each setpoint is exactly one sample of the model's rollout on the 100 Hz
     # grid (late ticks skip samples); compare it with the demonstration at that sample's time.
-    model = model_io.load(tmp_path / 'model.json')
+    model = model_files.load(tmp_path / 'model.json')
     grid = model.dmp.time_grid(0.01, 2.5)
     ref = model.dmp.rollout(grid).positions
     distance = np.linalg.norm(y[:, None, :] - ref[None], axis=2)

@@ -66,75 +66,74 @@ class Discretization:
     g0: np.ndarray
     g1: np.ndarray
 
+    def step(self, y, z, u0, u1):
+        """Return (y, z) one step on from (y, z) with inputs u0 now and u1 at the step's end.
 
-def _modal_terms(sigma, q2, t):
-    """alpha(t), beta(t) with exp(A t) = alpha I + beta (A - sigma I).
+        All arguments broadcast against the parameters' shape (..., ); z = tau dy/dt.
+        """
+        phi, g0, g1 = self.phi, self.g0, self.g1
+        y_next = phi[..., 0, 0] * y + phi[..., 0, 1] * z + g0[..., 0] * u0 + g1[..., 0] * u1
+        z_next = phi[..., 1, 0] * y + phi[..., 1, 1] * z + g0[..., 1] * u0 + g1[..., 1] * u1
+        return y_next, z_next
 
-    sigma = tr(A)/2 and q2 = sigma^2 - det(A) broadcast against t. Handles over-, under- and
-    critically damped systems without cancellation or overflow (all exponents are <= 0 for
-    a stable A).
+
+def first_order_hold(tau, spring_constant, damping, h):
+    """Entries of the exact one-step map of the spring-damper, elementwise over parameters.
+
+    Phi = exp(A h) and the first-order-hold input vectors g0, g1 of
+    x[n+1] = Phi x[n] + g0 u[n] + g1 u[n+1], for A = [[0, 1/tau], [-k/tau, -d/tau]] and
+    input vector b = [0, 1/tau]. Written out for 2x2 matrices (exp(A h) = a I + b N with
+    N = A - sigma I and entire functions of q h^2, q = sigma^2 - det A), which handles over-,
+    under- and critically damped systems alike and needs far fewer array operations than
+    matrix exponentials and inverses: the optimizer calls it for every batch.
+
+    Parameters
+    ----------
+    tau : s
+    spring_constant, damping : k, d, arrays broadcasting together (> 0)
+    h : step, s
+
+    Returns
+    -------
+    phi00, phi01, phi10, phi11 : entries of Phi
+    g0, g1 : (y entry, z entry) pairs
     """
-    sigma, q2, t = np.broadcast_arrays(sigma, q2, t)
-    tiny = np.abs(q2) * t * t < 1e-8
-    over = (q2 > 0) & ~tiny
-    under = (q2 < 0) & ~tiny
-    q = np.sqrt(np.where(over, q2, 1.0))
-    omega = np.sqrt(np.where(under, -q2, 1.0))
-    e_sigma = np.exp(sigma * t)
-    e_plus = np.exp((sigma + q) * t)
-    e_minus = np.exp((sigma - q) * t)
-    alpha = np.where(over, 0.5 * (e_plus + e_minus),
-                     np.where(under, e_sigma * np.cos(omega * t),
-                              e_sigma * (1.0 + 0.5 * q2 * t * t)))
-    beta = np.where(over, 0.5 * (e_plus - e_minus) / q,
-                    np.where(under, e_sigma * np.sin(omega * t) / omega,
-                             e_sigma * t * (1.0 + q2 * t * t / 6.0)))
-    return alpha, beta
-
-
-def _system_matrices(tau, spring_constant, damping):
-    k = np.asarray(spring_constant, dtype=float)
-    d = np.asarray(damping, dtype=float)
-    zeros = np.zeros_like(k + d)
-    a = np.stack([np.stack([zeros, zeros + 1.0 / tau], -1),
-                  np.stack([-k / tau + zeros, -d / tau + zeros], -1)], -2)
-    sigma = -d / (2.0 * tau) + zeros
-    q2 = (d * d / 4.0 - k) / (tau * tau) + zeros
-    return a, sigma, q2
-
-
-def matrix_powers(phi: np.ndarray, n: int):
-    """Entries of P[m] = phi^m, m = 0..n-1, of 2x2 matrices phi (..., 2, 2).
-
-    Returns four arrays (p00, p01, p10, p11), each (..., n). Built by doubling
-    (P[2^j : 2^(j+1)] = P[0 : 2^j] phi^(2^j)): log2(n) vectorized steps, with the 2x2 products
-    written out on contiguous arrays, which is far cheaper than matmul on many tiny matrices.
-    """
-    phi = np.asarray(phi, dtype=float)
-    shape = phi.shape[:-2] + (n,)
-    p = [np.empty(shape) for _ in range(4)]
-    p[0][..., 0] = 1.0
-    p[1][..., 0] = 0.0
-    p[2][..., 0] = 0.0
-    p[3][..., 0] = 1.0
-    q00, q01, q10, q11 = (phi[..., i, j, None] for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
-    filled = 1
-    while filled < n:
-        count = min(filled, n - filled)
-        l00, l01, l10, l11 = (a[..., :count] for a in p)
-        dst = slice(filled, filled + count)
-        p[0][..., dst] = l00 * q00 + l01 * q10
-        p[1][..., dst] = l00 * q01 + l01 * q11
-        p[2][..., dst] = l10 * q00 + l11 * q10
-        p[3][..., dst] = l10 * q01 + l11 * q11
-        filled += count
-        q00, q01, q10, q11 = (q00 * q00 + q01 * q10, q00 * q01 + q01 * q11,
-                              q10 * q00 + q11 * q10, q10 * q01 + q11 * q11)
-    return tuple(p)
+    k = spring_constant
+    d = damping
+    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
+    x = (0.25 * d * d - k) * (h * h / (tau * tau))          # q h^2
+    root = np.sqrt(np.abs(x))
+    over = x > 0.0
+    even = np.where(over, np.cosh(root), np.cos(root))      # x = 0 gives cos(0) = 1
+    odd = np.where(over, np.sinh(root), np.sin(root))
+    odd = np.where(root > 0.0, odd / np.where(root > 0.0, root, 1.0), 1.0)
+    decay = np.exp(-half * h)
+    a = decay * even
+    b = decay * odd * h                                      # so that Phi = a I + b N
+    b_half = b * half
+    phi00 = a + b_half
+    phi01 = b / tau
+    phi10 = -b * k / tau
+    phi11 = a - b_half
+    # A^-1 = [[-d tau / k, -tau / k], [tau, 0]]; only second columns are needed (b = e2 / tau).
+    m00 = -d * tau / k
+    m01 = tau / k
+    i1_0 = m00 * phi01 - m01 * (phi11 - 1.0)                 # A^-1 (Phi - I) e2
+    i1_1 = tau * phi01
+    r0 = phi01 - i1_0 / h                                    # (Phi - phi1 / h) e2
+    t0 = m00 * r0 - m01 * (phi11 - i1_1 / h)                 # phi_t e2
+    t1 = tau * r0
+    g0 = (t0 / tau, t1 / tau)
+    g1 = ((i1_0 - t0) / tau, (i1_1 - t1) / tau)
+    return phi00, phi01, phi10, phi11, g0, g1
 
 
 def discretize(tau, spring_constant, damping, h, integrator: Integrator) -> Discretization:
     """The one-step map of the spring-damper for a step ``h`` (s).
+
+    The one discretization of the package: offline rollouts (``simulate``), the optimizer's
+    grid (``spring_damper_grid``, which uses ``first_order_hold`` directly), ``Dmp.step``
+    and the online stepper all take their transition from here.
 
     Raises
     ------
@@ -144,24 +143,24 @@ def discretize(tau, spring_constant, damping, h, integrator: Integrator) -> Disc
     """
     if not h > 0.0:
         raise ValueError(f'step h must be positive, got {h!r}')
-    a, sigma, q2 = _system_matrices(tau, spring_constant, damping)
-    k = np.broadcast_to(np.asarray(spring_constant, dtype=float), sigma.shape)
-    b = np.zeros(sigma.shape + (2,))
-    b[..., 1] = 1.0 / tau
+    k = np.asarray(spring_constant, dtype=float)
+    d = np.asarray(damping, dtype=float)
+    k, d = np.broadcast_arrays(k, d)
     if integrator is Integrator.EULER:
-        phi = np.eye(2) + h * a
-        return Discretization(phi, h * b, np.zeros_like(b))
+        # phi = I + h A, g0 = h b, g1 = 0.
+        phi = np.empty(k.shape + (2, 2))
+        phi[..., 0, 0] = 1.0
+        phi[..., 0, 1] = h * (1.0 / tau)
+        phi[..., 1, 0] = h * (-k / tau)
+        phi[..., 1, 1] = 1.0 + h * (-d / tau)
+        g0 = np.zeros(k.shape + (2,))
+        g0[..., 1] = h * (1.0 / tau)
+        return Discretization(phi, g0, np.zeros_like(g0))
     if np.any(k <= 0.0):
         raise ValueError('spring_constant must be positive')
-    alpha, beta = _modal_terms(sigma, q2, h)
-    eye = np.eye(2)
-    phi = alpha[..., None, None] * eye + beta[..., None, None] * (a - sigma[..., None, None] * eye)
-    a_inv = np.linalg.inv(a)
-    phi1 = a_inv @ (phi - eye)                      # int_0^h exp(A s) ds
-    phi_t = a_inv @ (phi - phi1 / h)                # int_0^h exp(A s) s/h ds
-    g0 = (phi_t @ b[..., None])[..., 0]
-    g1 = ((phi1 - phi_t) @ b[..., None])[..., 0]
-    return Discretization(phi, g0, g1)
+    phi00, phi01, phi10, phi11, g0, g1 = first_order_hold(tau, k, d, h)
+    phi = np.stack([np.stack([phi00, phi01], -1), np.stack([phi10, phi11], -1)], -2)
+    return Discretization(phi, np.stack(g0, -1), np.stack(g1, -1))
 
 
 def is_even_grid(times: np.ndarray, rtol: float = 1e-6) -> bool:
@@ -183,11 +182,11 @@ def transition_sequence(sigma, q, count: int):
 
     Shapes: sigma, q (...) -> two arrays (..., count), time last.
     """
-    seq = _pair_sequence(sigma, q, count)
+    seq = transition_pairs(sigma, q, count)
     return seq[..., 0], seq[..., 1]
 
 
-def _pair_sequence(sigma, q, count: int) -> np.ndarray:
+def transition_pairs(sigma, q, count: int) -> np.ndarray:
     """(alpha_m, beta_m) of ``transition_sequence`` as one (..., count, 2) array."""
     sigma = np.asarray(sigma, dtype=float)
     q = np.asarray(q, dtype=float)

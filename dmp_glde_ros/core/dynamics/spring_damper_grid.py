@@ -24,16 +24,24 @@
 ``SpringDamperGrid`` holds what is fixed for an optimization (tau, step, length, integrator,
 zero-padded FFT buffers, gather indices) and integrates batches of parameter sets from
 rest: ``simulate`` on the whole grid (one FFT convolution per batch, as
-``integration.simulate`` but time-last and with a hand-reduced first-order-hold
-discretization), ``tail_positions`` only after a given index (the forcing-target cost needs
-the positions only over the extension past tau), which needs no FFT at all.
+``integration.simulate`` but time-last, with reused buffers), ``tail_positions`` only after
+a given index (the forcing-target cost needs the positions only over the extension past
+tau), which needs no FFT at all. The discretization is the package's one
+(``integration.first_order_hold``, the entries ``integration.discretize`` stacks; the Euler
+map I + h A written in its (sigma, q) form).
+
+A special path kept because it pays: ``python bench/bench_optimize.py`` times the whole
+optimization (25 updates x 11 rollouts), which spends most of its time here; rolling the
+batches out through ``integration.simulate`` instead made the exact SCT optimization about
+three times slower on this machine (measured when the two were unified, issue 10).
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy import fft as sp_fft
 
-from dmp_glde_ros.core.dynamics.integration import Integrator, _pair_sequence, transition_sequence
+from dmp_glde_ros.core.dynamics.integration import (first_order_hold, Integrator,
+                                                    transition_pairs, transition_sequence)
 
 __all__ = ['SpringDamperGrid']
 
@@ -90,7 +98,7 @@ class SpringDamperGrid:
         # Exact (first-order hold): x[j+1] = Phi x[j] + g0 u[j] + g1 u[j+1], so
         # x[j] = (K * u)[j] - c1[j] u[0] with c1[m] = Phi^m g1 and K[0] = g1,
         # K[m] = Phi^m g1 + Phi^(m-1) g0 = Phi^(m-1) w (m >= 1), w = Phi g1 + g0.
-        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
+        phi00, phi01, phi10, phi11, g0, g1 = first_order_hold(self.tau, k, d, self.h)
         sigma = 0.5 * (phi00 + phi11)
         half = 0.5 * (phi00 - phi11)
         alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, n)
@@ -144,13 +152,13 @@ class SpringDamperGrid:
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
         inputs = np.asarray(inputs, dtype=float)
-        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
+        phi00, phi01, phi10, phi11, g0, g1 = first_order_hold(self.tau, k, d, self.h)
         sigma = 0.5 * (phi00 + phi11)
         half = 0.5 * (phi00 - phi11)
         # (alpha_m, beta_m) pairs, m = 0..max(start, tail): Phi^m = alpha_m I + beta_m N with
         # N = Phi - sigma I, N^2 = q I.
         q = half * half + phi01 * phi10
-        seq = _pair_sequence(sigma, q, max(start, tail) + 1)
+        seq = transition_pairs(sigma, q, max(start, tail) + 1)
         lead = seq.shape[:-2]
         # K[0] = g1 and K[m] = Phi^(m-1) w (m >= 1), w = Phi g1 + g0; Phi^m v = alpha_m v +
         # beta_m N v with (N v)_y = half v_y + phi01 v_z.
@@ -224,39 +232,3 @@ class SpringDamperGrid:
         buffer[-1, ..., :n] = signal
         return self._transform(buffer)
 
-
-def _exact_foh(tau, k, d, h):
-    """Entries of Phi = exp(A h) and the first-order-hold input vectors g0, g1, elementwise.
-
-    A = [[0, 1/tau], [-k/tau, -d/tau]], input vector b = [0, 1/tau]. Written out for 2x2
-    matrices (exp(A h) = a I + b (A - sigma I) with entire functions of q h^2) because the
-    optimizer calls it for every batch: far fewer array operations than ``discretize``.
-    Common factors are computed once; the order of operations is kept, so the values are
-    the same to the last bit as the plain transcription.
-    """
-    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
-    x = (0.25 * d * d - k) * (h * h / (tau * tau))          # q h^2
-    root = np.sqrt(np.abs(x))
-    over = x > 0.0
-    even = np.where(over, np.cosh(root), np.cos(root))      # x = 0 gives cos(0) = 1
-    odd = np.where(over, np.sinh(root), np.sin(root))
-    odd = np.where(root > 0.0, odd / np.where(root > 0.0, root, 1.0), 1.0)
-    decay = np.exp(-half * h)
-    a = decay * even
-    b = decay * odd * h                                      # so that Phi = a I + b N
-    b_half = b * half
-    phi00 = a + b_half
-    phi01 = b / tau
-    phi10 = -b * k / tau
-    phi11 = a - b_half
-    # A^-1 = [[-d tau / k, -tau / k], [tau, 0]]; only second columns are needed (b = e2 / tau).
-    m00 = -d * tau / k
-    m01 = tau / k
-    i1_0 = m00 * phi01 - m01 * (phi11 - 1.0)                 # A^-1 (Phi - I) e2
-    i1_1 = tau * phi01
-    r0 = phi01 - i1_0 / h                                    # (Phi - phi1 / h) e2
-    t0 = m00 * r0 - m01 * (phi11 - i1_1 / h)                 # phi_t e2
-    t1 = tau * r0
-    g0 = (t0 / tau, t1 / tau)
-    g1 = ((i1_0 - t0) / tau, (i1_1 - t1) / tau)
-    return phi00, phi01, phi10, phi11, g0, g1

@@ -23,7 +23,6 @@
 
 Every system is autonomous and scaled by the movement duration ``tau``. Each comes as
 
-- a right-hand side ``*_rhs(x, ...)`` (dx/dt, for tests and for readers),
 - a closed form ``*_solution(t, ...)`` from the initial state at t = 0, and
 - an exact flow map ``*_advance(x, dt, ...)`` that moves any state forward by ``dt``
   (what the online step uses: it stays exact when the state was perturbed).
@@ -31,7 +30,7 @@ Every system is autonomous and scaled by the movement duration ``tau``. Each com
 All functions are pure and broadcast over numpy arrays: parameters of shape (..., D) and
 times of shape (N,) give results of shape (..., N, D) where documented.
 
-Systems (paper eqs. 1-11, DESIGN.md section 4):
+Systems (paper eqs. 1-11; the tests integrate these right-hand sides with ``solve_ivp``):
 
 - exponential decay         dx/dt = -alpha (x - x_attr) / tau
 - logistic (sigmoid)        dx/dt = -r x (1 - x / K) / tau, decays from x0 < K towards 0
@@ -47,11 +46,6 @@ import numpy as np
 # ------------------------------------------------------------------ exponential
 
 
-def exponential_rhs(x, tau, alpha, attractor=0.0):
-    """dx/dt of the exponential system."""
-    return -alpha * (x - attractor) / tau
-
-
 def exponential_solution(t, tau, alpha, x0=1.0, attractor=0.0):
     """x(t) = x_attr + (x0 - x_attr) exp(-alpha t / tau)."""
     return attractor + (x0 - attractor) * np.exp(-alpha * np.asarray(t) / tau)
@@ -63,11 +57,6 @@ def exponential_advance(x, dt, tau, alpha, attractor=0.0):
 
 
 # ------------------------------------------------------------------ logistic (sigmoid)
-
-
-def logistic_rhs(x, tau, rate, capacity):
-    """dx/dt of the decaying logistic system: -r x (1 - x/K) / tau."""
-    return -rate * x * (1.0 - x / capacity) / tau
 
 
 def logistic_solution(t, tau, rate, capacity, x0=1.0):
@@ -105,12 +94,6 @@ def richards_asymptote(alpha, nu, inflection_ratio):
     exponent = alpha * nu * np.asarray(inflection_ratio, dtype=float)
     log_b = np.logaddexp(0.0, np.log(nu) + exponent) / nu
     return -1.0 / np.expm1(log_b)
-
-
-def richards_rhs(d, tau, alpha, nu, asymptote):
-    """dd/dt of eq. 9 with the sign that makes d rise from 0 to 1 (consistent with eq. 7)."""
-    ratio = (d - asymptote) / (1.0 - asymptote)
-    return alpha / tau * (d - asymptote) * (1.0 - ratio ** nu)
 
 
 def richards_solution(t, tau, alpha, nu, inflection_ratio):
@@ -163,11 +146,3 @@ def richards_goal_eq8(t, tau, alpha, nu, inflection_ratio, start, goal):
 def constant_velocity_phase(t, tau):
     """s(t) = min(t / tau, 1): the phase of KUL and SCT, 0 at the start and 1 from tau on."""
     return np.clip(np.asarray(t, dtype=float) / tau, 0.0, 1.0)
-
-
-# ------------------------------------------------------------------ spring-damper
-
-
-def spring_damper_rhs(y, z, goal, tau, spring_constant, damping, forcing=0.0):
-    """(dy/dt, dz/dt) of tau dz/dt = k (g - y) - d z + f, tau dy/dt = z."""
-    return z / tau, (spring_constant * (goal - y) - damping * z + forcing) / tau

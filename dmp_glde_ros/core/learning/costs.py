@@ -47,10 +47,10 @@ import enum
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Formulation, gating
-from dmp_glde_ros.core.learning.fitting import extended_grid
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.dynamics.spring_damper_grid import SpringDamperGrid
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.learning.fitting import extended_grid
 from dmp_glde_ros.core.trajectory import Trajectory
 
 # Dead zone of the authors' goal term (m): goal errors below it cost nothing.
@@ -84,6 +84,7 @@ class DemoCost:
     def __init__(self, formulation: Formulation, demo: Trajectory, cost: Cost,
                  goal_weight: float, integrator: Integrator = Integrator.EXACT) -> None:
         self.formulation = Formulation.parse(formulation)
+        self._spec = self.formulation.spec
         self.cost = Cost(cost)
         self.goal_weight = float(goal_weight)
         self.integrator = Integrator(integrator)
@@ -100,7 +101,7 @@ class DemoCost:
         # Everything below is time-last, (D, N): the layout of SpringDamperGrid.
         self._t_over_tau = self.times / tau
         self._delta = self.delta[:, None]
-        v = gating(self.formulation, tau, self.times[:self.n_demo])
+        v = self._spec.gating(tau, self.times[:self.n_demo])
         inv_v = 1.0 / v
         # F / v = A + k (Y - p E) + d C with everything but k, d and p precomputed.
         self._a = tau * tau * demo.accelerations.T * inv_v
@@ -115,32 +116,8 @@ class DemoCost:
     # -------------------------------------------------------------- pieces
     def progress(self, goal_rate, inflection_ratio, goal_shape) -> np.ndarray:
         """Delayed-goal progress p on the extended grid, (M, D, L) (time last)."""
-        rate = np.asarray(goal_rate, dtype=float)
-        if self.formulation is Formulation.IJS:
-            return np.ones(rate.shape + (self.times.size,))
-        rate = rate[..., None]
-        if self.formulation is Formulation.KUL:
-            return -np.expm1(-rate * self._t_over_tau)
-        # Generalized logistic (eqs. 9-10) in closed form: p = a + (1 - a) u,
-        # u = (1 + nu exp(alpha nu (t*/tau - t/tau)))^(-1/nu), with the virtual asymptote a
-        # such that p(0) = 0: p = (u - u(0)) / (1 - u(0)) (the grid starts at t = 0, and
-        # 1 - u(0) >= 0.24 within the search bounds). The exponent stays below ~150 there,
-        # so the direct form cannot overflow. log(1 + x) rather than log1p(x) (twice as
-        # fast here): where they differ (x < 1e-16) u = 1 to within 1e-16 either way.
-        nu = np.asarray(goal_shape, dtype=float)[..., None]
-        ratio = np.asarray(inflection_ratio, dtype=float)[..., None]
-        rate_nu = rate * nu
-        # nu exp(x) as exp(x + log nu): one array operation fewer.
-        u = (rate_nu * ratio + np.log(nu)) - rate_nu * self._t_over_tau
-        np.exp(u, out=u)
-        u += 1.0
-        np.log(u, out=u)
-        u *= -1.0 / nu
-        np.exp(u, out=u)
-        u_start = u[..., :1].copy()
-        u -= u_start
-        u *= 1.0 / (1.0 - u_start)
-        return u
+        return self._spec.search_progress(goal_rate, inflection_ratio, goal_shape,
+                                          self._t_over_tau)
 
     def rollout(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape,
                 velocities: bool = True):

@@ -23,7 +23,7 @@
 
 The paper trains in two phases: (1) LDS parameters (see ``optimize`` and ``training``), then
 (2) the forcing term, here. Targets come from inverting the transformation system on the
-demonstration (DESIGN.md section 4):
+demonstration (the README's method section; paper eq. 1):
 
     v f = F = tau^2 ydd - k (g_hat - y) + d tau yd.
 """
@@ -34,12 +34,15 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters, gating, goal_progress
-from dmp_glde_ros.core.dmp import phase, phase_range, rollout_batch
-from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
-from dmp_glde_ros.core.forcing import RbfBasis, fit_weights
+from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator, is_even_grid
+from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, fit_weights
+from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.validation import steps_for_duration
 
 # Rollouts for the goal cost run this far past tau (eq. 13).
 EXTENSION = 1.25
@@ -66,7 +69,7 @@ def extended_grid(demo: Trajectory, extension: float = EXTENSION) -> np.ndarray:
     (N + M,) with M = number of extra steps; the first N points are ``demo_grid(demo)``.
     """
     n = demo.n_samples
-    extra = max(int(np.ceil((extension - 1.0) * (n - 1) - 1e-9)) - 1, 0)
+    extra = max(steps_for_duration((extension - 1.0) * (n - 1), 1.0) - 1, 0)
     dt = demo.duration / (n - 1)
     return np.arange(n + extra) * dt
 
@@ -80,21 +83,22 @@ def forcing_targets(formulation: Formulation, lds: LdsParameters, demo: Trajecto
     phase : (N,) array
     gating : (N,) array
     """
+    spec = Formulation.parse(formulation).spec
     tau = demo.duration
     times = demo_grid(demo)
-    p = goal_progress(formulation, lds, tau, times)
+    p = spec.goal_progress(lds, tau, times)
     goal_hat = demo.start + p * (demo.goal - demo.start)
     k = lds.spring_constant[..., None, :]
     d = lds.damping[..., None, :]
     targets = (tau * tau * demo.accelerations - k * (goal_hat - demo.positions)
                + d * tau * demo.velocities)
-    return targets, phase(formulation, tau, times), gating(formulation, tau, times)
+    return targets, spec.phase(tau, times), spec.gating(tau, times)
 
 
 def default_basis(formulation: Formulation, n_basis: int = DEFAULT_N_BASIS,
                   intersection_height: float = DEFAULT_INTERSECTION) -> RbfBasis:
     """Basis functions spread evenly over the formulation's phase range on [0, tau]."""
-    lo, hi = phase_range(formulation)
+    lo, hi = Formulation.parse(formulation).spec.phase_range()
     return RbfBasis.evenly_spaced(lo, hi, n_basis, intersection_height)
 
 

@@ -21,7 +21,8 @@
 
 """Two-phase training: optimize the LDS parameters with PI^BB, then fit the forcing term.
 
-Search space per formulation (DESIGN.md section 4; dmpbbo-glde-evaluation):
+Search space per formulation (``FormulationSpec.free_parameters``; the README's method
+section; dmpbbo-glde-evaluation):
 
 ====  ==========================  =====================================================
 IJS   k                           d = 2 sqrt(k) (critical damping)
@@ -58,14 +59,16 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from dmp_glde_ros.core.learning import pibb
-from dmp_glde_ros.core.learning.costs import Cost, DemoCost, default_goal_weight
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
-from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis, fit_forcing_term
-from dmp_glde_ros.core.learning.fitting import forcing_targets
+from dmp_glde_ros.core.dmp import Dmp
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS
 from dmp_glde_ros.core.forcing import fit_weights_on_quotient
-from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.learning import pibb
+from dmp_glde_ros.core.learning.costs import Cost, DemoCost, default_goal_weight
+from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis
+from dmp_glde_ros.core.learning.fitting import fit_forcing_term, forcing_targets
 from dmp_glde_ros.core.trajectory import Trajectory
 
 __all__ = ['Cost', 'OptimizationSettings', 'LdsFit', 'SearchSpace', 'optimize_lds', 'train',
@@ -75,19 +78,6 @@ __all__ = ['Cost', 'OptimizationSettings', 'LdsFit', 'SearchSpace', 'optimize_ld
 QUOTIENT_N_BASIS = 30
 QUOTIENT_INTERSECTION = 0.85
 
-# Search space: parameter names in vector order, per formulation.
-_PARAMS = {
-    Formulation.IJS: ('spring_constant',),
-    Formulation.KUL: ('spring_constant', 'goal_rate'),
-    Formulation.SCT: ('spring_constant', 'damping', 'goal_rate', 'inflection_ratio',
-                      'goal_shape'),
-}
-_INITIAL = {'spring_constant': 100.0, 'damping': 20.0, 'inflection_ratio': 0.3,
-            'goal_shape': 1.0}
-_INITIAL_GOAL_RATE = {Formulation.IJS: 0.0, Formulation.KUL: 15.0, Formulation.SCT: 10.0}
-# (lower, upper) bounds that are not 0.1x..2x the initial value, and absolute initial stds.
-_BOUNDS = {'inflection_ratio': (0.0, 0.9), 'goal_shape': (1.0, 8.0)}
-_STD = {'inflection_ratio': 0.25}
 
 
 @dataclass(frozen=True)
@@ -189,9 +179,13 @@ class SearchSpace:
     n_dims: int
     decoupled: bool
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'formulation', Formulation.parse(self.formulation))
+
     @property
     def names(self) -> Tuple[str, ...]:
-        return _PARAMS[self.formulation]
+        """Return the names of the free LDS parameters, in vector order."""
+        return self.formulation.spec.free_parameters
 
     @property
     def width(self) -> int:
@@ -202,22 +196,21 @@ class SearchSpace:
     def n_params(self) -> int:
         return len(self.names) * self.width
 
-    def _per_param(self, values: Dict[str, float]) -> np.ndarray:
-        return np.repeat([values[n] for n in self.names], self.width)
+    def _per_param(self, attribute: str) -> np.ndarray:
+        values = [getattr(p, attribute) for p in self.formulation.spec.search_parameters()]
+        return np.repeat(values, self.width)
 
     def initial_mean(self) -> np.ndarray:
-        values = dict(_INITIAL, goal_rate=_INITIAL_GOAL_RATE[self.formulation])
-        return self._per_param(values)
+        """Return the initial mean (P,): the formulation's default LDS parameters."""
+        return self._per_param('initial')
 
     def initial_std(self) -> np.ndarray:
-        mean = dict(zip(self.names, self.initial_mean()[::self.width]))
-        return self._per_param({n: _STD.get(n, 0.25 * mean[n]) for n in self.names})
+        """Return the initial standard deviations (P,)."""
+        return self._per_param('std')
 
     def bounds(self) -> Tuple[np.ndarray, np.ndarray]:
-        mean = dict(zip(self.names, self.initial_mean()[::self.width]))
-        lower = {n: _BOUNDS.get(n, (0.1 * mean[n], 0.0))[0] for n in self.names}
-        upper = {n: _BOUNDS.get(n, (0.0, 2.0 * mean[n]))[1] for n in self.names}
-        return self._per_param(lower), self._per_param(upper)
+        """Return the sampling bounds (lower (P,), upper (P,))."""
+        return self._per_param('lower'), self._per_param('upper')
 
     def arrays(self, vectors: np.ndarray) -> Dict[str, np.ndarray]:
         """Vectors (M, P) -> dict of the five LDS parameters, each (M, D)."""
@@ -232,16 +225,8 @@ class SearchSpace:
             blocks = vectors.reshape(len(vectors), n_names, n_dims)
         else:
             blocks = np.broadcast_to(vectors[:, :, None], (len(vectors), n_names, n_dims))
-        out = {n: blocks[:, i] for i, n in enumerate(self.names)}
-        full = blocks.shape[:1] + (n_dims,)
-        if 'damping' not in out:
-            out['damping'] = 2.0 * np.sqrt(out['spring_constant'])
-        if 'goal_rate' not in out:
-            out['goal_rate'] = np.full(full, _INITIAL_GOAL_RATE[self.formulation])
-        for name in ('inflection_ratio', 'goal_shape'):
-            if name not in out:
-                out[name] = np.full(full, _INITIAL[name])
-        return out
+        return self.formulation.spec.complete_lds(
+            {n: blocks[:, i] for i, n in enumerate(self.names)})
 
     def dimension_of_parameter(self) -> np.ndarray:
         """(P,) the dimension each vector entry acts on (all 0 when coupled)."""
@@ -271,8 +256,7 @@ def lds_cost(formulation, demos: Sequence[Trajectory], lds: LdsParameters,
     """The cost of ``settings.cost`` of LDS parameters (D,), summed over the demonstrations."""
     formulation = Formulation.parse(formulation)
     evaluators = _demo_costs(formulation, demos, settings)
-    arrays = {n: getattr(lds, n)[None, :] for n in ('spring_constant', 'damping', 'goal_rate',
-                                                    'inflection_ratio', 'goal_shape')}
+    arrays = {n: a[None, :] for n, a in lds.arrays().items()}
     return float(sum(e.costs(**arrays)[0] for e in evaluators))
 
 

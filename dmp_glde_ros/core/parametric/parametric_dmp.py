@@ -39,7 +39,11 @@ from typing import Any, Dict, Optional, Sequence
 
 import numpy as np
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+
+from dmp_glde_ros.core.formulations import Formulation
+
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis, forcing_targets
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
 from dmp_glde_ros.core.forcing import RbfBasis, fit_weights, fit_weights_on_quotient

@@ -1,0 +1,226 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+
+"""Every quaternion operation of the package, vectorized.
+
+Quaternions are arrays (..., 4) in (x, y, z, w) order, the ROS field order; functions
+broadcast over the leading axes and never write into their arguments. Unit quaternions q and
+-q are the same rotation; ``continuous`` picks signs so that a sequence does not jump
+between them.
+
+The logarithm of a unit quaternion q = (sin(theta) n, cos(theta)) is the 3-vector theta n
+(theta in [0, pi], so |log q| is half the rotation angle); ``exp`` is its inverse.
+"""
+from __future__ import annotations
+
+from typing import Tuple
+
+import numpy as np
+
+from dmp_glde_ros.core.validation import check_finite_array
+
+__all__ = ['IDENTITY', 'OrientationFollower', 'conjugate', 'continuous', 'exp', 'log',
+           'multiply', 'normalize', 'rotate', 'slerp']
+
+IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
+IDENTITY.setflags(write=False)
+
+# Below this norm a quaternion has no direction to normalize to.
+_MIN_NORM = 1e-9
+# Closer than this (cos of the half angle; under 1.8 deg apart) slerp interpolates linearly
+# and renormalizes: within 1e-6 rad of slerp, and no division by sin(theta) -> 0.
+_NLERP_DOT = 0.9995
+# Below this half angle exp and log use their series (sin(t)/t = 1 - t^2/6 to 1e-17).
+_SMALL_ANGLE = 1e-8
+
+
+def normalize(q) -> np.ndarray:
+    """Return unit quaternions of the same shape (..., 4).
+
+    Raises
+    ------
+    ValueError
+        If a quaternion has (near) zero norm or is not finite.
+
+    """
+    q = np.asarray(q, dtype=float)
+    if q.shape[-1:] != (4,):
+        raise ValueError(f'quaternions must have 4 components (x, y, z, w), got {q.shape}')
+    norms = np.linalg.norm(q, axis=-1, keepdims=True)
+    if not np.all(np.isfinite(norms)) or np.any(norms < _MIN_NORM):
+        raise ValueError('quaternion with zero norm or non-finite components')
+    return q / norms
+
+
+def check_unit(name: str, q) -> np.ndarray:
+    """Return one quaternion (4,) normalized, checked to be finite and of non-zero norm.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``, if ``q`` is not 4 finite numbers or has zero norm.
+
+    """
+    q = check_finite_array(name, q, (4,))
+    norm = float(np.linalg.norm(q))
+    if norm < _MIN_NORM:
+        raise ValueError(f'{name} has zero norm: {q.tolist()}')
+    return q / norm
+
+
+def multiply(a, b) -> np.ndarray:
+    """Return the Hamilton product a * b of quaternions (..., 4), broadcasting."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    ax, ay, az, aw = np.moveaxis(a, -1, 0)
+    bx, by, bz, bw = np.moveaxis(b, -1, 0)
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw,
+                     aw * bw - ax * bx - ay * by - az * bz], axis=-1)
+
+
+def conjugate(q) -> np.ndarray:
+    """Return the conjugate (the inverse of a unit quaternion), (..., 4)."""
+    q = np.array(q, dtype=float)
+    q[..., :3] *= -1.0
+    return q
+
+
+def rotate(q, v) -> np.ndarray:
+    """Return vectors v (..., 3) rotated by unit quaternions q (..., 4)."""
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    u = q[..., :3]
+    w = q[..., 3:4]
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+def continuous(q) -> np.ndarray:
+    """Return a copy of q (N, 4) with signs flipped so consecutive entries share a hemisphere.
+
+    Sensors and TF publishers switch between q and -q, which would look like a jump to a
+    filter or a DMP.
+
+    Raises
+    ------
+    ValueError
+        If ``q`` does not have shape (N, 4).
+
+    """
+    q = np.array(q, dtype=float)
+    if q.ndim != 2 or q.shape[1] != 4:
+        raise ValueError(f'quaternions must have shape (N, 4), got {q.shape}')
+    if q.shape[0] < 2:
+        return q
+    dots = np.einsum('ij,ij->i', q[1:], q[:-1])
+    # A flip at step i flips every later sample relative to the first: cumulative parity.
+    flips = np.concatenate([[False], np.cumsum(dots < 0.0) % 2 == 1])
+    q[flips] *= -1.0
+    return q
+
+
+def log(q) -> np.ndarray:
+    """Return the logarithm theta n (..., 3) of unit quaternions (..., 4), theta in [0, pi]."""
+    q = np.asarray(q, dtype=float)
+    vector = q[..., :3]
+    sin_t = np.linalg.norm(vector, axis=-1)
+    theta = np.arctan2(sin_t, q[..., 3])
+    small = sin_t < _SMALL_ANGLE
+    scale = np.where(small, 1.0, theta / np.where(small, 1.0, sin_t))
+    return vector * scale[..., None]
+
+
+def exp(v) -> np.ndarray:
+    """Return the unit quaternions (..., 4) exp(v) of 3-vectors v (..., 3); inverse of ``log``."""
+    v = np.asarray(v, dtype=float)
+    theta = np.linalg.norm(v, axis=-1)
+    small = theta < _SMALL_ANGLE
+    sinc = np.where(small, 1.0 - theta * theta / 6.0,
+                    np.sin(theta) / np.where(small, 1.0, theta))
+    return np.concatenate([v * sinc[..., None], np.cos(theta)[..., None]], axis=-1)
+
+
+def slerp(q0, q1, fraction) -> np.ndarray:
+    """Return the spherical interpolation between unit quaternions, the short way round.
+
+    Parameters
+    ----------
+    q0, q1 : (..., 4) unit quaternions, broadcasting
+    fraction : (...) in [0, 1]; 0 gives q0, 1 gives q1 (or -q1, whichever is nearer q0)
+
+    Returns
+    -------
+    numpy.ndarray
+        (..., 4) unit quaternions.
+
+    """
+    q0 = np.asarray(q0, dtype=float)
+    q1 = np.asarray(q1, dtype=float)
+    fraction = np.asarray(fraction, dtype=float)[..., None]
+    dot = np.sum(q0 * q1, axis=-1, keepdims=True)
+    q1 = np.where(dot < 0.0, -q1, q1)
+    dot = np.abs(dot)
+    near = dot > _NLERP_DOT
+    theta = np.arccos(np.where(near, 0.0, np.minimum(dot, 1.0)))
+    sin_theta = np.where(near, 1.0, np.sin(theta))
+    a = np.where(near, 1.0 - fraction, np.sin((1.0 - fraction) * theta) / sin_theta)
+    b = np.where(near, fraction, np.sin(fraction * theta) / sin_theta)
+    out = a * q0 + b * q1
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
+
+
+class OrientationFollower:
+    """Orientation that goes from a start to a (moving) goal orientation with the progress.
+
+    q(t) = slerp(q_start, q_goal_filtered, progress(t)); a goal change passes through the same
+    two-stage filter as the positions (slerp by the stage gain each step), so the orientation
+    stays continuous. Quaternions are (x, y, z, w) and stay normalized.
+
+    Parameters
+    ----------
+    start, goal : (4,) quaternions (normalized here)
+    alpha : per-step gain of each filter stage, in (0, 1]; 1 turns the filter off
+    """
+
+    def __init__(self, start, goal, alpha: float = 1.0) -> None:
+        self.start = check_unit('start orientation', start)
+        self.goal = check_unit('goal orientation', goal)
+        self._stages = [self.goal.copy(), self.goal.copy()]
+        self.alpha = float(alpha)
+
+    def set_goal(self, goal) -> None:
+        """Move the goal orientation (4,); it is reached through the filter, if on."""
+        self.goal = check_unit('goal orientation', goal)
+        if self.alpha >= 1.0:
+            self._stages = [self.goal.copy(), self.goal.copy()]
+
+    def step(self) -> None:
+        """Advance the goal filter by one step."""
+        if self.alpha < 1.0:
+            self._stages[0] = slerp(self._stages[0], self.goal, self.alpha)
+            self._stages[1] = slerp(self._stages[1], self._stages[0], self.alpha)
+
+    def at(self, progress: float) -> Tuple[float, float, float, float]:
+        """Return the orientation at progress ``progress`` in [0, 1], as four floats."""
+        return tuple(slerp(self.start, self._stages[1], min(max(progress, 0.0), 1.0)).tolist())
