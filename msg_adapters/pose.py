@@ -30,7 +30,13 @@ from typing import Any, Tuple
 
 import numpy as np
 
-# Re-exported: the core needs it for cleaning and may not import this package.
+# The quaternion math lives in the core (one module for every quaternion operation); these
+# are its names as this package has always offered them.
+from dmp_glde_ros.core.rotations import conjugate as quaternion_conjugate
+from dmp_glde_ros.core.rotations import continuous as quaternion_continuous  # noqa: F401
+from dmp_glde_ros.core.rotations import multiply as quaternion_multiply
+from dmp_glde_ros.core.rotations import normalize as quaternion_normalize
+from dmp_glde_ros.core.rotations import rotate as quaternion_rotate
 
 
 def compose(p_ab: np.ndarray, q_ab: np.ndarray, p_bc: np.ndarray, q_bc: np.ndarray

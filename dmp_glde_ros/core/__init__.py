@@ -19,7 +19,54 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""ROS-free numerical core: dynamical systems, DMPs, forcing terms, fitting, optimization.
 
-Nothing below this package imports rclpy or ROS message types.
 """
+ROS-free numerical core: formulations, dynamical systems, DMPs, learning, execution.
+
+Nothing below this package imports rclpy or ROS message types. Sub-packages:
+``dynamics`` (closed forms, the spring-damper discretization, batched rollouts),
+``learning`` (costs, PI^BB, forcing-term fit, two-phase training), ``parametric`` (GP from
+task parameters to weights). The names below are the core's public API.
+"""
+import importlib
+
+# Public name -> the module that defines it; imported on first use so that importing this
+# package stays cheap.
+_HOME = {
+    'Formulation': 'dmp_glde_ros.core.formulations',
+    'FormulationSpec': 'dmp_glde_ros.core.formulations',
+    'LDS_FIELDS': 'dmp_glde_ros.core.formulations',
+    'LdsParameters': 'dmp_glde_ros.core.lds',
+    'Dmp': 'dmp_glde_ros.core.dmp',
+    'DmpState': 'dmp_glde_ros.core.dmp',
+    'LdsRollout': 'dmp_glde_ros.core.rollout',
+    'rollout_batch': 'dmp_glde_ros.core.rollout',
+    'ForcingTerm': 'dmp_glde_ros.core.forcing',
+    'RbfBasis': 'dmp_glde_ros.core.forcing',
+    'OnlineStepper': 'dmp_glde_ros.core.stepper',
+    'OrientationFollower': 'dmp_glde_ros.core.rotations',
+    'Trajectory': 'dmp_glde_ros.core.trajectory',
+    'Model': 'dmp_glde_ros.core.model_io',
+    'Space': 'dmp_glde_ros.core.model_io',
+    'CleaningOptions': 'dmp_glde_ros.core.preprocessing',
+    'CleaningReport': 'dmp_glde_ros.core.preprocessing',
+    'align': 'dmp_glde_ros.core.preprocessing',
+    'clean': 'dmp_glde_ros.core.preprocessing',
+    'Segment': 'dmp_glde_ros.core.segmentation',
+    'SegmentationOptions': 'dmp_glde_ros.core.segmentation',
+    'find_segments': 'dmp_glde_ros.core.segmentation',
+    'split': 'dmp_glde_ros.core.segmentation',
+    'check_finite_array': 'dmp_glde_ros.core.validation',
+    'check_positive': 'dmp_glde_ros.core.validation',
+    'steps_for_duration': 'dmp_glde_ros.core.validation',
+}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name):
+    """Import the public ``name`` from its module on first use (PEP 562)."""
+    module = _HOME.get(name)
+    if module is None:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    return getattr(importlib.import_module(module), name)

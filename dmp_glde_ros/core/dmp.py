@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""A DMP of one formulation: LDS parameters, forcing term, duration, start and goal.
+"""
+A DMP of one formulation: LDS parameters, forcing term, duration, start and goal.
 
 The formulation-specific parts (delayed goal, gating, phase) come from its
 ``FormulationSpec`` (``dmp_glde_ros.core.formulations``); the spring-damper is advanced by
@@ -30,22 +31,23 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Optional
 
-import numpy as np
-
 from dmp_glde_ros.core.dynamics.integration import Discretization, discretize, Integrator
 from dmp_glde_ros.core.forcing import ForcingTerm
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.validation import check_finite_array, steps_for_duration
+from dmp_glde_ros.core.validation import check_finite_array, check_positive
+from dmp_glde_ros.core.validation import steps_for_duration
+import numpy as np
 
 __all__ = ['Dmp', 'DmpState']
 
 
 @dataclass(frozen=True)
 class DmpState:
-    """The state of a DMP during integration (one movement).
+    """
+    The state of a DMP during integration (one movement).
 
     Attributes
     ----------
@@ -57,6 +59,7 @@ class DmpState:
     goal_hat : delayed goal, (D,)
     progress : delayed-goal progress p in [0, 1], (D,) (SCT: the goal-independent d of eq. 9)
     start : y0 of the movement, (D,)
+
     """
 
     time: float
@@ -72,7 +75,8 @@ class DmpState:
 
 @dataclass(frozen=True)
 class Dmp:
-    """A DMP of one formulation: LDS parameters, duration, start, goal, optional forcing term.
+    """
+    A DMP of one formulation: LDS parameters, duration, start, goal, optional forcing term.
 
     Attributes
     ----------
@@ -81,6 +85,7 @@ class Dmp:
     start, goal : (D,) positions of the demonstration
     lds : LdsParameters of shape (D,)
     forcing : ForcingTerm with D dimensions, or None (LDS only)
+
     """
 
     formulation: Formulation
@@ -93,9 +98,7 @@ class Dmp:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, 'formulation', Formulation.parse(self.formulation))
-        if not (np.isfinite(self.tau) and self.tau > 0.0):
-            raise ValueError(f'tau must be a positive finite duration, got {self.tau!r}')
-        object.__setattr__(self, 'tau', float(self.tau))
+        object.__setattr__(self, 'tau', check_positive('tau', self.tau))
         n = self.lds.n_dims
         if self.lds.spring_constant.shape != (n,):
             raise ValueError(f'lds must have shape (D,), got {self.lds.spring_constant.shape}')
@@ -175,7 +178,8 @@ class Dmp:
         return disc
 
     def step(self, state: DmpState, dt: float, goal) -> DmpState:
-        """Advance ``state`` by ``dt`` seconds towards ``goal`` (D,); pure, returns a new state.
+        """
+        Advance ``state`` by ``dt`` seconds towards ``goal`` (D,); pure, returns a new state.
 
         Phase, gating and delayed goal move by their exact flow maps; the spring-damper by its
         exact transition for an input linear over the step. A goal change takes effect in this

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Fixed-rate execution helpers without ROS: setpoint limits and the tick schedule.
+"""
+Fixed-rate execution helpers without ROS: setpoint limits and the tick schedule.
 
 `TickSchedule` turns wall-clock tick times into a whole number of DMP steps: a tick that
 arrives late integrates the time that actually elapsed, in steps of exactly one period, so
@@ -36,6 +37,7 @@ from dataclasses import dataclass
 import enum
 from typing import Dict, Optional, Sequence, Tuple
 
+from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np
 
 
@@ -55,21 +57,20 @@ def _per_dim(values: Sequence[float], n_dims: int, name: str) -> Optional[np.nda
     if len(values) != n_dims:
         raise ValueError(f'{name} has {len(values)} values for a model with {n_dims} '
                          'dimensions (give one value, one per dimension, or none)')
-    arr = np.array(values)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f'{name} must be finite, got {values}')
-    return arr
+    return check_finite_array(name, np.array(values))
 
 
 @dataclass(frozen=True)
 class Limits:
-    """Position bounds and speed limits per dimension (None: unlimited).
+    """
+    Position bounds and speed limits per dimension (None: unlimited).
 
     Attributes
     ----------
     position_min, position_max : (D,) rad or m
     velocity_max : (D,) rad/s or m/s, > 0
     action : LimitAction
+
     """
 
     position_min: Optional[np.ndarray]
@@ -80,12 +81,14 @@ class Limits:
     @classmethod
     def from_lists(cls, position_min: Sequence[float], position_max: Sequence[float],
                    velocity_max: Sequence[float], n_dims: int, action: str) -> 'Limits':
-        """Limits from parameter lists (empty: none; one value: every dimension).
+        """
+        Limits from parameter lists (empty: none; one value: every dimension).
 
         Raises
         ------
         ValueError
             If a list has the wrong length, min > max, or a speed limit is not positive.
+
         """
         lo = _per_dim(position_min, n_dims, 'position_min')
         hi = _per_dim(position_max, n_dims, 'position_max')
@@ -110,7 +113,8 @@ LIMITED = 'limited (not described)'
 
 
 class SetpointLimits:
-    """Apply `Limits` to (D,) setpoints with preallocated buffers.
+    """
+    Apply `Limits` to (D,) setpoints with preallocated buffers.
 
     With CLAMP the output is a limited copy of the DMP's state: each tick the position moves
     from the last position sent towards the DMP's by at most ``velocity_max * dt`` and stays
@@ -175,9 +179,12 @@ class SetpointLimits:
     def check(self, position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray,
               dt: float, describe: bool = True
               ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, Optional[str]]:
-        """The setpoint to send after ``dt`` s (one tick) and a description of any violation
-        (None if none; with CLAMP and ``describe`` False just `LIMITED`, which saves formatting
-        the description on ticks whose warning would be throttled anyway).
+        """
+        Return the setpoint to send after ``dt`` s (one tick) and what it violates.
+
+        The description is None if nothing is violated; with CLAMP and ``describe`` False
+        just `LIMITED`, which saves formatting the description on ticks whose warning would
+        be throttled anyway.
 
         With CLAMP the returned arrays are the limited setpoint (see the class docstring);
         with STOP they are the input unchanged and the caller must not send it when a
@@ -243,8 +250,12 @@ class SetpointLimits:
 
     def describe(self, position: np.ndarray, velocity: np.ndarray,
                  dt: Optional[float] = None) -> str:
-        """What is outside the limits; with ``dt``, speed is judged by the step from the last
-        position sent (the clamp's rate limit), else by ``velocity``."""
+        """
+        Return a description of what is outside the limits.
+
+        With ``dt``, speed is judged by the step from the last position sent (the clamp's rate
+        limit), else by ``velocity``.
+        """
         parts = []
         for i, name in enumerate(self.names):
             if position[i] < self._lo[i] or position[i] > self._hi[i]:
@@ -263,9 +274,12 @@ class SetpointLimits:
     def check_plan(self, positions: np.ndarray, velocities: np.ndarray,
                    accelerations: np.ndarray, dt: float
                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, Optional[str]]:
-        """`check` for a planned (N, D) trajectory that starts ``dt`` after the last position
-        sent: (limited or unchanged) arrays and the first violation, or None. Does not change
-        what counts as sent."""
+        """
+        Check a planned (N, D) trajectory that starts ``dt`` after the last position sent.
+
+        Like ``check``: (limited or unchanged) arrays and the first violation, or None. Does
+        not change what counts as sent.
+        """
         step = np.diff(positions, axis=0, prepend=self._sent_position[None, :])
         bad = ((positions < self._lo) | (positions > self._hi)
                | (np.abs(velocities) > self._vmax))
@@ -290,12 +304,14 @@ class SetpointLimits:
 
 
 class TickSchedule:
-    """Map tick times to whole DMP steps and collect timing statistics.
+    """
+    Map tick times to whole DMP steps and collect timing statistics.
 
     Parameters
     ----------
     period_ns : nominal control period, ns
     capacity : ticks whose timing error is kept for the percentiles (older ones are dropped)
+
     """
 
     def __init__(self, period_ns: int, capacity: int = 200_000) -> None:
@@ -315,7 +331,7 @@ class TickSchedule:
         self.last_tick_ns = int(t0_ns)
 
     def due(self, now_ns: int) -> int:
-        """Steps to take at a tick at ``now_ns`` (0 for an early tick, > 1 for a late one)."""
+        """Return the steps to take at a tick at ``now_ns`` (0: early tick, > 1: late one)."""
         elapsed = now_ns - self.t0_ns
         target = (elapsed + self.period_ns // 2) // self.period_ns
         steps = target - self.steps_done

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The forcing term: a radial basis function network over the phase, fitted by least squares.
+"""
+The forcing term: a radial basis function network over the phase, fitted by least squares.
 
 f_i(s) = sum_b w[i, b] psi_b(s), psi_b(s) = exp(-0.5 (s - c_b)^2 / sigma_b^2) (unnormalized
 Gaussians). Centres are spread evenly over the range of phase values the demonstration covers;
@@ -27,13 +28,14 @@ widths are chosen so that neighbouring basis functions intersect at a given heig
 
 The transformation system receives v(t) f(s(t)). We fit the weights on the *gated* design
 matrix, v Psi w = F, rather than on F / v: the gating v goes to zero at the end of the
-movement and dividing by it makes the targets explode (DESIGN.md section 4). The plain fit on
-F / v that the authors' evaluation uses is available as ``fit_weights_on_quotient``.
+movement and dividing by it makes the targets explode (the README's method section). The
+plain fit on F / v that the authors' evaluation uses is ``fit_weights_on_quotient``.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np
 
 DEFAULT_N_BASIS = 10
@@ -48,12 +50,14 @@ def _frozen(array) -> np.ndarray:
 
 @dataclass(frozen=True)
 class RbfBasis:
-    """Gaussian basis functions over the phase.
+    """
+    Gaussian basis functions over the phase.
 
     Attributes
     ----------
     centers : (B,) array, phase units
     widths : (B,) array, standard deviations of the Gaussians, phase units
+
     """
 
     centers: np.ndarray
@@ -62,12 +66,10 @@ class RbfBasis:
     def __post_init__(self) -> None:
         centers = _frozen(self.centers)
         widths = _frozen(self.widths)
-        if centers.ndim != 1 or centers.size < 1:
+        check_finite_array('centers', centers, (None,))
+        if centers.size < 1:
             raise ValueError(f'centers must be a non-empty 1-D array, got shape {centers.shape}')
-        if widths.shape != centers.shape:
-            raise ValueError(f'widths must have shape {centers.shape}, got {widths.shape}')
-        if not (np.all(np.isfinite(centers)) and np.all(np.isfinite(widths))):
-            raise ValueError('centers and widths must be finite')
+        check_finite_array('widths', widths, centers.shape)
         if np.any(widths <= 0.0):
             raise ValueError(f'widths must be positive, got min {widths.min()!r}')
         object.__setattr__(self, 'centers', centers)
@@ -76,7 +78,8 @@ class RbfBasis:
     @classmethod
     def evenly_spaced(cls, phase_min: float, phase_max: float, n_basis: int = DEFAULT_N_BASIS,
                       intersection_height: float = DEFAULT_INTERSECTION) -> 'RbfBasis':
-        """``n_basis`` centres evenly over [phase_min, phase_max]; neighbours intersect at height.
+        """
+        ``n_basis`` centres evenly over [phase_min, phase_max]; neighbours intersect at height.
 
         sigma = spacing / sqrt(-8 ln(height)) makes two Gaussians one spacing apart cross at
         ``intersection_height``.
@@ -85,6 +88,7 @@ class RbfBasis:
         ------
         ValueError
             If n_basis < 1, the range is empty or the height is outside (0, 1).
+
         """
         if int(n_basis) != n_basis or n_basis < 1:
             raise ValueError(f'n_basis must be a positive integer, got {n_basis!r}')
@@ -116,11 +120,7 @@ class ForcingTerm:
 
     def __post_init__(self) -> None:
         weights = _frozen(self.weights)
-        if weights.ndim != 2 or weights.shape[1] != self.basis.n_basis:
-            raise ValueError(
-                f'weights must have shape (D, {self.basis.n_basis}), got {weights.shape}')
-        if not np.all(np.isfinite(weights)):
-            raise ValueError('weights contains NaN or inf')
+        check_finite_array('weights', weights, (None, self.basis.n_basis))
         object.__setattr__(self, 'weights', weights)
 
     @property
@@ -134,13 +134,20 @@ class ForcingTerm:
 
 def fit_weights(basis: RbfBasis, phase: np.ndarray, gating: np.ndarray,
                 targets: np.ndarray, regularization: float = 0.0) -> np.ndarray:
-    """Weights (D, B) minimizing |v Psi w - F|^2 (+ regularization |w|^2) per dimension.
+    """
+    Weights (D, B) minimizing |v Psi w - F|^2 (+ regularization |w|^2) per dimension.
 
     Parameters
     ----------
-    phase, gating : (N,) arrays
-    targets : (N, D) array, F = tau^2 ydd - (k (g_hat - y) - d tau yd)
-    regularization : ridge factor (0: plain least squares)
+    basis
+        the RBF basis (B functions)
+    phase, gating
+        (N,) arrays
+    targets
+        (N, D) array, F = tau^2 ydd - (k (g_hat - y) - d tau yd)
+    regularization
+        ridge factor (0: plain least squares)
+
     """
     design = np.asarray(gating, dtype=float)[:, None] * basis.activations(phase)
     return _least_squares(design, np.asarray(targets, dtype=float), regularization)
@@ -155,8 +162,7 @@ def fit_weights_on_quotient(basis: RbfBasis, phase: np.ndarray, quotient_targets
 
 def _least_squares(design: np.ndarray, targets: np.ndarray, regularization: float
                    ) -> np.ndarray:
-    if not np.all(np.isfinite(targets)):
-        raise ValueError('forcing-term targets contain NaN or inf')
+    check_finite_array('forcing-term targets', targets)
     if regularization > 0.0:
         gram = design.T @ design + regularization * np.eye(design.shape[1])
         return np.linalg.solve(gram, design.T @ targets).T

@@ -20,7 +20,8 @@
 # THE SOFTWARE.
 
 
-"""The three DMP formulations, one object each: delayed goal, gating, phase, search space.
+"""
+The three DMP formulations, one object each: delayed goal, gating, phase, search space.
 
 All three share the transformation system (per dimension)
 
@@ -52,9 +53,8 @@ from dataclasses import dataclass
 import enum
 from typing import Dict, Tuple
 
-import numpy as np
-
 from dmp_glde_ros.core.dynamics import systems
+import numpy as np
 
 __all__ = ['Formulation', 'FormulationSpec', 'SearchParameter', 'IJS', 'KUL', 'SCT',
            'LDS_FIELDS']
@@ -93,7 +93,8 @@ class Formulation(enum.Enum):
 
     @classmethod
     def parse(cls, value) -> 'Formulation':
-        """Return the formulation of an enum member or its name (case-insensitive).
+        """
+        Return the formulation of an enum member or its name (case-insensitive).
 
         Raises
         ------
@@ -111,13 +112,14 @@ class Formulation(enum.Enum):
 
     @property
     def spec(self) -> 'FormulationSpec':
-        """The object that answers every formulation-specific question."""
+        """Return the object that answers every formulation-specific question."""
         return _SPECS[self]
 
 
 @dataclass(frozen=True)
 class SearchParameter:
-    """One LDS parameter the optimizer moves (paper Section IV; dmpbbo-glde-evaluation).
+    """
+    One LDS parameter the optimizer moves (paper Section IV; dmpbbo-glde-evaluation).
 
     Attributes
     ----------
@@ -126,6 +128,7 @@ class SearchParameter:
     std : initial standard deviation (a quarter of the value; t*/tau: 0.25)
     lower, upper : sampling bounds (0.1x to 2x the initial value; nu in [1, 8], t*/tau in
         [0, 0.9])
+
     """
 
     name: str
@@ -143,7 +146,8 @@ class SearchParameter:
 
 @dataclass(frozen=True)
 class FormulationSpec:
-    """What distinguishes one formulation; subclasses implement the time-dependent parts.
+    """
+    What distinguishes one formulation; subclasses implement the time-dependent parts.
 
     Attributes
     ----------
@@ -154,6 +158,7 @@ class FormulationSpec:
     goal_hat_from_progress : g_hat = y0 + p (g - y0) with p depending on time only (IJS,
         SCT), so a goal step moves g_hat at once (the online goal filter smooths it); False
         when g_hat follows the goal through its own dynamics (KUL), which needs no filter
+
     """
 
     key: Formulation
@@ -173,7 +178,8 @@ class FormulationSpec:
                      for name in self.free_parameters)
 
     def complete_lds(self, free: Dict[str, np.ndarray]) -> Dict[str, np.ndarray]:
-        """Return all five LDS arrays (..., D) from the free ones (what a search vector holds).
+        """
+        Return all five LDS arrays (..., D) from the free ones (what a search vector holds).
 
         Parameters missing from ``free`` take their defaults; the damping is critical,
         2 sqrt(k), when it is not free.
@@ -201,7 +207,8 @@ class FormulationSpec:
         raise NotImplementedError
 
     def goal_progress(self, lds, tau: float, times: np.ndarray) -> np.ndarray:
-        """Return the delayed-goal progress p(t) from 0 to 1, (..., N, D), for times (N,).
+        """
+        Return the delayed-goal progress p(t) from 0 to 1, (..., N, D), for times (N,).
 
         g_hat = y0 + p (g - y0); ``lds`` holds arrays (..., D).
         """
@@ -209,7 +216,8 @@ class FormulationSpec:
 
     def search_progress(self, goal_rate: np.ndarray, inflection_ratio: np.ndarray,
                         goal_shape: np.ndarray, t_over_tau: np.ndarray) -> np.ndarray:
-        """Return p on a grid starting at 0, time last: (M, D, L) from parameters (M, D).
+        """
+        Return p on a grid starting at 0, time last: (M, D, L) from parameters (M, D).
 
         The optimizer's variant of ``goal_progress`` (time-last layout, fewest operations);
         ``t_over_tau`` (L,) is t / tau.
@@ -221,7 +229,8 @@ class FormulationSpec:
         return np.zeros(n_dims)
 
     def orientation_progress(self, phase: np.ndarray, progress: np.ndarray) -> np.ndarray:
-        """Return what drives the orientation: the mean progress over dimensions.
+        """
+        Return what drives the orientation: the mean progress over dimensions.
 
         phase (...), progress (..., D) -> (...).
         """
@@ -229,14 +238,16 @@ class FormulationSpec:
 
     # ------------------------------------------------------------ online step
     def goal_hat_decay(self, lds, tau: float, dt: float) -> np.ndarray:
-        """Return c in g_hat[n+1] = c g_hat[n] + (1 - c) g_in[n+1] for a step dt, (D,).
+        """
+        Return c in g_hat[n+1] = c g_hat[n] + (1 - c) g_in[n+1] for a step dt, (D,).
 
         Zero (g_hat is the goal input itself) unless g_hat has dynamics of its own.
         """
         return np.zeros_like(lds.goal_rate)
 
     def advance(self, lds, tau: float, state, dt: float, goal: np.ndarray):
-        """Advance phase, gating, progress and delayed goal of ``state`` by ``dt`` (exact).
+        """
+        Advance phase, gating, progress and delayed goal of ``state`` by ``dt`` (exact).
 
         ``state`` has ``time``, ``phase``, ``gating``, ``progress`` (D,), ``goal_hat`` (D,)
         and ``start`` (D,); returns (s, v, p, g_hat) after the step, towards ``goal``.

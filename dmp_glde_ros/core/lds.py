@@ -26,17 +26,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict
 
-import numpy as np
-
 from dmp_glde_ros.core.formulations import Formulation, LDS_FIELDS
 from dmp_glde_ros.core.validation import check_finite_array
+import numpy as np
 
 __all__ = ['LdsParameters']
 
 
 @dataclass(frozen=True)
 class LdsParameters:
-    """Parameters of the linear dynamical systems, one entry per dimension (shape (..., D)).
+    """
+    Parameters of the linear dynamical systems, one entry per dimension (shape (..., D)).
 
     Coupled models simply hold equal entries; batched code accepts any leading shape, e.g.
     (K samples, D). The arrays are broadcast to one shape and made read-only.
@@ -48,6 +48,7 @@ class LdsParameters:
     goal_rate : alpha_g of the delayed goal (KUL, SCT; unused by IJS)
     inflection_ratio : t* / tau of the SCT delayed goal, in [0, 1]
     goal_shape : nu of the SCT delayed goal, > 0
+
     """
 
     spring_constant: np.ndarray

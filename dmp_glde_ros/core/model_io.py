@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Model files: a trained DMP with its metadata, as versioned, human-readable JSON.
+"""
+Model files: a trained DMP with its metadata, as versioned, human-readable JSON.
 
 The file is one JSON object::
 
@@ -44,14 +45,13 @@ import json
 import math
 from typing import Any, Dict, Optional
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
 from dmp_glde_ros.core.formulations import Formulation, LDS_FIELDS
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.rotations import check_unit
 from dmp_glde_ros.core.validation import check_finite_array
+import numpy as np
 
 FORMAT = 'dmp_glde_ros/model'
 VERSION = 1
@@ -67,7 +67,8 @@ class Space(enum.Enum):
 
 @dataclass(frozen=True)
 class Model:
-    """A DMP plus what a robot needs to play it.
+    """
+    A DMP plus what a robot needs to play it.
 
     Attributes
     ----------
@@ -79,6 +80,7 @@ class Model:
     parametric : JSON-able description of a parametric model (task parameter -> weights),
         or None; see ``dmp_glde_ros.core.parametric.parametric_dmp``
     training : JSON-able record of how the model was trained (optimizer, costs, demos)
+
     """
 
     dmp: Dmp
@@ -107,7 +109,7 @@ class Model:
 
 
 def model_to_dict(model: Model) -> Dict[str, Any]:
-    """The JSON-able dict of ``model`` (exact float round trip)."""
+    """Return the JSON-able dict of ``model`` (exact float round trip)."""
     dmp = model.dmp
     forcing = None
     if dmp.forcing is not None:
@@ -145,13 +147,15 @@ def _floats(value, key: str, ndim: int, length: Optional[int] = None) -> np.ndar
 
 
 def model_from_dict(data: Any) -> Model:
-    """Validate ``data`` (a parsed model file) and build the Model.
+    """
+    Validate ``data`` (a parsed model file) and build the Model.
 
     Raises
     ------
     ValueError
         Naming the first field that is missing, of the wrong type or out of range, or the
         format/version when the file is not a model of a version this code reads.
+
     """
     if not isinstance(data, dict):
         raise ValueError('model file must hold a JSON object')
@@ -165,24 +169,24 @@ def model_from_dict(data: Any) -> Model:
     tau = _field(data, 'tau')
     if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not math.isfinite(tau) \
             or tau <= 0:
-        raise ValueError(f'model field \'tau\' must be a positive number, got {tau!r}')
+        raise ValueError(f"model field 'tau' must be a positive number, got {tau!r}")
     start = _floats(_field(data, 'start'), 'start', 1)
     n = start.size
     goal = _floats(_field(data, 'goal'), 'goal', 1, n)
     lds_data = _field(data, 'lds')
     if not isinstance(lds_data, dict):
-        raise ValueError('model field \'lds\' must be an object')
+        raise ValueError("model field 'lds' must be an object")
     lds_values = {name: _floats(_field(lds_data, name, 'lds.'), f'lds.{name}', 1, n)
                   for name in LDS_FIELDS}
     try:
         lds = LdsParameters(**lds_values)
     except ValueError as exc:
-        raise ValueError(f'model field \'lds\': {exc}') from None
+        raise ValueError(f"model field 'lds': {exc}") from None
     forcing = None
     forcing_data = _field(data, 'forcing')
     if forcing_data is not None:
         if not isinstance(forcing_data, dict):
-            raise ValueError('model field \'forcing\' must be an object or null')
+            raise ValueError("model field 'forcing' must be an object or null")
         centers = _floats(_field(forcing_data, 'centers', 'forcing.'), 'forcing.centers', 1)
         widths = _floats(_field(forcing_data, 'widths', 'forcing.'), 'forcing.widths', 1,
                          centers.size)
@@ -190,28 +194,28 @@ def model_from_dict(data: Any) -> Model:
         try:
             forcing = ForcingTerm(RbfBasis(centers, widths), weights)
         except ValueError as exc:
-            raise ValueError(f'model field \'forcing\': {exc}') from None
+            raise ValueError(f"model field 'forcing': {exc}") from None
     try:
         space = Space(data.get('space', 'generic'))
     except ValueError:
-        raise ValueError(f'model field \'space\' must be one of '
+        raise ValueError(f"model field 'space' must be one of "
                          f'{[s.value for s in Space]}, got {data.get("space")!r}') from None
     names = data.get('names', [])
     if not isinstance(names, list) or not all(isinstance(x, str) for x in names):
-        raise ValueError('model field \'names\' must be a list of strings')
+        raise ValueError("model field 'names' must be a list of strings")
     frame_id = data.get('frame_id', '')
     if not isinstance(frame_id, str):
-        raise ValueError('model field \'frame_id\' must be a string')
+        raise ValueError("model field 'frame_id' must be a string")
     orientations = {}
     for key in ('start_orientation', 'goal_orientation'):
         value = data.get(key)
         orientations[key] = None if value is None else _floats(value, key, 1, 4)
     parametric = data.get('parametric')
     if parametric is not None and not isinstance(parametric, dict):
-        raise ValueError('model field \'parametric\' must be an object or null')
+        raise ValueError("model field 'parametric' must be an object or null")
     training = data.get('training', {})
     if not isinstance(training, dict):
-        raise ValueError('model field \'training\' must be an object')
+        raise ValueError("model field 'training' must be an object")
     try:
         dmp = Dmp(formulation, float(tau), start, goal, lds, forcing)
         return Model(dmp, space, tuple(names), frame_id, orientations['start_orientation'],
@@ -224,7 +228,7 @@ def model_from_dict(data: Any) -> Model:
 
 
 def dumps(model: Model) -> str:
-    """The model as a JSON string (what the trainer publishes on its model topic)."""
+    """Return the model as a JSON string (what the trainer publishes on its model topic)."""
     return json.dumps(model_to_dict(model), indent=1, allow_nan=False)
 
 

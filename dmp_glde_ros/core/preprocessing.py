@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Cleaning, segmenting and aligning recorded demonstrations (no ROS imports).
+"""
+Cleaning, segmenting and aligning recorded demonstrations (no ROS imports).
 
 Pipeline for one recorded stream (arrays in arrival order, as read from a bag):
 
@@ -35,17 +36,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
-import numpy as np
-from scipy.signal import butter, sosfiltfilt
-
 from dmp_glde_ros.core import rotations
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
 
 
 @dataclass(frozen=True)
 class CleaningOptions:
-    """How `clean` treats a raw stream.
+    """
+    How `clean` treats a raw stream.
 
     Attributes
     ----------
@@ -58,6 +59,7 @@ class CleaningOptions:
     max_backward_s : a time step backwards larger than this is an error (a clock jump or a
         concatenated recording); smaller ones (out-of-order delivery) are sorted, s.
     min_samples : fewest samples acceptable after dropping.
+
     """
 
     dt: float = 0.01
@@ -128,22 +130,29 @@ def _lowpass(values: np.ndarray, dt: float, cutoff_hz: float, order: int) -> np.
 def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.ndarray] = None,
           names: Sequence[str] = (), frame_id: str = '',
           options: CleaningOptions = CleaningOptions()) -> Tuple[Trajectory, CleaningReport]:
-    """Turn a raw recorded stream into an evenly sampled, filtered `Trajectory`.
+    """
+    Turn a raw recorded stream into an evenly sampled, filtered `Trajectory`.
 
     Parameters
     ----------
-    times : (N,) s, in arrival order (may be unsorted, with duplicates).
-    positions : (N, D) m or rad.
-    orientations : (N, 4) quaternions x y z w, or None; resampled and filtered per
+    times
+        (N,) s, in arrival order (may be unsorted, with duplicates).
+    positions
+        (N, D) m or rad.
+    orientations
+        (N, 4) quaternions x y z w, or None; resampled and filtered per
         component after making them sign-continuous, then renormalized.
-    names, frame_id : passed to the `Trajectory`.
-    options : see `CleaningOptions`.
+    names, frame_id
+        passed to the `Trajectory`.
+    options
+        see `CleaningOptions`.
 
     Raises
     ------
     ValueError
         On mismatched shapes, non-finite samples with ``non_finite='reject'``, a backward
         time jump beyond ``max_backward_s``, or fewer than ``min_samples`` usable samples.
+
     """
     times = np.asarray(times, dtype=float).ravel()
     positions = np.asarray(positions, dtype=float)
@@ -192,7 +201,7 @@ def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.nd
     d = positions.shape[1]
     if orientations is not None:
         data[:, d:] = rotations.continuous(data[:, d:]
-                                            / np.linalg.norm(data[:, d:], axis=1)[:, None])
+                                           / np.linalg.norm(data[:, d:], axis=1)[:, None])
     steps = np.diff(times)
     # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
     # after the low-pass and does not alias sensor noise into the band we keep.
@@ -224,7 +233,8 @@ def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.nd
 
 
 def dtw_path(a: np.ndarray, b: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Dynamic-time-warping path between sequences a (N, D) and b (M, D).
+    """
+    Dynamic-time-warping path between sequences a (N, D) and b (M, D).
 
     Returns index arrays (i, j) of equal length, from (0, 0) to (N-1, M-1), monotone, with
     minimal summed Euclidean distance. O(N M) time and memory.
@@ -265,7 +275,8 @@ def _normalize_range(x: np.ndarray) -> np.ndarray:
 
 
 def align(trajectories: Sequence[Trajectory], reference: int = 0) -> List[Trajectory]:
-    """Warp every demonstration onto the time base of ``trajectories[reference]`` by DTW.
+    """
+    Warp every demonstration onto the time base of ``trajectories[reference]`` by DTW.
 
     Each dimension is scaled to [0, 1] per demonstration before matching, so demonstrations
     with different start and goal (parametric DMPs) still match by shape. Positions are
@@ -275,6 +286,7 @@ def align(trajectories: Sequence[Trajectory], reference: int = 0) -> List[Trajec
     ------
     ValueError
         If the list is empty, ``reference`` is out of range or dimensions differ.
+
     """
     if not trajectories:
         raise ValueError('align needs at least one trajectory')

@@ -26,19 +26,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
-import numpy as np
-
 from dmp_glde_ros.core.dynamics.integration import Integrator, is_even_grid, simulate
 from dmp_glde_ros.core.forcing import ForcingTerm
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.lds import LdsParameters
+import numpy as np
 
 __all__ = ['LdsRollout', 'rollout_batch']
 
 
 @dataclass(frozen=True)
 class LdsRollout:
-    """A batched rollout: arrays of shape (..., N, D) except phase and gating (N,).
+    """
+    A batched rollout: arrays of shape (..., N, D) except phase and gating (N,).
 
     Attributes
     ----------
@@ -46,6 +46,7 @@ class LdsRollout:
     positions, velocities, accelerations : y, dy/dt, d2y/dt2
     goal_hat, progress : delayed goal and its progress p
     phase, gating : s and v, (N,)
+
     """
 
     times: np.ndarray
@@ -61,17 +62,25 @@ class LdsRollout:
 def rollout_batch(formulation: Formulation, lds: LdsParameters, tau: float, start, goal,
                   times: np.ndarray, integrator: Integrator = Integrator.EXACT,
                   forcing: Optional[ForcingTerm] = None) -> LdsRollout:
-    """Roll out DMPs for a batch of LDS parameters over an even time grid, vectorized.
+    """
+    Roll out DMPs for a batch of LDS parameters over an even time grid, vectorized.
 
     Parameters
     ----------
-    formulation : Formulation
-    lds : parameters of shape (..., D), e.g. (K, D) for K optimizer samples
-    tau : movement duration, s
-    start, goal : (D,) positions
-    times : (N,) even grid starting at 0 (it may extend past tau), s
-    integrator : how the spring-damper is advanced between grid points
-    forcing : optional forcing term (shared by the batch)
+    formulation
+        Formulation
+    lds
+        parameters of shape (..., D), e.g. (K, D) for K optimizer samples
+    tau
+        movement duration, s
+    start, goal
+        (D,) positions
+    times
+        (N,) even grid starting at 0 (it may extend past tau), s
+    integrator
+        how the spring-damper is advanced between grid points
+    forcing
+        optional forcing term (shared by the batch)
 
     Returns
     -------

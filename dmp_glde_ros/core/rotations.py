@@ -20,7 +20,8 @@
 # THE SOFTWARE.
 
 
-"""Every quaternion operation of the package, vectorized.
+"""
+Every quaternion operation of the package, vectorized.
 
 Quaternions are arrays (..., 4) in (x, y, z, w) order, the ROS field order; functions
 broadcast over the leading axes and never write into their arguments. Unit quaternions q and
@@ -34,9 +35,8 @@ from __future__ import annotations
 
 from typing import Tuple
 
-import numpy as np
-
 from dmp_glde_ros.core.validation import check_finite_array
+import numpy as np
 
 __all__ = ['IDENTITY', 'OrientationFollower', 'conjugate', 'continuous', 'exp', 'log',
            'multiply', 'normalize', 'rotate', 'slerp']
@@ -54,7 +54,8 @@ _SMALL_ANGLE = 1e-8
 
 
 def normalize(q) -> np.ndarray:
-    """Return unit quaternions of the same shape (..., 4).
+    """
+    Return unit quaternions of the same shape (..., 4).
 
     Raises
     ------
@@ -72,7 +73,8 @@ def normalize(q) -> np.ndarray:
 
 
 def check_unit(name: str, q) -> np.ndarray:
-    """Return one quaternion (4,) normalized, checked to be finite and of non-zero norm.
+    """
+    Return one quaternion (4,) normalized, checked to be finite and of non-zero norm.
 
     Raises
     ------
@@ -100,7 +102,7 @@ def multiply(a, b) -> np.ndarray:
 
 
 def conjugate(q) -> np.ndarray:
-    """Return the conjugate (the inverse of a unit quaternion), (..., 4)."""
+    """Return the conjugates (inverses of unit quaternions), (..., 4)."""
     q = np.array(q, dtype=float)
     q[..., :3] *= -1.0
     return q
@@ -117,7 +119,8 @@ def rotate(q, v) -> np.ndarray:
 
 
 def continuous(q) -> np.ndarray:
-    """Return a copy of q (N, 4) with signs flipped so consecutive entries share a hemisphere.
+    """
+    Return a copy of q (N, 4) with signs flipped so consecutive entries share a hemisphere.
 
     Sensors and TF publishers switch between q and -q, which would look like a jump to a
     filter or a DMP.
@@ -152,7 +155,7 @@ def log(q) -> np.ndarray:
 
 
 def exp(v) -> np.ndarray:
-    """Return the unit quaternions (..., 4) exp(v) of 3-vectors v (..., 3); inverse of ``log``."""
+    """Return the unit quaternions (..., 4) of 3-vectors v (..., 3): the inverse of ``log``."""
     v = np.asarray(v, dtype=float)
     theta = np.linalg.norm(v, axis=-1)
     small = theta < _SMALL_ANGLE
@@ -162,12 +165,15 @@ def exp(v) -> np.ndarray:
 
 
 def slerp(q0, q1, fraction) -> np.ndarray:
-    """Return the spherical interpolation between unit quaternions, the short way round.
+    """
+    Return the spherical interpolation between unit quaternions, the short way round.
 
     Parameters
     ----------
-    q0, q1 : (..., 4) unit quaternions, broadcasting
-    fraction : (...) in [0, 1]; 0 gives q0, 1 gives q1 (or -q1, whichever is nearer q0)
+    q0, q1
+        (..., 4) unit quaternions, broadcasting
+    fraction
+        (...) in [0, 1]; 0 gives q0, 1 gives q1 (or -q1, whichever is nearer q0)
 
     Returns
     -------
@@ -191,7 +197,8 @@ def slerp(q0, q1, fraction) -> np.ndarray:
 
 
 class OrientationFollower:
-    """Orientation that goes from a start to a (moving) goal orientation with the progress.
+    """
+    Orientation that goes from a start to a (moving) goal orientation with the progress.
 
     q(t) = slerp(q_start, q_goal_filtered, progress(t)); a goal change passes through the same
     two-stage filter as the positions (slerp by the stage gain each step), so the orientation
@@ -199,8 +206,11 @@ class OrientationFollower:
 
     Parameters
     ----------
-    start, goal : (4,) quaternions (normalized here)
-    alpha : per-step gain of each filter stage, in (0, 1]; 1 turns the filter off
+    start, goal
+        (4,) quaternions (normalized here)
+    alpha
+        per-step gain of each filter stage, in (0, 1]; 1 turns the filter off
+
     """
 
     def __init__(self, start, goal, alpha: float = 1.0) -> None:

@@ -24,19 +24,19 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Sequence, Tuple
-
-import numpy as np
+from typing import List, Optional, Sequence, Tuple
 
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
+import numpy as np
 
 __all__ = ['Segment', 'SegmentationOptions', 'find_segments', 'rest_threshold', 'split']
 
 
 @dataclass(frozen=True)
 class SegmentationOptions:
-    """How `find_segments` splits a recording into demonstrations.
+    """
+    How `find_segments` splits a recording into demonstrations.
 
     Attributes
     ----------
@@ -49,6 +49,7 @@ class SegmentationOptions:
         given, rest detection only trims their ends.
     trim : cut the rest at both ends of each demonstration; otherwise boundaries lie in
         the middle of the rest periods and the first and last samples are kept.
+
     """
 
     rest_speed: Optional[float] = None
@@ -94,7 +95,7 @@ def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
 
 
 def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
-    """The speed below which `find_segments` considers ``trajectory`` at rest, units/s."""
+    """Return the speed below which `find_segments` considers ``trajectory`` at rest, units/s."""
     if options.rest_speed is not None:
         return float(options.rest_speed)
     speed = np.linalg.norm(trajectory.velocities, axis=1)
@@ -103,12 +104,14 @@ def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> floa
 
 def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
                   ) -> List[Segment]:
-    """Demonstrations found in ``trajectory`` (see `SegmentationOptions`).
+    """
+    Demonstrations found in ``trajectory`` (see `SegmentationOptions`).
 
     Raises
     ------
     ValueError
         If a window lies outside the trajectory or holds fewer than 2 samples.
+
     """
     t = trajectory.times
     n = t.size
@@ -160,7 +163,7 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
 
 
 def split(trajectory: Trajectory, segments: Sequence[Segment]) -> List[Trajectory]:
-    """The sub-trajectories of ``segments``, keeping the derivatives computed on the whole."""
+    """Return the sub-trajectories of ``segments`` (derivatives computed on the whole)."""
     out = []
     for s in segments:
         part = slice(s.start_index, s.end_index + 1)

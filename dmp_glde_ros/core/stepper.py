@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""A fast online stepper for fixed-rate execution: the math of ``Dmp.step`` in one matrix product.
+"""
+A fast online stepper for fixed-rate execution: the math of ``Dmp.step`` in one matrix product.
 
 ``Dmp.step`` is exact but general (any dt, pure, a new state each call). At a fixed control
 period ``dt`` almost everything it computes per step is either constant or a function of time
@@ -34,10 +35,11 @@ What remains per step is linear in the state and the goal. With the stacked vect
 x = [y, z, u, ydd, yd, g_hat, g_in] (D entries each; u = k g_hat + v f is the spring-damper
 input at the current sample, g_in the goal input), one step is
 
-    x[:6D] <- M @ x + c[n+1],     g_in = p[n+1] * g (SCT) or g (IJS, KUL)
+    x[:6D] <- M @ x + c[n+1],     g_in = p[n+1] * g (IJS, SCT; IJS's p is 1) or g (KUL)
 
 with M fixed for the movement and c[n] the time-only part (forcing term, and the start's share
-(1 - p) y0 of the SCT delayed goal). KUL's delayed goal g_hat <- decay g_hat + (1 - decay) g is
+(1 - p) y0 of the delayed goal). The formulation-specific parts come from the formulation's
+``FormulationSpec``. KUL's delayed goal g_hat <- decay g_hat + (1 - decay) g is
 linear too and lives in M. That is three numpy calls per step, no allocation.
 
 Goal changes: SCT's g_hat = y0 + p (g - y0) and IJS's g_hat = g jump with g, and the
@@ -54,11 +56,10 @@ from __future__ import annotations
 import math
 from typing import Tuple
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
-from dmp_glde_ros.core.validation import check_finite_array
+from dmp_glde_ros.core.validation import check_finite_array, check_positive
+import numpy as np
 
 __all__ = ['OnlineStepper']
 
@@ -67,7 +68,8 @@ _FILTER_SNAP = 1e-13
 
 
 class OnlineStepper:
-    """Integrate one DMP movement at a fixed step, in place.
+    """
+    Integrate one DMP movement at a fixed step, in place.
 
     Parameters
     ----------
@@ -80,11 +82,11 @@ class OnlineStepper:
     -----
     Read the state through the properties (``position``, ``velocity``, ``acceleration``, ...);
     they return views of internal buffers that change at the next step: copy them to keep them.
+
     """
 
     def __init__(self, dmp: Dmp, dt: float, goal_filter_time_constant: float = 0.0) -> None:
-        if not (math.isfinite(dt) and dt > 0.0):
-            raise ValueError(f'dt must be a positive number of seconds, got {dt!r}')
+        check_positive('dt', dt)
         if not (math.isfinite(goal_filter_time_constant) and goal_filter_time_constant >= 0.0):
             raise ValueError('goal_filter_time_constant must be >= 0 s, got '
                              f'{goal_filter_time_constant!r}')
@@ -168,12 +170,14 @@ class OnlineStepper:
         self._n_table = n_points
 
     def reset(self, start, goal, velocity=None) -> None:
-        """Start a movement at ``start`` (D,) towards ``goal`` (D,), at rest or at ``velocity``.
+        """
+        Start a movement at ``start`` (D,) towards ``goal`` (D,), at rest or at ``velocity``.
 
         Raises
         ------
         ValueError
             If a vector has the wrong size or is not finite.
+
         """
         n = self.n_dims
         start = check_finite_array('start', start, (n,))
@@ -201,12 +205,14 @@ class OnlineStepper:
         self._ready = True
 
     def set_goal(self, goal) -> None:
-        """Move the goal (D,); it takes effect in the next step (through the filter, if on).
+        """
+        Move the goal (D,); it takes effect in the next step (through the filter, if on).
 
         Raises
         ------
         ValueError
             If ``goal`` has the wrong size or is not finite.
+
         """
         goal = check_finite_array('goal', goal, (self.n_dims,))
         self._goal[:] = goal
@@ -264,7 +270,7 @@ class OnlineStepper:
 
     @property
     def time(self) -> float:
-        """s since the start of the movement (an exact multiple of ``dt``)."""
+        """S since the start of the movement (an exact multiple of ``dt``)."""
         return self._n * self.dt
 
     @property
@@ -282,7 +288,7 @@ class OnlineStepper:
 
     @property
     def mean_progress(self) -> float:
-        """What drives orientation: mean p, or 1 - s for IJS (whose p is 1 from the start)."""
+        """Return what drives the orientation (the formulation's ``orientation_progress``)."""
         return float(self._spec.orientation_progress(self._phase[self._n],
                                                      self._progress[self._n]))
 
@@ -304,12 +310,12 @@ class OnlineStepper:
 
     @property
     def goal(self) -> np.ndarray:
-        """The goal last set (unfiltered), (D,)."""
+        """Return the goal last set (unfiltered), (D,)."""
         return self._goal
 
     @property
     def filtered_goal(self) -> np.ndarray:
-        """The goal the delayed goal currently heads for (after the filter), (D,)."""
+        """Return the goal the delayed goal currently heads for (after the filter), (D,)."""
         return self._goal_stage[1]
 
     @property
@@ -328,7 +334,8 @@ class OnlineStepper:
     # ---------------------------------------------------------------- planning
     def plan(self, n_steps: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           np.ndarray]:
-        """The next ``n_steps`` states from the current one, without changing this stepper.
+        """
+        Return the next ``n_steps`` states from the current one, without changing this stepper.
 
         Vectorized (no Python loop over the steps): the goal filter's remaining response has
         a closed form (two equal first-order stages: e2[m] = (1-a)^m (e2[0] + m a e1[0]) for
@@ -342,6 +349,7 @@ class OnlineStepper:
         -------
         times (n,) s since the start, positions, velocities, accelerations (n, D), and the
         orientation-driving progress (n,)
+
         """
         n_steps = int(n_steps)
         if n_steps < 0:
@@ -380,4 +388,3 @@ class OnlineStepper:
         prog = self._spec.orientation_progress(self._phase[idx], self._progress[idx])
         return (times, states[1:, :n].copy(), states[1:, n:2 * n].copy(), acc,
                 np.asarray(prog, dtype=float))
-

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The `Trajectory` type: sampled positions with their time derivatives.
+"""
+The `Trajectory` type: sampled positions with their time derivatives.
 
 A trajectory is what a demonstration is after cleaning and what a rollout produces. It holds
 N samples of a D-dimensional position with velocities and accelerations, optionally
@@ -34,25 +35,27 @@ from dataclasses import dataclass, field
 import os
 from typing import Optional, Sequence
 
+from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np
 
 
 def check_times(times: np.ndarray, name: str = 'times') -> np.ndarray:
-    """Return ``times`` as a float array after checking it is 1-D, finite and increasing.
+    """
+    Return ``times`` as a float array after checking it is 1-D, finite and increasing.
 
     Raises
     ------
     ValueError
         If the array is not 1-D, has fewer than 2 samples, is not finite or not strictly
         increasing.
+
     """
     times = np.asarray(times, dtype=float)
     if times.ndim != 1:
         raise ValueError(f'{name} must be 1-D, got shape {times.shape}')
     if times.size < 2:
         raise ValueError(f'{name} needs at least 2 samples, got {times.size}')
-    if not np.all(np.isfinite(times)):
-        raise ValueError(f'{name} contains NaN or inf')
+    check_finite_array(name, times)
     steps = np.diff(times)
     if np.any(steps <= 0.0):
         bad = int(np.argmax(steps <= 0.0))
@@ -71,13 +74,12 @@ def _check_samples(values: np.ndarray, n: int, name: str, width: Optional[int] =
         raise ValueError(f'{name} must have shape (N={n}, D), got {values.shape}')
     if width is not None and values.shape[1] != width:
         raise ValueError(f'{name} must have {width} columns, got {values.shape[1]}')
-    if not np.all(np.isfinite(values)):
-        raise ValueError(f'{name} contains NaN or inf')
-    return values
+    return check_finite_array(name, values)
 
 
 def finite_difference(times: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """Time derivative of ``values`` (N, D) sampled at ``times`` (N,).
+    """
+    Time derivative of ``values`` (N, D) sampled at ``times`` (N,).
 
     Second-order central differences inside, second-order one-sided at the ends
     (``numpy.gradient`` with ``edge_order=2``; first-order when N < 3).
@@ -88,7 +90,8 @@ def finite_difference(times: np.ndarray, values: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Positions with velocities and accelerations at increasing times.
+    """
+    Positions with velocities and accelerations at increasing times.
 
     Attributes
     ----------
@@ -99,6 +102,7 @@ class Trajectory:
     orientations : (N, 4) array of unit quaternions (x, y, z, w), or None
     names : names of the D dimensions (joint names, or x/y/z), may be empty
     frame_id : frame of Cartesian positions, '' for joint space
+
     """
 
     times: np.ndarray
@@ -149,12 +153,14 @@ class Trajectory:
 
     @classmethod
     def load_text(cls, path: str | os.PathLike, names: Sequence[str] = ()) -> 'Trajectory':
-        """Read the 10-column (generally 1 + 3 D column) text format.
+        """
+        Read the 10-column (generally 1 + 3 D column) text format.
 
         Raises
         ------
         ValueError
             If the file is missing, unreadable, or its columns are not 1 + 3 D numbers.
+
         """
         path = os.fspath(path)
         if not os.path.isfile(path):
@@ -212,6 +218,6 @@ class Trajectory:
         return self.positions[-1].copy()
 
     def with_times_from_zero(self) -> 'Trajectory':
-        """The same trajectory with times shifted so that the first sample is at t = 0."""
+        """Return the same trajectory with times shifted so that the first sample is at t = 0."""
         return Trajectory(self.times - self.times[0], self.positions, self.velocities,
                           self.accelerations, self.orientations, self.names, self.frame_id)

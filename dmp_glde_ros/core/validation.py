@@ -20,7 +20,8 @@
 # THE SOFTWARE.
 
 
-"""Checks at the boundary of the core, each idiom named once.
+"""
+Checks at the boundary of the core, each idiom named once.
 
 - ``check_finite_array``: a float array of a given shape with finite entries, else a
   ValueError that names the field and shows the bad value;
@@ -43,13 +44,17 @@ _STEP_ROUNDING = 1e-9
 
 def check_finite_array(name: str, value, shape: Optional[Sequence[Optional[int]]] = None
                        ) -> np.ndarray:
-    """``value`` as a float array, checked to have ``shape`` and finite entries.
+    """
+    ``value`` as a float array, checked to have ``shape`` and finite entries.
 
     Parameters
     ----------
-    name : the field's name, used in the error message
-    value : anything ``numpy.asarray`` turns into floats
-    shape : the expected shape; an entry None accepts any length on that axis, and None
+    name
+        the field's name, used in the error message
+    value
+        anything ``numpy.asarray`` turns into floats
+    shape
+        the expected shape; an entry None accepts any length on that axis, and None
         (the default) accepts any shape
 
     Returns
@@ -80,7 +85,8 @@ def check_finite_array(name: str, value, shape: Optional[Sequence[Optional[int]]
 
 
 def check_positive(name: str, value: float) -> float:
-    """Return ``value`` as a float, checked to be a positive finite number.
+    """
+    Return ``value`` as a float, checked to be a positive finite number.
 
     Raises
     ------
@@ -98,14 +104,17 @@ def check_positive(name: str, value: float) -> float:
 
 
 def steps_for_duration(duration: float, dt: float) -> int:
-    """The fewest whole steps of ``dt`` that cover ``duration``: ceil(duration / dt).
+    """
+    Return the fewest whole steps of ``dt`` that cover ``duration``: ceil(duration / dt).
 
     A duration that is a whole number of steps up to rounding gives exactly that number.
 
     Parameters
     ----------
-    duration : s (or any unit shared with ``dt``)
-    dt : step, > 0
+    duration
+        s (or any unit shared with ``dt``)
+    dt
+        step, > 0
 
     Returns
     -------

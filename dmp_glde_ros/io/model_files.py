@@ -20,7 +20,8 @@
 # THE SOFTWARE.
 
 
-"""Model files: ``core.model_io``'s JSON written atomically and read back with validation.
+"""
+Model files: ``core.model_io``'s JSON written atomically and read back with validation.
 
 Files are written atomically (a temporary file in the same folder, then a rename), so a
 reader never sees half a model.
@@ -36,12 +37,14 @@ __all__ = ['load', 'save']
 
 
 def save(model: Model, path: str | os.PathLike) -> None:
-    """Write ``model`` to ``path`` atomically (temporary file in the same folder + rename).
+    """
+    Write ``model`` to ``path`` atomically (temporary file in the same folder + rename).
 
     Raises
     ------
     ValueError
         If the folder does not exist or is not writable.
+
     """
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
@@ -66,12 +69,14 @@ def save(model: Model, path: str | os.PathLike) -> None:
 
 
 def load(path: str | os.PathLike) -> Model:
-    """Read and validate a model file.
+    """
+    Read and validate a model file.
 
     Raises
     ------
     ValueError
         If the file is missing, unreadable, not JSON, or any field is invalid.
+
     """
     path = os.fspath(path)
     if not os.path.isfile(path):

@@ -24,17 +24,14 @@ from __future__ import annotations
 
 import pathlib
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.core.dmp import Dmp
-
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.formulations import Formulation
-
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
-from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
+import pytest
 
 DATASETS = pathlib.Path(__file__).resolve().parents[3] / 'shared' / 'datasets'
 
@@ -172,12 +169,12 @@ def test_euler_and_exact_integrators_agree_at_fine_steps():
 
 
 @pytest.mark.parametrize('kwargs,field', [
-    (dict(tau=0.0), 'tau'), (dict(tau=-1.0), 'tau'), (dict(tau=float('nan')), 'tau'),
-    (dict(start=np.array([0.0, np.nan])), 'start'), (dict(goal=np.zeros(3)), 'goal'),
+    ({'tau': 0.0}, 'tau'), ({'tau': -1.0}, 'tau'), ({'tau': float('nan')}, 'tau'),
+    ({'start': np.array([0.0, np.nan])}, 'start'), ({'goal': np.zeros(3)}, 'goal'),
 ])
 def test_bad_dmp_arguments_raise_value_errors_naming_the_field(kwargs, field):
-    args = dict(formulation=Formulation.SCT, tau=TAU, start=START, goal=GOAL,
-                lds=LdsParameters.defaults(Formulation.SCT, 2))
+    args = {'formulation': Formulation.SCT, 'tau': TAU, 'start': START, 'goal': GOAL,
+            'lds': LdsParameters.defaults(Formulation.SCT, 2)}
     args.update(kwargs)
     with pytest.raises(ValueError, match=field):
         Dmp(**args)

@@ -20,10 +20,9 @@
 # THE SOFTWARE.
 
 """Tick schedule (late ticks on the grid, statistics) and setpoint limits, without ROS."""
+from dmp_glde_ros.core.execution import LimitAction, Limits, SetpointLimits, TickSchedule
 import numpy as np
 import pytest
-
-from dmp_glde_ros.core.execution import LimitAction, Limits, SetpointLimits, TickSchedule
 
 MS = 1_000_000
 
@@ -108,8 +107,12 @@ def test_clamp_and_stop():
 
 
 def test_velocity_clamp_rate_limits_the_position():
-    """A fast ramp under velocity_max: every step is at most v_max dt, the velocity sent is
-    the step taken / dt, and the output catches up with the DMP once it stops."""
+    """
+    Check that velocity clamp rate limits the position.
+
+    A fast ramp under velocity_max: every step is at most v_max dt, the velocity sent is
+    the step taken / dt, and the output catches up with the DMP once it stops.
+    """
     dt, vmax = 0.002, 0.1
     lim = SetpointLimits(Limits.from_lists([], [], [vmax], 1, 'clamp'), 1)
     lim.reset(np.zeros(1), np.zeros(1))

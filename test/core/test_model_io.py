@@ -24,16 +24,14 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.core import model_io
-
-from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io import model_files
+import numpy as np
+import pytest
 
 
 @pytest.fixture()

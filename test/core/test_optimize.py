@@ -20,10 +20,9 @@
 # THE SOFTWARE.
 
 """PI^BB: convergence on a known quadratic, determinism, bounds, weights, ask/tell contract."""
+from dmp_glde_ros.core.learning import pibb
 import numpy as np
 import pytest
-
-from dmp_glde_ros.core.learning import pibb
 
 
 def _quadratic(target):
@@ -36,7 +35,7 @@ def test_converges_on_a_known_quadratic():
     target = np.array([1.5, -2.0, 0.25])
     state = pibb.initial_state(np.zeros(3), 1.0)
     result = pibb.minimize(_quadratic(target), state, np.random.default_rng(3),
-                               n_updates=60, n_samples=10, covariance_decay=0.95)
+                           n_updates=60, n_samples=10, covariance_decay=0.95)
     np.testing.assert_allclose(result.mean, target, atol=0.05)
     assert result.learning_curve[-1] < 1e-2 * result.learning_curve[0]
     assert result.learning_curve.shape == (61,)
@@ -91,7 +90,7 @@ def test_minimize_equals_explicit_ask_tell_loop():
     state = pibb.initial_state(np.zeros(2), [0.5, 2.0], -1.0, 1.0)
     rng = np.random.default_rng(11)
     result = pibb.minimize(costs_of, state, np.random.default_rng(11), 5, 6,
-                               covariance_decay=0.8)
+                           covariance_decay=0.8)
     for _ in range(5):
         samples = pibb.ask(state, rng, 6)
         state = pibb.tell(state, samples, costs_of(samples), covariance_decay=0.8)
@@ -129,7 +128,7 @@ def test_grouped_weights_and_tell_are_independent_per_group():
     new = pibb.tell(state, samples, costs, groups=groups)
     for g in range(3):
         alone = pibb.tell(pibb.initial_state(np.zeros(2), 1.0),
-                              samples[:, groups == g], costs[:, g])
+                          samples[:, groups == g], costs[:, g])
         np.testing.assert_allclose(new.mean[groups == g], alone.mean, rtol=1e-13)
     with pytest.raises(ValueError, match='costs must have shape'):
         pibb.tell(state, samples, costs[:, :2], groups=groups)
@@ -148,12 +147,12 @@ def test_grouped_minimize_solves_a_separable_problem_and_equals_ask_tell():
 
     state = pibb.initial_state(np.zeros(4), 1.0)
     result = pibb.minimize(costs_of, state, np.random.default_rng(2), 40, 10,
-                               covariance_decay=0.9, groups=groups)
+                           covariance_decay=0.9, groups=groups)
     np.testing.assert_allclose(result.mean, target, atol=0.1)
     np.testing.assert_allclose(result.learning_curve, costs_of(result.means)[0], rtol=1e-12)
     rng = np.random.default_rng(2)
     for _ in range(40):
         samples = pibb.ask(state, rng, 10)
         state = pibb.tell(state, samples, costs_of(samples)[1], covariance_decay=0.9,
-                              groups=groups)
+                          groups=groups)
     np.testing.assert_allclose(result.mean, state.mean, rtol=1e-12)

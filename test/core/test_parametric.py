@@ -24,21 +24,20 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.cli import main
 from dmp_glde_ros.core import model_io
-from dmp_glde_ros.io import model_files
 from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.experiments import table2
+from dmp_glde_ros.io import model_files
+import numpy as np
+import pytest
 
 
 def _reach(offset: float, height: float, n: int = 121) -> Trajectory:
-    """A 3-D reach whose path bulges up to ``height`` at x = offset-dependent place."""
+    """Return a 3-D reach whose path bulges up to ``height`` at x = offset-dependent place."""
     t = np.linspace(0.0, 1.2, n)
     s = t / t[-1]
     smooth = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5

@@ -22,12 +22,11 @@
 """Cleaning, segmentation and alignment on synthetic data with known answers (no ROS)."""
 from __future__ import annotations
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.core.preprocessing import align, clean, CleaningOptions, dtw_path
 from dmp_glde_ros.core.segmentation import find_segments, SegmentationOptions, split
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
+import pytest
 
 RNG = np.random.default_rng(11)
 
@@ -75,11 +74,11 @@ def test_clean_rejects_what_it_must():
 
 
 @pytest.mark.parametrize('kwargs,match', [
-    (dict(dt=0.0), 'dt must be a positive'),
-    (dict(dt=0.01, cutoff_hz=60.0), 'Nyquist'),
-    (dict(non_finite='keep'), "non_finite must be 'drop' or 'reject'"),
-    (dict(filter_order=2.5), 'filter_order'),
-    (dict(min_samples=1), 'min_samples'),
+    ({'dt': 0.0}, 'dt must be a positive'),
+    ({'dt': 0.01, 'cutoff_hz': 60.0}, 'Nyquist'),
+    ({'non_finite': 'keep'}, "non_finite must be 'drop' or 'reject'"),
+    ({'filter_order': 2.5}, 'filter_order'),
+    ({'min_samples': 1}, 'min_samples'),
 ])
 def test_cleaning_options_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -20,18 +20,15 @@
 # THE SOFTWARE.
 
 """The online stepper against the core's offline rollout and its exact ``Dmp.step``."""
-import numpy as np
-import pytest
-
 from dmp_glde_ros.core.dmp import Dmp
-
 from dmp_glde_ros.core.formulations import Formulation
-
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.rotations import OrientationFollower, slerp
 from dmp_glde_ros.core.stepper import OnlineStepper
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
+import pytest
 
 FORMULATIONS = list(Formulation)
 
@@ -84,8 +81,12 @@ def test_tick_sequence_equals_offline_rollout(dmps, formulation):
 @pytest.mark.parametrize('formulation', FORMULATIONS)
 @pytest.mark.parametrize('dt', [0.01, 0.002, 0.001])
 def test_tick_sequence_equals_exact_step(dmps, formulation, dt):
-    """At 500 Hz and 1 kHz the reference is Dmp.step: over 900+ samples the rollout's FFT
-    convolution itself drifts from the exact step by ~1e-8 (reported to the core's owner)."""
+    """
+    Check that tick sequence equals exact step.
+
+    At 500 Hz and 1 kHz the reference is Dmp.step: over 900+ samples the rollout's FFT
+    convolution itself drifts from the exact step by ~1e-8 (reported to the core's owner).
+    """
     dmp = dmps[formulation]
     n = dmp.time_grid(dt, 1.5).size
     stepper = OnlineStepper(dmp, dt)
@@ -167,8 +168,12 @@ def test_runs_past_its_tables_and_converges(dmps):
 
 @pytest.mark.parametrize('formulation', FORMULATIONS)
 def test_plan_equals_stepping_and_does_not_move_the_stepper(dmps, formulation):
-    """The vectorized plan (closed-form filter, scan) equals the step sequence, also with
-    the goal filter in flight and past the stepper's tables."""
+    """
+    Check that plan equals stepping and does not move the stepper.
+
+    The vectorized plan (closed-form filter, scan) equals the step sequence, also with
+    the goal filter in flight and past the stepper's tables.
+    """
     dmp = dmps[formulation]
     stepper = OnlineStepper(dmp, 0.002, 0.05)
     stepper.reset(dmp.start, dmp.goal)

@@ -22,12 +22,11 @@
 """Closed forms, flow maps and numerical integration of the DMP's dynamical systems agree."""
 from __future__ import annotations
 
+from dmp_glde_ros.core.dynamics import systems
+from dmp_glde_ros.core.dynamics.integration import Integrator, simulate
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-
-from dmp_glde_ros.core.dynamics import systems
-from dmp_glde_ros.core.dynamics.integration import Integrator, simulate
 
 TAU = 1.5
 

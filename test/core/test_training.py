@@ -23,19 +23,18 @@
 import json
 import os
 
-import numpy as np
-import pytest
-
-from dmp_glde_ros.core.learning import pibb
-from dmp_glde_ros.core.learning.costs import Cost, DemoCost
+from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.lds import LdsParameters
-from dmp_glde_ros.core.rollout import rollout_batch
+from dmp_glde_ros.core.learning import pibb
+from dmp_glde_ros.core.learning.costs import Cost, DemoCost
 from dmp_glde_ros.core.learning.fitting import extended_grid
-from dmp_glde_ros.core.dynamics.integration import Integrator
-from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.core.learning.training import OptimizationSettings, SearchSpace, lds_cost
+from dmp_glde_ros.core.learning.training import lds_cost, OptimizationSettings, SearchSpace
 from dmp_glde_ros.core.learning.training import optimize_lds, quotient_weights, train
+from dmp_glde_ros.core.rollout import rollout_batch
+from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
+import pytest
 
 DATASET = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'shared', 'datasets',
                        'stulp09compact')
@@ -57,7 +56,7 @@ def _arrays(lds: LdsParameters) -> dict:
 
 
 def _line_demo(n):
-    """y from 0 to 1 in 1 s at constant velocity 1 (zero acceleration), one dimension."""
+    """Y from 0 to 1 in 1 s at constant velocity 1 (zero acceleration), one dimension."""
     t = np.linspace(0.0, 1.0, n)
     return Trajectory(t, t[:, None], np.ones((n, 1)), np.zeros((n, 1)))
 
@@ -232,8 +231,12 @@ def _matrix_powers(phi: np.ndarray, n: int):
 
 @pytest.mark.parametrize('integrator', list(Integrator))
 def test_transition_sequence_equals_repeated_2x2_products(integrator):
-    """The (alpha, beta) doubling behind the fast rollouts, against plain matrix products,
-    in every damping regime (critical included) and over long grids."""
+    """
+    Check that transition sequence equals repeated 2x2 products.
+
+    The (alpha, beta) doubling behind the fast rollouts, against plain matrix products,
+    in every damping regime (critical included) and over long grids.
+    """
     from dmp_glde_ros.core.dynamics.integration import discretize, transition_sequence
     from dmp_glde_ros.core.dynamics.integration import _powers_from_sequence, _sigma_q
     rng = np.random.default_rng(2)
@@ -257,9 +260,13 @@ def _dimension(demo: Trajectory, d: int) -> Trajectory:
 
 @pytest.mark.parametrize('n_demos', [1, 2])
 def test_decoupled_equals_independent_one_dimensional_runs(demos, n_demos):
-    """Decoupled SCT on 3-D demos = three 1-D PI^BB runs, one per dimension, each on that
+    """
+    Check that decoupled equals independent one dimensional runs.
+
+    Decoupled SCT on 3-D demos = three 1-D PI^BB runs, one per dimension, each on that
     dimension alone (costs summed over the demos) and fed the same random draws; weighting
-    by the total cost (the joint run on the same draws) gives a different result."""
+    by the total cost (the joint run on the same draws) gives a different result.
+    """
     settings = OptimizationSettings(n_updates=8, seed=7)
     train_demos = demos[3:3 + n_demos]
     fit = optimize_lds(Formulation.SCT, train_demos, settings)
@@ -295,8 +302,12 @@ def test_decoupled_equals_independent_one_dimensional_runs(demos, n_demos):
 
 
 def test_per_dimension_costs_are_one_dimensional_costs(demos):
-    """Each column of the per-dimension costs is that dimension's cost as a 1-D demo; the
-    total is the authors' cost of the 3-D demo (dead zone on the mean goal error)."""
+    """
+    Check that per dimension costs are one dimensional costs.
+
+    Each column of the per-dimension costs is that dimension's cost as a 1-D demo; the
+    total is the authors' cost of the 3-D demo (dead zone on the mean goal error).
+    """
     rng = np.random.default_rng(0)
     space3 = SearchSpace(Formulation.SCT, 3, True)
     lower, upper = space3.bounds()
@@ -319,8 +330,12 @@ def test_per_dimension_costs_are_one_dimensional_costs(demos):
 @pytest.mark.parametrize('n, start', [(124, 100), (124, 0), (124, 1), (124, 123), (300, 60),
                                       (50, 45)])
 def test_tail_positions_equal_the_full_rollout(n, start):
-    """The FFT-free tail of the optimizer's forcing-target cost against the full
-    convolution, in every damping regime (a critically damped row included)."""
+    """
+    Check that tail positions equal the full rollout.
+
+    The FFT-free tail of the optimizer's forcing-target cost against the full
+    convolution, in every damping regime (a critically damped row included).
+    """
     from dmp_glde_ros.core.dynamics.spring_damper_grid import SpringDamperGrid
     rng = np.random.default_rng(n + start)
     grid = SpringDamperGrid(1.3, 1.3 / 99, n, Integrator.EXACT)

@@ -19,4 +19,27 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
+
 """Linear dynamical systems of a DMP: closed forms, exact discretization, batched rollouts."""
+import importlib
+
+# Public name -> the module that defines it; imported on first use so that importing this
+# package stays cheap.
+_HOME = {
+    'Discretization': 'dmp_glde_ros.core.dynamics.integration',
+    'Integrator': 'dmp_glde_ros.core.dynamics.integration',
+    'discretize': 'dmp_glde_ros.core.dynamics.integration',
+    'first_order_hold': 'dmp_glde_ros.core.dynamics.integration',
+    'simulate': 'dmp_glde_ros.core.dynamics.integration',
+    'SpringDamperGrid': 'dmp_glde_ros.core.dynamics.spring_damper_grid',
+}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name):
+    """Import the public ``name`` from its module on first use (PEP 562)."""
+    module = _HOME.get(name)
+    if module is None:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    return getattr(importlib.import_module(module), name)

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Integrating the spring-damper of a DMP, vectorized over samples, dimensions and time.
+"""
+Integrating the spring-damper of a DMP, vectorized over samples, dimensions and time.
 
 The transformation system is linear and time-invariant in its state x = (y, z):
 
@@ -56,7 +57,8 @@ class Integrator(enum.Enum):
 
 @dataclass(frozen=True)
 class Discretization:
-    """One-step map x[n+1] = phi @ x[n] + g0 * u[n] + g1 * u[n+1] for a step h.
+    """
+    One-step map x[n+1] = phi @ x[n] + g0 * u[n] + g1 * u[n+1] for a step h.
 
     Arrays broadcast over the parameters' leading shape (...): ``phi`` (..., 2, 2),
     ``g0`` and ``g1`` (..., 2).
@@ -67,7 +69,8 @@ class Discretization:
     g1: np.ndarray
 
     def step(self, y, z, u0, u1):
-        """Return (y, z) one step on from (y, z) with inputs u0 now and u1 at the step's end.
+        """
+        Return (y, z) one step on from (y, z) with inputs u0 now and u1 at the step's end.
 
         All arguments broadcast against the parameters' shape (..., ); z = tau dy/dt.
         """
@@ -78,7 +81,8 @@ class Discretization:
 
 
 def first_order_hold(tau, spring_constant, damping, h):
-    """Entries of the exact one-step map of the spring-damper, elementwise over parameters.
+    """
+    Entries of the exact one-step map of the spring-damper, elementwise over parameters.
 
     Phi = exp(A h) and the first-order-hold input vectors g0, g1 of
     x[n+1] = Phi x[n] + g0 u[n] + g1 u[n+1], for A = [[0, 1/tau], [-k/tau, -d/tau]] and
@@ -89,14 +93,18 @@ def first_order_hold(tau, spring_constant, damping, h):
 
     Parameters
     ----------
-    tau : s
-    spring_constant, damping : k, d, arrays broadcasting together (> 0)
-    h : step, s
+    tau
+        s
+    spring_constant, damping
+        k, d, arrays broadcasting together (> 0)
+    h
+        step, s
 
     Returns
     -------
     phi00, phi01, phi10, phi11 : entries of Phi
     g0, g1 : (y entry, z entry) pairs
+
     """
     k = spring_constant
     d = damping
@@ -129,7 +137,8 @@ def first_order_hold(tau, spring_constant, damping, h):
 
 
 def discretize(tau, spring_constant, damping, h, integrator: Integrator) -> Discretization:
-    """The one-step map of the spring-damper for a step ``h`` (s).
+    """
+    Return the one-step map of the spring-damper for a step ``h`` (s).
 
     The one discretization of the package: offline rollouts (``simulate``), the optimizer's
     grid (``spring_damper_grid``, which uses ``first_order_hold`` directly), ``Dmp.step``
@@ -140,6 +149,7 @@ def discretize(tau, spring_constant, damping, h, integrator: Integrator) -> Disc
     ValueError
         If ``h`` is not positive, or a spring constant is not positive (A must be invertible
         for the exact first-order-hold input terms).
+
     """
     if not h > 0.0:
         raise ValueError(f'step h must be positive, got {h!r}')
@@ -164,13 +174,14 @@ def discretize(tau, spring_constant, damping, h, integrator: Integrator) -> Disc
 
 
 def is_even_grid(times: np.ndarray, rtol: float = 1e-6) -> bool:
-    """True when ``times`` is evenly spaced (relative tolerance on the steps)."""
+    """Return True when ``times`` is evenly spaced (relative tolerance on the steps)."""
     steps = np.diff(times)
     return bool(np.all(np.abs(steps - steps.mean()) <= rtol * steps.mean()))
 
 
 def transition_sequence(sigma, q, count: int):
-    """alpha_m, beta_m (m = 0..count-1) with P^m = alpha_m I + beta_m (P - sigma I).
+    """
+    alpha_m, beta_m (m = 0..count-1) with P^m = alpha_m I + beta_m (P - sigma I).
 
     For a 2x2 matrix P with sigma = tr(P)/2, N = P - sigma I satisfies N^2 = q I with
     q = ((p00 - p11)/2)^2 + p01 p10, so its powers stay in the span of I and N and compose as
@@ -236,7 +247,7 @@ def transition_pairs(sigma, q, count: int) -> np.ndarray:
 
 
 def _sigma_q(phi):
-    """sigma = tr/2 and q with (phi - sigma I)^2 = q I, for phi (..., 2, 2)."""
+    """Sigma = tr/2 and q with (phi - sigma I)^2 = q I, for phi (..., 2, 2)."""
     half_diff = 0.5 * (phi[..., 0, 0] - phi[..., 1, 1])
     sigma = 0.5 * (phi[..., 0, 0] + phi[..., 1, 1])
     return sigma, half_diff * half_diff + phi[..., 0, 1] * phi[..., 1, 0]
@@ -277,20 +288,28 @@ def _shifted_add(kernel, c0, axis):
 
 
 def simulate(tau, spring_constant, damping, y0, z0, inputs, h, integrator: Integrator):
-    """Positions and scaled velocities of the spring-damper on an even grid.
+    """
+    Positions and scaled velocities of the spring-damper on an even grid.
 
     Parameters
     ----------
-    tau : float, s
-    spring_constant, damping : (..., D) arrays (k and d of tau dz/dt = k (g - y) - d z + f)
-    y0, z0 : (..., D) initial state at the first grid point
-    inputs : (..., N, D) array, u = k g_hat + v f at each grid point
-    h : float, grid step (s)
-    integrator : Integrator
+    tau
+        float, s
+    spring_constant, damping
+        (..., D) arrays (k and d of tau dz/dt = k (g - y) - d z + f)
+    y0, z0
+        (..., D) initial state at the first grid point
+    inputs
+        (..., N, D) array, u = k g_hat + v f at each grid point
+    h
+        float, grid step (s)
+    integrator
+        Integrator
 
     Returns
     -------
     y, z : (..., N, D) arrays
+
     """
     inputs = np.asarray(inputs, dtype=float)
     n = inputs.shape[-2]

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The linear and logistic dynamical systems a DMP is made of, with closed-form solutions.
+"""
+The linear and logistic dynamical systems a DMP is made of, with closed-form solutions.
 
 Every system is autonomous and scaled by the movement duration ``tau``. Each comes as
 
@@ -60,7 +61,8 @@ def exponential_advance(x, dt, tau, alpha, attractor=0.0):
 
 
 def logistic_solution(t, tau, rate, capacity, x0=1.0):
-    """x(t) = K / (1 + (K/x0 - 1) exp(r t / tau)) for 0 < x0 < K: decays from x0 to 0.
+    """
+    x(t) = K / (1 + (K/x0 - 1) exp(r t / tau)) for 0 < x0 < K: decays from x0 to 0.
 
     Written as K x0 / (x0 + (K - x0) exp(r t / tau)): K/x0 - 1 is about 1e-6 for the KUL
     gating, and forming it loses six digits, which repeated online steps would accumulate.
@@ -84,7 +86,8 @@ def logistic_rate_for_end_value(capacity: float, x0: float, end_value: float) ->
 
 
 def richards_asymptote(alpha, nu, inflection_ratio):
-    """Virtual left asymptote a of the goal-independent generalized logistic (eq. 10).
+    """
+    Virtual left asymptote a of the goal-independent generalized logistic (eq. 10).
 
     a = -1 / (b - 1), b = (1 + nu exp(alpha nu t*/tau))^(1/nu), with t*/tau = inflection_ratio.
     Computed through logs so that large alpha nu t*/tau does not overflow.
@@ -97,7 +100,8 @@ def richards_asymptote(alpha, nu, inflection_ratio):
 
 
 def richards_solution(t, tau, alpha, nu, inflection_ratio):
-    """Closed form d(t) of eq. 9 with d(0) = 0: d = a + (1 - a) u(t).
+    """
+    Return the closed form d(t) of eq. 9 with d(0) = 0: d = a + (1 - a) u(t).
 
     u(t) = (1 + Q exp(-alpha nu t / tau))^(-1/nu), Q = nu exp(alpha nu t*/tau). The
     inflection of d is at t = t* = inflection_ratio * tau.
@@ -126,7 +130,8 @@ def richards_advance(d, dt, tau, alpha, nu, asymptote):
 
 
 def richards_goal_eq8(t, tau, alpha, nu, inflection_ratio, start, goal):
-    """Delayed goal of eq. 7 with the asymptote of eq. 8, in closed form (the goal-dependent form).
+    """
+    Delayed goal of eq. 7 with the asymptote of eq. 8, in closed form (the goal-dependent form).
 
     a = (b g0 - g)/(b - 1) with b from eq. 8; g_hat(t) = a + (g - a) u(t). Used to check that
     eqs. 8 and 10 describe the same movement.

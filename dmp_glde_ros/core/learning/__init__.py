@@ -19,4 +19,34 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
+
 """Learning a DMP from demonstrations: costs, PI^BB, forcing-term fit, two-phase training."""
+import importlib
+
+# Public name -> the module that defines it; imported on first use so that importing this
+# package stays cheap.
+_HOME = {
+    'Cost': 'dmp_glde_ros.core.learning.costs',
+    'DemoCost': 'dmp_glde_ros.core.learning.costs',
+    'FitReport': 'dmp_glde_ros.core.learning.fitting',
+    'evaluate': 'dmp_glde_ros.core.learning.fitting',
+    'fit_dmp': 'dmp_glde_ros.core.learning.fitting',
+    'fit_forcing_term': 'dmp_glde_ros.core.learning.fitting',
+    'LdsFit': 'dmp_glde_ros.core.learning.training',
+    'OptimizationSettings': 'dmp_glde_ros.core.learning.training',
+    'SearchSpace': 'dmp_glde_ros.core.learning.training',
+    'lds_cost': 'dmp_glde_ros.core.learning.training',
+    'optimize_lds': 'dmp_glde_ros.core.learning.training',
+    'quotient_weights': 'dmp_glde_ros.core.learning.training',
+    'train': 'dmp_glde_ros.core.learning.training',
+}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name):
+    """Import the public ``name`` from its module on first use (PEP 562)."""
+    module = _HOME.get(name)
+    if module is None:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    return getattr(importlib.import_module(module), name)

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Costs of LDS parameters on a demonstration, vectorized over a batch of parameter sets.
+"""
+Costs of LDS parameters on a demonstration, vectorized over a batch of parameter sets.
 
 A ``DemoCost`` is built once per demonstration and precomputes everything that does not
 depend on the LDS parameters (time grid, phase, gating, the demonstration divided by the
@@ -45,13 +46,12 @@ from __future__ import annotations
 
 import enum
 
-import numpy as np
-
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.dynamics.spring_damper_grid import SpringDamperGrid
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import extended_grid
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 # Dead zone of the authors' goal term (m): goal errors below it cost nothing.
 GOAL_DEAD_ZONE = 0.001
@@ -70,7 +70,8 @@ def default_goal_weight(cost: Cost) -> float:
 
 
 class DemoCost:
-    """Cost of LDS parameter batches on one demonstration (precomputed, reusable).
+    """
+    Cost of LDS parameter batches on one demonstration (precomputed, reusable).
 
     Parameters
     ----------
@@ -79,6 +80,7 @@ class DemoCost:
     cost : Cost
     goal_weight : u
     integrator : how the spring-damper is integrated on the grid
+
     """
 
     def __init__(self, formulation: Formulation, demo: Trajectory, cost: Cost,
@@ -121,7 +123,8 @@ class DemoCost:
 
     def rollout(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape,
                 velocities: bool = True):
-        """Positions y - y0, scaled velocities z (None unless asked) and progress p.
+        """
+        Positions y - y0, scaled velocities z (None unless asked) and progress p.
 
         Each (M, D, L), time last, on the extended grid.
         """
@@ -134,7 +137,8 @@ class DemoCost:
 
     # -------------------------------------------------------------- cost
     def terms(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape):
-        """Per-dimension cost terms of M parameter sets, each argument (M, D).
+        """
+        Per-dimension cost terms of M parameter sets, each argument (M, D).
 
         Returns
         -------
@@ -142,6 +146,7 @@ class DemoCost:
             |ydd_demo - ydd_repro| (ACCELERATION), per dimension
         goal_error : (M, D) mean over the extension of |g - y_repro| (m), per dimension;
             zeros when the grid has no extension
+
         """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
@@ -179,7 +184,8 @@ class DemoCost:
         return fit, goal_err
 
     def total(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
-        """The cost (M,) from the per-dimension ``terms`` (M, D): means over dimensions.
+        """
+        Return the cost (M,) from the per-dimension ``terms`` (M, D): means over dimensions.
 
         FORCING_TARGETS applies the dead zone to the goal error averaged over dimensions,
         as the authors' code does.
@@ -192,7 +198,8 @@ class DemoCost:
         return fit + self.goal_weight * np.maximum(goal - GOAL_DEAD_ZONE, 0.0)
 
     def per_dimension(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
-        """Per-dimension costs (M, D): the cost of each dimension as a 1-D demonstration.
+        """
+        Per-dimension costs (M, D): the cost of each dimension as a 1-D demonstration.
 
         For ACCELERATION their mean over dimensions is the total cost. For FORCING_TARGETS
         the dead zone applies per dimension here (what D separate 1-D optimizations would

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Fitting DMPs to demonstrations: forcing-term targets, least-squares fit, fit measures.
+"""
+Fitting DMPs to demonstrations: forcing-term targets, least-squares fit, fit measures.
 
 The paper trains in two phases: (1) LDS parameters (see ``optimize`` and ``training``), then
 (2) the forcing term, here. Targets come from inverting the transformation system on the
@@ -32,8 +33,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator, is_even_grid
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, fit_weights
@@ -43,6 +42,7 @@ from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import steps_for_duration
+import numpy as np
 
 # Rollouts for the goal cost run this far past tau (eq. 13).
 EXTENSION = 1.25
@@ -59,12 +59,13 @@ def check_demonstration(demo: Trajectory, n_dims: Optional[int] = None) -> None:
 
 
 def demo_grid(demo: Trajectory) -> np.ndarray:
-    """The demonstration's time steps from 0: an even grid of N points over [0, tau]."""
+    """Return the demonstration's time steps from 0: an even grid of N points over [0, tau]."""
     return np.linspace(0.0, demo.duration, demo.n_samples)
 
 
 def extended_grid(demo: Trajectory, extension: float = EXTENSION) -> np.ndarray:
-    """The demonstration's grid continued at the same dt while t < extension * tau.
+    """
+    Return the demonstration's grid continued at the same dt while t < extension * tau.
 
     (N + M,) with M = number of extra steps; the first N points are ``demo_grid(demo)``.
     """
@@ -75,13 +76,15 @@ def extended_grid(demo: Trajectory, extension: float = EXTENSION) -> np.ndarray:
 
 
 def forcing_targets(formulation: Formulation, lds: LdsParameters, demo: Trajectory):
-    """Forcing-term targets of ``demo`` for LDS parameters of shape (..., D).
+    """
+    Forcing-term targets of ``demo`` for LDS parameters of shape (..., D).
 
     Returns
     -------
     targets : (..., N, D) array, F = tau^2 ydd - k (g_hat - y) + d tau yd
     phase : (N,) array
     gating : (N,) array
+
     """
     spec = Formulation.parse(formulation).spec
     tau = demo.duration
@@ -106,7 +109,8 @@ def fit_forcing_term(formulation: Formulation, lds: LdsParameters,
                      demos: Sequence[Trajectory], n_basis: int = DEFAULT_N_BASIS,
                      intersection_height: float = DEFAULT_INTERSECTION,
                      regularization: float = 0.0) -> ForcingTerm:
-    """Least-squares forcing term for one or several demonstrations (stacked in phase).
+    """
+    Least-squares forcing term for one or several demonstrations (stacked in phase).
 
     Each demonstration contributes its targets with its own tau, start and goal.
     """
@@ -127,7 +131,7 @@ def fit_forcing_term(formulation: Formulation, lds: LdsParameters,
 
 def dmp_for_demo(formulation: Formulation, demo: Trajectory,
                  lds: Optional[LdsParameters] = None) -> Dmp:
-    """A DMP without forcing term whose tau, start and goal are the demonstration's."""
+    """Return a DMP without forcing term whose tau, start and goal are the demonstration's."""
     formulation = Formulation.parse(formulation)
     check_demonstration(demo)
     lds = LdsParameters.defaults(formulation, demo.n_dims) if lds is None else lds
@@ -137,7 +141,7 @@ def dmp_for_demo(formulation: Formulation, demo: Trajectory,
 def fit_dmp(formulation: Formulation, demo: Trajectory, lds: Optional[LdsParameters] = None,
             n_basis: int = DEFAULT_N_BASIS,
             intersection_height: float = DEFAULT_INTERSECTION) -> Dmp:
-    """A DMP with LDS parameters ``lds`` (default: the formulation's) and a fitted forcing term."""
+    """Return a DMP with LDS parameters ``lds`` (default: the formulation's) fitted to ``demo``."""
     dmp = dmp_for_demo(formulation, demo, lds)
     if n_basis == 0:
         return dmp
@@ -147,7 +151,8 @@ def fit_dmp(formulation: Formulation, demo: Trajectory, lds: Optional[LdsParamet
 
 @dataclass(frozen=True)
 class FitReport:
-    """How well a DMP reproduces a demonstration.
+    """
+    How well a DMP reproduces a demonstration.
 
     Attributes
     ----------
@@ -156,6 +161,7 @@ class FitReport:
     cost_goal : eq. 13, mean |g - y_repro| over the 25 % extension past tau
     final_error : m, Euclidean distance between the goal and the rollout at tau
     weights_mean, weights_std : statistics of all forcing-term weights (0 without one)
+
     """
 
     position_rmse: float
@@ -171,7 +177,8 @@ class FitReport:
 
 def evaluate(dmp: Dmp, demo: Trajectory, integrator: Integrator = Integrator.EXACT
              ) -> FitReport:
-    """Roll ``dmp`` out on the demonstration's time steps (plus 25 %) and compare.
+    """
+    Roll ``dmp`` out on the demonstration's time steps (plus 25 %) and compare.
 
     The rollout starts at the demonstration's start and goes to its goal, so a model can be
     evaluated on a demonstration other than the one it was trained on.

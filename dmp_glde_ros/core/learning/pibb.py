@@ -19,9 +19,10 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""PI^BB, black-box policy improvement, as an ask/tell optimizer with explicit state.
+"""
+PI^BB, black-box policy improvement, as an ask/tell optimizer with explicit state.
 
-One update (Stulp and Sigaud 2012; DESIGN.md section 4):
+One update (Stulp and Sigaud 2012; the README's method section):
 
 1. ``ask``: draw K samples from N(mean, C) and clip each one to the bounds;
 2. evaluate their costs c_k (the caller does this, all K at once if it can);
@@ -46,7 +47,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class PiBBState:
-    """The search distribution of PI^BB.
+    """
+    The search distribution of PI^BB.
 
     Attributes
     ----------
@@ -54,6 +56,7 @@ class PiBBState:
     covariance : (P, P) symmetric positive definite array
     lower, upper : (P,) bounds every sample is clipped to (-inf/inf for none)
     n_updates : number of ``tell`` calls so far
+
     """
 
     mean: np.ndarray
@@ -87,12 +90,14 @@ class PiBBState:
 
 
 def initial_state(mean, std, lower=-np.inf, upper=np.inf) -> PiBBState:
-    """A state with a diagonal covariance diag(std^2).
+    """
+    Return a state with a diagonal covariance diag(std^2).
 
     Raises
     ------
     ValueError
         If a standard deviation is not positive and finite.
+
     """
     std = np.broadcast_to(np.asarray(std, dtype=float), np.shape(mean))
     if not np.all(np.isfinite(std) & (std > 0.0)):
@@ -133,7 +138,10 @@ def ask(state: PiBBState, rng: np.random.Generator, n_samples: int) -> np.ndarra
 
 
 def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
-    """Normalized PI^BB weights exp(-h (c - c_min) / (c_max - c_min)); equal if all costs tie.
+    """
+    Return the normalized PI^BB weights exp(-h (c - c_min) / (c_max - c_min)).
+
+    Equal weights when all costs tie.
 
     ``costs`` (K,) gives weights (K,); costs (K, G) of G independent groups give weights
     (K, G), each column normalized on its own.
@@ -142,6 +150,7 @@ def pibb_weights(costs: np.ndarray, eliteness: float = 10.0) -> np.ndarray:
     ------
     ValueError
         If a cost is NaN (infinite costs get weight 0 unless all are infinite).
+
     """
     costs = np.asarray(costs, dtype=float)
     if costs.ndim == 2:
@@ -188,7 +197,8 @@ def _weighted_mean(weights: np.ndarray, samples: np.ndarray, groups) -> np.ndarr
 
 def tell(state: PiBBState, samples: np.ndarray, costs: np.ndarray, eliteness: float = 10.0,
          covariance_decay: float = 0.9, groups=None) -> PiBBState:
-    """The state after one update from ``samples`` (K, P) and their ``costs``.
+    """
+    Return the state after one update from ``samples`` (K, P) and their ``costs``.
 
     Without ``groups`` the costs are (K,). With ``groups`` (P,) (the group index of every
     parameter, 0..G-1) the costs are (K, G), one per group, and each group's parameters move
@@ -215,13 +225,15 @@ def tell(state: PiBBState, samples: np.ndarray, costs: np.ndarray, eliteness: fl
 
 @dataclass(frozen=True)
 class OptimizationResult:
-    """Outcome of ``minimize``.
+    """
+    Outcome of ``minimize``.
 
     Attributes
     ----------
     state : the final search distribution (its mean is the result)
     learning_curve : (n_updates + 1,) cost of the mean before update 0..n-1 and after the last
     means : (n_updates + 1, P) the mean at those same points
+
     """
 
     state: PiBBState
@@ -238,7 +250,8 @@ def minimize(costs_of: Callable[[np.ndarray], np.ndarray], state: PiBBState,
              eliteness: float = 10.0, covariance_decay: float = 0.9,
              progress: Optional[Callable[[int, float], None]] = None,
              groups=None) -> OptimizationResult:
-    """Run ``n_updates`` PI^BB updates.
+    """
+    Run ``n_updates`` PI^BB updates.
 
     ``costs_of`` maps parameter vectors (M, P) to costs (M,). Each update evaluates the mean
     and the K samples in one call (M = K + 1), so a vectorized cost does all of them at once.

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Two-phase training: optimize the LDS parameters with PI^BB, then fit the forcing term.
+"""
+Two-phase training: optimize the LDS parameters with PI^BB, then fit the forcing term.
 
 Search space per formulation (``FormulationSpec.free_parameters``; the README's method
 section; dmpbbo-glde-evaluation):
@@ -57,8 +58,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Dict, Optional, Sequence, Tuple
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS
@@ -66,10 +65,11 @@ from dmp_glde_ros.core.forcing import fit_weights_on_quotient
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning import pibb
-from dmp_glde_ros.core.learning.costs import Cost, DemoCost, default_goal_weight
+from dmp_glde_ros.core.learning.costs import Cost, default_goal_weight, DemoCost
 from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis
 from dmp_glde_ros.core.learning.fitting import fit_forcing_term, forcing_targets
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 __all__ = ['Cost', 'OptimizationSettings', 'LdsFit', 'SearchSpace', 'optimize_lds', 'train',
            'lds_cost', 'quotient_weights']
@@ -79,10 +79,10 @@ QUOTIENT_N_BASIS = 30
 QUOTIENT_INTERSECTION = 0.85
 
 
-
 @dataclass(frozen=True)
 class OptimizationSettings:
-    """How to optimize the LDS parameters.
+    """
+    How to optimize the LDS parameters.
 
     Attributes
     ----------
@@ -95,6 +95,7 @@ class OptimizationSettings:
     decoupled : one parameter set per dimension, each weighted by its own cost (else one
         shared set weighted by the total cost)
     integrator : how the rollouts integrate the spring-damper
+
     """
 
     cost: Cost = Cost.FORCING_TARGETS
@@ -137,7 +138,8 @@ class OptimizationSettings:
 
 @dataclass(frozen=True)
 class LdsFit:
-    """Result of ``optimize_lds``.
+    """
+    Result of ``optimize_lds``.
 
     Attributes
     ----------
@@ -148,6 +150,7 @@ class LdsFit:
         (n_updates + 1 values; the last one is ``cost_after``)
     settings : the settings used
     means : (n_updates + 1, P) the search-space mean at the points of the learning curve
+
     """
 
     lds: LdsParameters
@@ -166,13 +169,15 @@ class LdsFit:
 
 @dataclass(frozen=True)
 class SearchSpace:
-    """The vector the optimizer moves, and how it maps to LDS parameters.
+    """
+    The vector the optimizer moves, and how it maps to LDS parameters.
 
     Attributes
     ----------
     formulation : Formulation
     n_dims : D
     decoupled : one value per dimension for every parameter
+
     """
 
     formulation: Formulation
@@ -209,7 +214,7 @@ class SearchSpace:
         return self._per_param('std')
 
     def bounds(self) -> Tuple[np.ndarray, np.ndarray]:
-        """Return the sampling bounds (lower (P,), upper (P,))."""
+        """Return the sampling bounds: lower (P,) and upper (P,)."""
         return self._per_param('lower'), self._per_param('upper')
 
     def arrays(self, vectors: np.ndarray) -> Dict[str, np.ndarray]:
@@ -253,7 +258,7 @@ def _demo_costs(formulation: Formulation, demos: Sequence[Trajectory],
 
 def lds_cost(formulation, demos: Sequence[Trajectory], lds: LdsParameters,
              settings: OptimizationSettings = OptimizationSettings()) -> float:
-    """The cost of ``settings.cost`` of LDS parameters (D,), summed over the demonstrations."""
+    """Return the ``settings.cost`` of LDS parameters (D,), summed over the demonstrations."""
     formulation = Formulation.parse(formulation)
     evaluators = _demo_costs(formulation, demos, settings)
     arrays = {n: a[None, :] for n, a in lds.arrays().items()}
@@ -262,7 +267,8 @@ def lds_cost(formulation, demos: Sequence[Trajectory], lds: LdsParameters,
 
 def optimize_lds(formulation, demos: Sequence[Trajectory], settings: OptimizationSettings,
                  progress: Optional[Callable[[int, float], None]] = None) -> LdsFit:
-    """Optimize the LDS parameters on ``demos`` (the sum of the per-demonstration costs).
+    """
+    Optimize the LDS parameters on ``demos`` (the sum of the per-demonstration costs).
 
     All demonstrations must have the same number of dimensions; each keeps its own tau,
     start and goal. ``progress(update, cost_of_mean)`` is called after every evaluation of
@@ -272,6 +278,7 @@ def optimize_lds(formulation, demos: Sequence[Trajectory], settings: Optimizatio
     ------
     ValueError
         If there is no demonstration, one cannot be fitted, or their dimensions differ.
+
     """
     formulation = Formulation.parse(formulation)
     evaluators = _demo_costs(formulation, demos, settings)
@@ -301,12 +308,12 @@ def optimize_lds(formulation, demos: Sequence[Trajectory], settings: Optimizatio
         # update's batched rollout: dimension d's parameters move by the weights of its own
         # cost, summed over the demonstrations.
         result = pibb.minimize(dimension_costs_of, state, rng, settings.n_updates,
-                                   settings.n_samples, settings.eliteness,
-                                   settings.covariance_decay, progress,
-                                   groups=space.dimension_of_parameter())
+                               settings.n_samples, settings.eliteness,
+                               settings.covariance_decay, progress,
+                               groups=space.dimension_of_parameter())
     else:
         result = pibb.minimize(costs_of, state, rng, settings.n_updates, settings.n_samples,
-                                   settings.eliteness, settings.covariance_decay, progress)
+                               settings.eliteness, settings.covariance_decay, progress)
     curve = [float(c) for c in result.learning_curve]
     return LdsFit(space.lds(result.mean), curve[0], curve[-1], curve, settings, result.means)
 
@@ -314,7 +321,8 @@ def optimize_lds(formulation, demos: Sequence[Trajectory], settings: Optimizatio
 def train(formulation, demos: Sequence[Trajectory], settings: OptimizationSettings,
           n_basis: int = DEFAULT_N_BASIS, intersection_height: float = DEFAULT_INTERSECTION,
           progress: Optional[Callable[[int, float], None]] = None) -> Tuple[Dmp, LdsFit]:
-    """Two-phase training: optimize the LDS on ``demos``, then fit the forcing term with it.
+    """
+    Two-phase training: optimize the LDS on ``demos``, then fit the forcing term with it.
 
     The returned Dmp takes tau, start and goal from the first demonstration; its forcing
     term is fitted on all demonstrations (none when ``n_basis`` is 0).
@@ -332,7 +340,8 @@ def train(formulation, demos: Sequence[Trajectory], settings: OptimizationSettin
 def quotient_weights(formulation, lds: LdsParameters, demo: Trajectory,
                      n_basis: int = QUOTIENT_N_BASIS,
                      intersection_height: float = QUOTIENT_INTERSECTION) -> np.ndarray:
-    """Forcing-term weights (D, B) fitted as the authors' evaluation does (for Fig. 4).
+    """
+    Forcing-term weights (D, B) fitted as the authors' evaluation does (for Fig. 4).
 
     Unnormalized Gaussians with centres evenly over the phase range, plain least squares on
     the targets divided by the gating, F / v (``forcing.fit_weights_on_quotient``); our own

@@ -20,15 +20,14 @@
 # THE SOFTWARE.
 
 """Parametric DMPs (paper Section V-B): a GP from task parameters to forcing-term weights."""
-from dmp_glde_ros.core.parametric.gaussian_process import (DEFAULT_LENGTH_SCALE,
-                                                           DEFAULT_MAX_COVARIANCE,
-                                                           GaussianProcess, as_task_parameters)
-from dmp_glde_ros.core.parametric.parametric_dmp import (Endpoints, ForcingFit, KIND,
-                                                         ParametricDmp, TrainedParametric,
-                                                         central_task_parameter, dmp_for_model,
-                                                         fit_parametric, from_model, to_model,
-                                                         train_parametric_model)
-from dmp_glde_ros.core.parametric.task_parameters import (RULE_HELP, resolve_task_parameters,
+from dmp_glde_ros.core.parametric.gaussian_process import (as_task_parameters,
+                                                           DEFAULT_LENGTH_SCALE,
+                                                           DEFAULT_MAX_COVARIANCE, GaussianProcess)
+from dmp_glde_ros.core.parametric.parametric_dmp import (central_task_parameter, dmp_for_model,
+                                                         Endpoints, fit_parametric, ForcingFit,
+                                                         from_model, KIND, ParametricDmp, to_model,
+                                                         train_parametric_model, TrainedParametric)
+from dmp_glde_ros.core.parametric.task_parameters import (resolve_task_parameters, RULE_HELP,
                                                           task_parameter_from_rule)
 
 __all__ = ['DEFAULT_LENGTH_SCALE', 'DEFAULT_MAX_COVARIANCE', 'Endpoints', 'ForcingFit',

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Gaussian-process regression with an RBF kernel, for task parameter -> DMP (parametric DMPs).
+"""
+Gaussian-process regression with an RBF kernel, for task parameter -> DMP (parametric DMPs).
 
 k(q, q') = c exp(-0.5 |q - q'|^2 / l^2), c the maximum covariance, l the length scale in the
 task parameter's units; posterior mean k(q, Q) K^-1 (Y - m) + m with the exact inverse of the
@@ -31,6 +32,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
+from dmp_glde_ros.core.validation import check_finite_array, check_positive
 import numpy as np
 
 DEFAULT_MAX_COVARIANCE = 1.0
@@ -39,12 +41,14 @@ DEFAULT_LENGTH_SCALE = 0.07
 
 def as_task_parameters(values, n_params: Optional[int] = None, name: str = 'task parameter'
                        ) -> np.ndarray:
-    """Task parameters as a float array (M, P) (a scalar or (P,) becomes one row).
+    """
+    Task parameters as a float array (M, P) (a scalar or (P,) becomes one row).
 
     Raises
     ------
     ValueError
         If a value is not a number, is NaN/inf, or the row size is not ``n_params``.
+
     """
     try:
         arr = np.array(values, dtype=float)
@@ -59,14 +63,13 @@ def as_task_parameters(values, n_params: Optional[int] = None, name: str = 'task
                          f'{arr.shape}')
     if n_params is not None and arr.shape[1] != n_params:
         raise ValueError(f'{name} must have {n_params} value(s), got {arr.shape[1]}')
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f'{name} contains NaN or inf: {arr.tolist()}')
-    return arr
+    return check_finite_array(name, arr)
 
 
 @dataclass(frozen=True)
 class GaussianProcess:
-    """GP regression q (P,) -> y (Q,) with an RBF kernel; exact inverse of the Gram matrix.
+    """
+    GP regression q (P,) -> y (Q,) with an RBF kernel; exact inverse of the Gram matrix.
 
     Attributes
     ----------
@@ -76,6 +79,7 @@ class GaussianProcess:
     length_scale : l of the kernel, task-parameter units (> 0)
     noise : variance added to the Gram matrix's diagonal (0: interpolate exactly)
     prior_mean : (Q,) prior mean (zeros in the authors' GPR)
+
     """
 
     inputs: np.ndarray
@@ -88,12 +92,10 @@ class GaussianProcess:
     def __post_init__(self) -> None:
         x = as_task_parameters(self.inputs, name='GP inputs')
         y = np.array(self.outputs, dtype=float)
-        y = y.reshape(len(y), -1) if y.ndim != 2 else y
-        if y.shape[0] != x.shape[0] or not np.all(np.isfinite(y)):
-            raise ValueError(f'GP outputs must be finite with {x.shape[0]} rows, got {y.shape}')
+        y = check_finite_array('GP outputs', y.reshape(len(y), -1) if y.ndim != 2 else y,
+                               (x.shape[0], None))
         for name in ('max_covariance', 'length_scale'):
-            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0):
-                raise ValueError(f'GP {name} must be positive, got {getattr(self, name)!r}')
+            check_positive(f'GP {name}', getattr(self, name))
         if not (np.isfinite(self.noise) and self.noise >= 0):
             raise ValueError(f'GP noise must be >= 0, got {self.noise!r}')
         mean = np.zeros(y.shape[1]) if self.prior_mean is None else np.array(

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Parametric DMPs (paper section V-B): task parameter -> DMP, by Gaussian-process regression.
+"""
+Parametric DMPs (paper section V-B): task parameter -> DMP, by Gaussian-process regression.
 
 Several demonstrations of one task for different task parameters q (e.g. where along a rail
 a coat hanger is hung) share one set of LDS parameters (optimized once on the sum of the
@@ -37,21 +38,20 @@ from dataclasses import dataclass
 import enum
 from typing import Any, Dict, Optional, Sequence
 
-import numpy as np
-
 from dmp_glde_ros.core.dmp import Dmp
-
+from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
+from dmp_glde_ros.core.forcing import fit_weights, fit_weights_on_quotient, RbfBasis
 from dmp_glde_ros.core.formulations import Formulation
-
 from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basis, forcing_targets
-from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
-from dmp_glde_ros.core.forcing import RbfBasis, fit_weights, fit_weights_on_quotient
-from dmp_glde_ros.core.parametric.gaussian_process import DEFAULT_LENGTH_SCALE, DEFAULT_MAX_COVARIANCE
-from dmp_glde_ros.core.parametric.gaussian_process import GaussianProcess, as_task_parameters
-from dmp_glde_ros.core.parametric.task_parameters import RULE_HELP, resolve_task_parameters
+from dmp_glde_ros.core.parametric.gaussian_process import as_task_parameters, GaussianProcess
+from dmp_glde_ros.core.parametric.gaussian_process import DEFAULT_LENGTH_SCALE
+from dmp_glde_ros.core.parametric.gaussian_process import DEFAULT_MAX_COVARIANCE
+from dmp_glde_ros.core.parametric.task_parameters import resolve_task_parameters, RULE_HELP
 from dmp_glde_ros.core.parametric.task_parameters import task_parameter_from_rule
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.validation import check_finite_array
+import numpy as np
 
 __all__ = ['GaussianProcess', 'as_task_parameters', 'ForcingFit', 'Endpoints', 'ParametricDmp',
            'fit_parametric', 'task_parameter_from_rule', 'resolve_task_parameters', 'RULE_HELP',
@@ -82,7 +82,8 @@ class Endpoints(enum.Enum):
 
 @dataclass(frozen=True)
 class ParametricDmp:
-    """Demonstrations' DMPs sharing LDS parameters, with GPs from task parameter to DMP.
+    """
+    Demonstrations' DMPs sharing LDS parameters, with GPs from task parameter to DMP.
 
     Attributes
     ----------
@@ -95,6 +96,7 @@ class ParametricDmp:
     taus : (M,) each demonstration's duration, s
     endpoints : Endpoints, how start/goal/tau of a generated DMP are chosen
     max_covariance, length_scale, noise : GP settings (length in task-parameter units)
+
     """
 
     formulation: Formulation
@@ -120,11 +122,8 @@ class ParametricDmp:
         arrays = {'task_parameters': q}
         for name, shape in (('weights', (m, d, b)), ('starts', (m, d)), ('goals', (m, d)),
                             ('taus', (m,))):
-            arr = np.array(getattr(self, name), dtype=float)
-            if arr.shape != shape or not np.all(np.isfinite(arr)):
-                raise ValueError(f'parametric {name} must be finite with shape {shape}, got '
-                                 f'{arr.shape}')
-            arrays[name] = arr
+            arrays[name] = np.array(check_finite_array(f'parametric {name}',
+                                                       getattr(self, name), shape))
         if np.any(arrays['taus'] <= 0):
             raise ValueError('parametric taus must be positive')
         for name, arr in arrays.items():
@@ -132,8 +131,8 @@ class ParametricDmp:
             object.__setattr__(self, name, arr)
         # The authors' GPR has a zero prior mean for the weights; start, goal and tau are
         # regressed around their mean so that a GP far from the data falls back to the mean.
-        gp = dict(max_covariance=self.max_covariance, length_scale=self.length_scale,
-                  noise=self.noise)
+        gp = {'max_covariance': self.max_covariance, 'length_scale': self.length_scale,
+              'noise': self.noise}
         object.__setattr__(self, '_weights_gp',
                            GaussianProcess(q, self.weights.reshape(m, -1), **gp))
         ends = np.concatenate([self.starts, self.goals, self.taus[:, None]], axis=1)
@@ -155,7 +154,7 @@ class ParametricDmp:
 
     def check_task_parameter(self, task_parameter, allow_extrapolation: bool = False
                              ) -> np.ndarray:
-        """The task parameter as a (P,) array, or ValueError saying what is wrong with it."""
+        """Return the task parameter as a (P,) array; ValueError saying what is wrong with it."""
         arr = np.array(task_parameter, dtype=float, ndmin=1) if _is_numeric(task_parameter) \
             else None
         if arr is None or arr.ndim != 1:
@@ -164,8 +163,7 @@ class ParametricDmp:
         if arr.size != self.n_params:
             raise ValueError(f'task parameter has {arr.size} value(s); this model takes '
                              f'{self.n_params}')
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f'task parameter contains NaN or inf: {arr.tolist()}')
+        check_finite_array('task parameter', arr)
         low, high = self.parameter_range
         slack = RANGE_TOLERANCE * np.maximum(1.0, np.maximum(np.abs(low), np.abs(high)))
         outside = (arr < low - slack) | (arr > high + slack)
@@ -177,13 +175,15 @@ class ParametricDmp:
         return arr
 
     def dmp_for(self, task_parameter, allow_extrapolation: bool = False) -> Dmp:
-        """The DMP for ``task_parameter`` (P,): GP weights; mean or regressed start/goal/tau.
+        """
+        Return the DMP for ``task_parameter`` (P,): GP weights; mean or regressed start/goal/tau.
 
         Raises
         ------
         ValueError
             If the parameter has the wrong size, is NaN/inf, or lies outside the demonstrated
             range and ``allow_extrapolation`` is False.
+
         """
         q = self.check_task_parameter(task_parameter, allow_extrapolation)
         weights = self._weights_gp.predict(q).reshape(self.n_dims, self.basis.n_basis)
@@ -215,7 +215,7 @@ class ParametricDmp:
     def from_dict(cls, data: Any) -> 'ParametricDmp':
         """Validate and build from ``to_dict`` output; ValueError names the bad field."""
         if not isinstance(data, dict) or data.get('kind') != KIND:
-            raise ValueError(f"parametric model must be an object with kind {KIND!r}")
+            raise ValueError(f'parametric model must be an object with kind {KIND!r}')
         try:
             lds = LdsParameters(**{k: np.array(v, dtype=float)
                                    for k, v in _get(data, 'lds').items()})
@@ -254,14 +254,24 @@ def fit_parametric(formulation: Formulation, demos: Sequence[Trajectory], task_p
                    max_covariance: float = DEFAULT_MAX_COVARIANCE,
                    length_scale: float = DEFAULT_LENGTH_SCALE, noise: float = 0.0
                    ) -> ParametricDmp:
-    """One forcing term per demonstration with shared LDS parameters, then the GPs.
+    """
+    One forcing term per demonstration with shared LDS parameters, then the GPs.
 
     Parameters
     ----------
-    demos : M demonstrations with the same dimensions
-    task_parameters : (M, P) or (M,) task parameters, one per demonstration
-    lds : shared LDS parameters (D,) (default: the formulation's; optimize them first with
+    formulation
+        Formulation of every DMP
+    demos
+        M demonstrations with the same dimensions
+    task_parameters
+        (M, P) or (M,) task parameters, one per demonstration
+    lds
+        shared LDS parameters (D,) (default: the formulation's; optimize them first with
         ``core.training.optimize_lds(formulation, demos, settings)`` on all demonstrations)
+    n_basis, intersection_height, endpoints, forcing_fit, length_scale, max_covariance, noise
+        the forcing terms' basis, how start, goal and tau are generated, which fit, and
+        the GP's kernel (see ``ParametricDmp``)
+
     """
     formulation = Formulation.parse(formulation)
     if not demos:
@@ -291,21 +301,25 @@ def fit_parametric(formulation: Formulation, demos: Sequence[Trajectory], task_p
 
 
 def central_task_parameter(pdmp: ParametricDmp) -> np.ndarray:
-    """The middle of the demonstrated range (P,): the model's default DMP is generated here."""
+    """Return the middle of the demonstrated range (P,), where the default DMP is generated."""
     low, high = pdmp.parameter_range
     return 0.5 * (low + high)
 
 
 def to_model(pdmp: ParametricDmp, training: Optional[Dict[str, Any]] = None, **model_fields):
-    """A Model whose ``dmp`` is the DMP at the central task parameter and whose
-    ``parametric`` holds ``pdmp`` (other Model fields, e.g. space and names, as keywords)."""
+    """
+    Return a Model of ``pdmp``.
+
+    Its ``dmp`` is the DMP at the central task parameter and its ``parametric`` holds
+    ``pdmp`` (other Model fields, e.g. space and names, as keywords).
+    """
     from dmp_glde_ros.core.model_io import Model
     return Model(pdmp.dmp_for(central_task_parameter(pdmp)), parametric=pdmp.to_dict(),
                  training=dict(training or {}), **model_fields)
 
 
 def from_model(model) -> ParametricDmp:
-    """The ParametricDmp of a loaded Model; ValueError if it is not a parametric model."""
+    """Return the ParametricDmp of a loaded Model; ValueError if it is not a parametric model."""
     if model.parametric is None:
         raise ValueError('the model is not parametric (no task parameters); fit it with '
                          'dmp-glde fit-parametric')
@@ -320,7 +334,8 @@ def train_parametric_model(formulation, demos: Sequence[Trajectory], task_parame
                            max_covariance: float = DEFAULT_MAX_COVARIANCE,
                            length_scale: float = DEFAULT_LENGTH_SCALE, noise: float = 0.0,
                            training: Optional[Dict[str, Any]] = None, **model_fields):
-    """Two-phase training of a parametric model: the shared LDS parameters optimized on all
+    """
+    Two-phase training of a parametric model: the shared LDS parameters optimized on all
     demonstrations (``settings``: core.training.OptimizationSettings, None: defaults), then
     ``fit_parametric``; returns a Model (``to_model``) with the optimization record.
 
@@ -354,7 +369,8 @@ class TrainedParametric:
 
 
 def dmp_for_model(model, task_parameter=None, allow_extrapolation: bool = False) -> Dmp:
-    """The DMP a robot should play for ``model`` and an optional task parameter.
+    """
+    Return the DMP a robot should play for ``model`` and an optional task parameter.
 
     A parametric model without a task parameter plays its stored DMP (the central task
     parameter's); with one, the DMP generated for it. A plain model refuses a task parameter.
@@ -364,6 +380,7 @@ def dmp_for_model(model, task_parameter=None, allow_extrapolation: bool = False)
     ValueError
         If a task parameter is given for a plain model, or is refused by
         ``ParametricDmp.check_task_parameter``.
+
     """
     if task_parameter is None or (np.size(task_parameter) == 0 and _is_numeric(task_parameter)):
         return model.dmp

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Task parameters of demonstrations: given as a list, or computed by a named rule.
+"""
+Task parameters of demonstrations: given as a list, or computed by a named rule.
 
 A rule reads one number off a demonstration, e.g. ``x_at_max_z`` (the x coordinate at the
 step where z is highest: where along the rail the coat hanger was hung, in the paper's
@@ -30,10 +31,9 @@ from __future__ import annotations
 import re
 from typing import Sequence
 
-import numpy as np
-
 from dmp_glde_ros.core.parametric.gaussian_process import as_task_parameters
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 _AXES = {'x': 0, 'y': 1, 'z': 2}
 _RULE = re.compile(r'^(?:(?P<a>[xyz]|\d+)_at_(?P<ext>max|min)_(?P<b>[xyz]|\d+)'
@@ -43,12 +43,14 @@ RULE_HELP = ("'<a>_at_<max|min>_<b>' (a's value at the step where b is largest/s
 
 
 def task_parameter_from_rule(rule: str, demo: Trajectory) -> np.ndarray:
-    """The task parameter (1,) of ``demo`` computed by a named rule such as 'x_at_max_z'.
+    """
+    Return the task parameter (1,) of ``demo`` computed by a named rule such as 'x_at_max_z'.
 
     Raises
     ------
     ValueError
         If the rule is unknown or names a dimension the demonstration does not have.
+
     """
     match = _RULE.match(str(rule).strip().lower())
     if match is None:
@@ -72,13 +74,17 @@ def task_parameter_from_rule(rule: str, demo: Trajectory) -> np.ndarray:
 
 def resolve_task_parameters(demos: Sequence[Trajectory], values: Sequence[float] = (),
                             rule: str = '', n_params: int = 1) -> np.ndarray:
-    """Task parameters (M, P) of ``demos``: from a flat list (P per demonstration, in order)
+    """
+    Return the task parameters (M, P) of ``demos``.
+
+    They come from a flat list (P per demonstration, in order)
     or computed by a named rule; exactly one of the two must be given.
 
     Raises
     ------
     ValueError
         If both or neither are given, the list's length is not M * P, or the rule is bad.
+
     """
     values = list(values)
     if bool(values) == bool(rule):
