@@ -28,11 +28,10 @@ Nothing below this package imports rclpy or ROS message types. Sub-packages:
 ``learning`` (costs, PI^BB, forcing-term fit, two-phase training), ``parametric`` (GP from
 task parameters to weights). The names below are the core's public API.
 """
-import importlib
+from dmp_glde_ros.core._lazy import lazy_exports
 
-# Public name -> the module that defines it; imported on first use so that importing this
-# package stays cheap.
-_HOME = {
+# Public name -> the module that defines it; imported on first use (cheap package import).
+__all__, __getattr__ = lazy_exports(__name__, {
     'Formulation': 'dmp_glde_ros.core.formulations',
     'FormulationSpec': 'dmp_glde_ros.core.formulations',
     'LDS_FIELDS': 'dmp_glde_ros.core.formulations',
@@ -59,14 +58,4 @@ _HOME = {
     'check_finite_array': 'dmp_glde_ros.core.validation',
     'check_positive': 'dmp_glde_ros.core.validation',
     'steps_for_duration': 'dmp_glde_ros.core.validation',
-}
-
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    """Import the public ``name`` from its module on first use (PEP 562)."""
-    module = _HOME.get(name)
-    if module is None:
-        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
-    return getattr(importlib.import_module(module), name)
+})

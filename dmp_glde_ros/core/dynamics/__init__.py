@@ -21,25 +21,14 @@
 
 
 """Linear dynamical systems of a DMP: closed forms, exact discretization, batched rollouts."""
-import importlib
+from dmp_glde_ros.core._lazy import lazy_exports
 
-# Public name -> the module that defines it; imported on first use so that importing this
-# package stays cheap.
-_HOME = {
+# Public name -> the module that defines it; imported on first use (cheap package import).
+__all__, __getattr__ = lazy_exports(__name__, {
     'Discretization': 'dmp_glde_ros.core.dynamics.integration',
     'Integrator': 'dmp_glde_ros.core.dynamics.integration',
     'discretize': 'dmp_glde_ros.core.dynamics.integration',
     'first_order_hold': 'dmp_glde_ros.core.dynamics.integration',
     'simulate': 'dmp_glde_ros.core.dynamics.integration',
     'SpringDamperGrid': 'dmp_glde_ros.core.dynamics.spring_damper_grid',
-}
-
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    """Import the public ``name`` from its module on first use (PEP 562)."""
-    module = _HOME.get(name)
-    if module is None:
-        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
-    return getattr(importlib.import_module(module), name)
+})

@@ -21,11 +21,10 @@
 
 
 """Learning a DMP from demonstrations: costs, PI^BB, forcing-term fit, two-phase training."""
-import importlib
+from dmp_glde_ros.core._lazy import lazy_exports
 
-# Public name -> the module that defines it; imported on first use so that importing this
-# package stays cheap.
-_HOME = {
+# Public name -> the module that defines it; imported on first use (cheap package import).
+__all__, __getattr__ = lazy_exports(__name__, {
     'Cost': 'dmp_glde_ros.core.learning.costs',
     'DemoCost': 'dmp_glde_ros.core.learning.costs',
     'FitReport': 'dmp_glde_ros.core.learning.fitting',
@@ -39,14 +38,4 @@ _HOME = {
     'optimize_lds': 'dmp_glde_ros.core.learning.training',
     'quotient_weights': 'dmp_glde_ros.core.learning.training',
     'train': 'dmp_glde_ros.core.learning.training',
-}
-
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    """Import the public ``name`` from its module on first use (PEP 562)."""
-    module = _HOME.get(name)
-    if module is None:
-        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
-    return getattr(importlib.import_module(module), name)
+})
