@@ -28,8 +28,6 @@ from __future__ import annotations
 
 from typing import Any, Tuple
 
-import numpy as np
-
 # The quaternion math lives in the core (one module for every quaternion operation); these
 # are its names as this package has always offered them.
 from dmp_glde_ros.core.rotations import conjugate as quaternion_conjugate
@@ -37,6 +35,7 @@ from dmp_glde_ros.core.rotations import continuous as quaternion_continuous  # n
 from dmp_glde_ros.core.rotations import multiply as quaternion_multiply
 from dmp_glde_ros.core.rotations import normalize as quaternion_normalize
 from dmp_glde_ros.core.rotations import rotate as quaternion_rotate
+import numpy as np
 
 
 def compose(p_ab: np.ndarray, q_ab: np.ndarray, p_bc: np.ndarray, q_bc: np.ndarray
