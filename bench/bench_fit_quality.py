@@ -33,7 +33,7 @@ import argparse
 import json
 import os
 
-from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.trajectory import Trajectory
 import numpy as np

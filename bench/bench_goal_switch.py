@@ -35,7 +35,9 @@ import argparse
 import json
 import os
 
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 import numpy as np
 
 START = np.array([0.0, 0.5])

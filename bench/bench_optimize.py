@@ -51,8 +51,8 @@ import subprocess
 import sys
 import time
 
-from dmp_glde_ros.core.dmp import Formulation
 from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds, train
 from dmp_glde_ros.core.trajectory import Trajectory
 import numpy as np

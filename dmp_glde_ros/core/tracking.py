@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import math
 from typing import Optional, Sequence, Tuple
 
-from dmp_glde_ros.core.stepper import slerp
+from dmp_glde_ros.core.rotations import slerp
 import numpy as np
 
 __all__ = ['FollowerLimits', 'WaypointTrajectory', 'Follower', 'OrientationTracker',

@@ -53,12 +53,15 @@ import json
 import os
 from typing import Dict, List, Sequence
 
-from dmp_glde_ros.core.dmp import Formulation, LdsParameters, rollout_batch
 from dmp_glde_ros.core.dynamics.integration import Integrator
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning import pibb
 from dmp_glde_ros.core.parametric import (Endpoints, fit_parametric, ForcingFit,
                                           task_parameter_from_rule)
+from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.validation import steps_for_duration
 import numpy as np
 
 TRAIN_CONTEXTS = (0, 2, 4, 6)
@@ -121,7 +124,7 @@ def _sct_costs_shared_endpoints(demos: Sequence[Trajectory], space, u: float,
     """
     ref = demos[len(demos) // 2]
     dt = float(np.mean(np.diff(ref.times)))
-    n_steps = int(np.ceil(1.25 * max(d.duration for d in demos) / dt - 1e-9))
+    n_steps = steps_for_duration(1.25 * max(d.duration for d in demos), dt)
     times = np.arange(n_steps) * dt
 
     def costs_of(vectors: np.ndarray) -> np.ndarray:

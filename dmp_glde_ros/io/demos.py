@@ -36,8 +36,8 @@ import os
 from typing import Any, Dict, List, Mapping, Sequence, Tuple
 
 from dmp_glde_ros.core.model_io import Space
-from dmp_glde_ros.core.preprocessing import (clean, CleaningOptions, CleaningReport, find_segments,
-                                             Segment, SegmentationOptions, split)
+from dmp_glde_ros.core.preprocessing import clean, CleaningOptions, CleaningReport
+from dmp_glde_ros.core.segmentation import find_segments, Segment, SegmentationOptions, split
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.bags import (is_bag_path, JOINT_STATE, JOINT_TRAJECTORY, list_topics,
                                   read_streams, SUPPORTED_TYPES, TIME_BASES)

@@ -44,13 +44,16 @@ import os
 from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple
 
 from dmp_glde_ros.core import parametric as par
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.forcing import DEFAULT_N_BASIS
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
-from dmp_glde_ros.core.model_io import Model, save, Space
+from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
+from dmp_glde_ros.io.model_files import save
 import numpy as np
 
 COSTS = tuple(c.value for c in Cost)

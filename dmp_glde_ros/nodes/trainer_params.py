@@ -32,7 +32,7 @@ from __future__ import annotations
 from dataclasses import fields
 from typing import Any
 
-from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.io.demos import DemoOptions, NON_FINITE, TIME_BASES
 from dmp_glde_ros.io.training_job import COSTS, ParametricOptions, TrainingConfig
 from dmp_glde_ros.nodes.params import Kind, ParamSpec

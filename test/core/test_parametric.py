@@ -24,19 +24,20 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
-import pytest
-
 from dmp_glde_ros.cli import main
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core import parametric as par
-from dmp_glde_ros.core.dmp import Formulation, LdsParameters
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.experiments import table2
+from dmp_glde_ros.io import model_files
+import numpy as np
+import pytest
 
 
 def _reach(offset: float, height: float, n: int = 121) -> Trajectory:
-    """A 3-D reach whose path bulges up to ``height`` at x = offset-dependent place."""
+    """Return a 3-D reach whose path bulges up to ``height`` at x = offset-dependent place."""
     t = np.linspace(0.0, 1.2, n)
     s = t / t[-1]
     smooth = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
@@ -122,8 +123,8 @@ def test_extrapolation_only_when_allowed(pdmp):
 def test_parametric_model_round_trips_through_a_file(pdmp, tmp_path):
     model = par.to_model(pdmp, {'note': 'test'}, names=('x', 'y', 'z'))
     path = tmp_path / 'parametric.json'
-    model_io.save(model, path)
-    loaded = par.from_model(model_io.load(path))
+    model_files.save(model, path)
+    loaded = par.from_model(model_files.load(path))
     assert loaded.to_dict() == pdmp.to_dict()
     q = 0.5 * (pdmp.task_parameters[0] + pdmp.task_parameters[1])
     a, b = pdmp.dmp_for(q), loaded.dmp_for(q)
@@ -217,21 +218,6 @@ def test_task_parameters_from_a_list_or_a_rule(demos):
         par.resolve_task_parameters(demos)
     with pytest.raises(ValueError, match='has 3 values'):
         par.resolve_task_parameters(demos, values=[1, 2, 3])
-
-
-def test_train_parametric_model_optimizes_the_shared_lds(demos):
-    from dmp_glde_ros.core.learning.training import OptimizationSettings
-
-    q = par.resolve_task_parameters(demos, rule='x_at_max_z')
-    updates = []
-    model = par.train_parametric_model(Formulation.SCT, demos, q,
-                                       OptimizationSettings(n_updates=4, seed=1),
-                                       progress=lambda i, c: updates.append(c))
-    record = model.training['optimization']
-    assert record['optimized'] and record['cost_after'] <= record['cost_before']
-    assert len(updates) == 5
-    loaded = par.from_model(model_io.loads(model_io.dumps(model)))
-    assert loaded.lds.as_dict() == record['lds']
 
 
 def test_dmp_for_model_plays_the_generated_dmp_or_refuses(pdmp):

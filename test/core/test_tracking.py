@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import tracemalloc
 
-from dmp_glde_ros.core.stepper import slerp
+from dmp_glde_ros.core.rotations import slerp
 from dmp_glde_ros.core.tracking import (Follower, FollowerLimits, OrientationTracker,
                                         quaternion_angle, WaypointTrajectory)
 import numpy as np
@@ -180,7 +180,7 @@ def test_orientation_lag_and_turn_limit():
         assert limited.angular_speed <= 0.5 + 1e-6
     limited.held = True
     limited.command(3.0, 3.5, q0)
-    assert limited.step(4.0) == q
+    np.testing.assert_array_equal(limited.step(4.0), q)
     # The reference between two setpoints is their slerp.
     tracker.command(1.0, 2.0, q0)
     np.testing.assert_allclose(tracker.reference_at(1.5), slerp(q1, q0, 0.5), atol=1e-12)

@@ -25,10 +25,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import List
 
-from dmp_glde_ros.core import model_io, parametric as par
+from dmp_glde_ros.core import parametric as par
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 from dmp_glde_ros.io.training_job import train_parametric
 
@@ -61,7 +62,7 @@ def cartesian_model(demo: Trajectory) -> Model:
 
 def write_model(model: Model, path: Path) -> str:
     """Save ``model`` to ``path``; return the path as a string."""
-    model_io.save(model, path)
+    model_files.save(model, path)
     return str(path)
 
 

@@ -29,7 +29,6 @@ change what they measure.
 """
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 import re
@@ -428,15 +427,14 @@ def test_executor_plays_a_model_on_the_mock_robot(graph_factory, tmp_path, outpu
 
     The executor and the robot each spin on their own thread, as separate processes would.
     """
-    from dmp_glde_ros.core import model_io
+    from dmp_glde_ros.io import model_files
     from dmp_glde_ros.core.learning.fitting import fit_dmp
     from dmp_glde_ros.core.model_io import Model, Space
-    from dmp_glde_ros.io.demos import load_demonstrations
+    from harness.data import joint_demos
 
-    demo = load_demonstrations(str(REPO / 'bags' / 'joint_demos'),
-                               argparse.Namespace(topic='/joint_states'))[0]
+    demo = joint_demos()[0]
     path = tmp_path / 'model.json'
-    model_io.save(Model(fit_dmp('sct', demo), Space.JOINT, tuple(demo.names)), path)
+    model_files.save(Model(fit_dmp('sct', demo), Space.JOINT, tuple(demo.names)), path)
     start = demo.start + 0.05
     g = graph_factory(executor_params={'model_path': str(path), 'rate_hz': 100.0,
                                        'output_mode': output_mode},

@@ -28,7 +28,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from dmp_glde_ros.core import model_io, parametric as par
+from dmp_glde_ros.core import parametric as par
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.nodes.trainer import TrainerNode
 from dmp_glde_ros.nodes.trainer_params import SCHEMA as TRAINER_SCHEMA
 from harness.data import JOINT_BAG, joint_parametric_model
@@ -62,7 +63,7 @@ def test_trainer_parametric_mode_writes_a_parametric_model(graph, tmp_path):
     reply = graph.trigger('/trainer/train')
     assert reply.success, reply.message
     assert 'parametric model on 3 demonstrations' in reply.message
-    pdmp = par.from_model(model_io.load(tmp_path / 'parametric.json'))
+    pdmp = par.from_model(model_files.load(tmp_path / 'parametric.json'))
     assert pdmp.task_parameters.ravel().tolist() == [0.0, 1.0, 2.0]
     assert pdmp.n_dims == 7
 
@@ -87,7 +88,7 @@ def test_executor_generates_and_executes_for_a_task_parameter_from_its_topic(tmp
     from std_msgs.msg import Float64MultiArray
 
     path = joint_parametric_model(tmp_path)
-    pdmp = par.from_model(model_io.load(path))
+    pdmp = par.from_model(model_files.load(path))
     low, high = pdmp.parameter_range
     q = [float(0.5 * (low[0] + high[0]))]
     expected = pdmp.dmp_for(q)

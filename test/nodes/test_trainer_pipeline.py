@@ -31,11 +31,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from dmp_glde_ros.core import model_io, parametric as par
-from dmp_glde_ros.core.dmp import LdsParameters
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import OptimizationSettings
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.io import training_job as tj
+from dmp_glde_ros.io import model_files, training_job as tj
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
 import numpy as np
 import pytest
@@ -150,7 +150,7 @@ def test_run_records_cost_before_and_after_and_writes_the_model(tmp_path):
     result = tj.run(config, events.append)
     assert [e['update'] for e in events if 'update' in e] == list(range(5))
     assert events[0]['stage'] == 'loading' and events[-1]['stage'] == 'done'
-    model = model_io.load(tmp_path / 'm.json')
+    model = model_files.load(tmp_path / 'm.json')
     record = model.training['optimization']
     assert record['optimized'] is True
     assert record['cost_before'] == pytest.approx(result.cost_before)
@@ -181,7 +181,7 @@ def test_run_parametric_writes_the_model_and_needs_parametric_options(tmp_path):
     events = []
     model = tj.run_parametric(config, events.append)
     assert events[0]['stage'] == 'loading'
-    assert par.from_model(model_io.load(tmp_path / 'p.json')).task_parameters.shape == (3, 1)
+    assert par.from_model(model_files.load(tmp_path / 'p.json')).task_parameters.shape == (3, 1)
     assert model.training['task_parameter_rule'] == 'goal_0'
     with pytest.raises(ValueError, match='not parametric'):
         tj.run_parametric(replace(config, parametric=None))

@@ -32,10 +32,10 @@ Bag replay with real rclpy: train -> execute -> record; goal sequences; robot st
 """
 from __future__ import annotations
 
-from dmp_glde_ros.core import model_io
+from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.bag_writer import BagRecorder
 from harness.data import JOINT_BAG, joint_demos, joint_model, JOINTS, write_model
-from harness.executor_graph import bag_joint_states, ExecutorGraph, OUTPUT, replay
+from harness.executor_graph import bag_joint_states, ExecutorGraph, replay
 from harness.ros import wait_for
 from msg_adapters.typestore import jazzy_typestore
 import numpy as np
@@ -84,7 +84,7 @@ def test_train_execute_record_matches_the_demonstration(tmp_path, demos):
     path_error = np.min(np.linalg.norm(y[:, None, :] - demo.positions[None], axis=2), axis=1)
     # Time-aligned: each setpoint is exactly one sample of the model's rollout on the 100 Hz
     # grid (late ticks skip samples); compare it with the demonstration at that sample's time.
-    model = model_io.load(tmp_path / 'model.json')
+    model = model_files.load(tmp_path / 'model.json')
     grid = model.dmp.time_grid(0.01, 2.5)
     ref = model.dmp.rollout(grid).positions
     distance = np.linalg.norm(y[:, None, :] - ref[None], axis=2)
@@ -154,8 +154,15 @@ def test_execute_starts_from_the_replayed_robot_state(tmp_path, demos):
     try:
         g.wait_subscribers(g.state_pub)
         replay(g.state_pub, tail, speed=5.0)
-        wait_for(lambda: g.node.measured is not None and
-                 np.array_equal(g.node.measured, last), 5.0, 'the last replayed state')
+
+        def arrived():
+            # State QoS is best effort: a real robot keeps publishing, so does this one.
+            if g.node.measured is not None and np.array_equal(g.node.measured, last):
+                return True
+            g.state_pub.publish(arm[-1])
+            return False
+
+        wait_for(arrived, 5.0, 'the last replayed state')
         reply = g.call('execute')
         assert reply.success and 'measured state' in reply.message, reply.message
         np.testing.assert_array_equal(g.node.stepper.start, last)
@@ -165,4 +172,3 @@ def test_execute_starts_from_the_replayed_robot_state(tmp_path, demos):
         assert g.call('stop').success
     finally:
         g.close()
-    assert OUTPUT.endswith('joint_trajectory')

@@ -19,4 +19,16 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
+
 """Linear dynamical systems of a DMP: closed forms, exact discretization, batched rollouts."""
+from dmp_glde_ros.core._lazy import lazy_exports
+
+# Public name -> the module that defines it; imported on first use (cheap package import).
+__all__, __getattr__ = lazy_exports(__name__, {
+    'Discretization': 'dmp_glde_ros.core.dynamics.integration',
+    'Integrator': 'dmp_glde_ros.core.dynamics.integration',
+    'discretize': 'dmp_glde_ros.core.dynamics.integration',
+    'first_order_hold': 'dmp_glde_ros.core.dynamics.integration',
+    'simulate': 'dmp_glde_ros.core.dynamics.integration',
+    'SpringDamperGrid': 'dmp_glde_ros.core.dynamics.spring_damper_grid',
+})

@@ -19,27 +19,38 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Fast repeated integration of the spring-damper on one fixed grid (the optimizer's rollouts).
+"""
+Fast repeated integration of the spring-damper on one fixed grid (the optimizer's rollouts).
 
 ``SpringDamperGrid`` holds what is fixed for an optimization (tau, step, length, integrator,
 zero-padded FFT buffers, gather indices) and integrates batches of parameter sets from
 rest: ``simulate`` on the whole grid (one FFT convolution per batch, as
-``integration.simulate`` but time-last and with a hand-reduced first-order-hold
-discretization), ``tail_positions`` only after a given index (the forcing-target cost needs
-the positions only over the extension past tau), which needs no FFT at all.
+``integration.simulate`` but time-last, with reused buffers), ``tail_positions`` only after
+a given index (the forcing-target cost needs the positions only over the extension past
+tau), which needs no FFT at all. The discretization is the package's one
+(``integration.first_order_hold``, the entries ``integration.discretize`` stacks; the Euler
+map I + h A written in its (sigma, q) form).
+
+A special path kept because it pays: the optimization that ``bench/bench_optimize.py`` times
+(25 updates of 11 rollouts) spends most of its time in these rollouts. For its case (11
+parameter sets, 3 dimensions, 125 steps) one batch takes 530 us through
+``integration.simulate``, 270 us through ``simulate`` here and 150 us through
+``tail_positions`` (the forcing-target cost's path), measured when the discretizations
+were unified (issue 10); the results agree to 2e-18.
 """
 from __future__ import annotations
 
+from dmp_glde_ros.core.dynamics.integration import (first_order_hold, Integrator, transition_pairs,
+                                                    transition_sequence)
 import numpy as np
 from scipy import fft as sp_fft
-
-from dmp_glde_ros.core.dynamics.integration import Integrator, _pair_sequence, transition_sequence
 
 __all__ = ['SpringDamperGrid']
 
 
 class SpringDamperGrid:
-    """Fast repeated integration of the spring-damper from rest at 0 on one fixed grid.
+    """
+    Fast repeated integration of the spring-damper from rest at 0 on one fixed grid.
 
     For the optimizer: the grid (tau, step, length) and the integrator are fixed, the
     parameters and inputs change per call. Parameters (..., D) with inputs (..., D, N):
@@ -51,6 +62,7 @@ class SpringDamperGrid:
     h : grid step, s
     n : number of grid points
     integrator : Integrator
+
     """
 
     def __init__(self, tau: float, h: float, n: int, integrator: Integrator) -> None:
@@ -68,7 +80,8 @@ class SpringDamperGrid:
         self._toeplitz = {}      # gather indices of tail_positions' short convolution
 
     def simulate(self, spring_constant, damping, inputs, velocities: bool = True):
-        """y and z (z = tau dy/dt) from y = z = 0, each (..., D, N); z is None if not asked.
+        """
+        Y and z (z = tau dy/dt) from y = z = 0, each (..., D, N); z is None if not asked.
 
         inputs : (..., D, N), u = k g_hat + v f in tau dz/dt = u - k y - d z.
         """
@@ -90,7 +103,7 @@ class SpringDamperGrid:
         # Exact (first-order hold): x[j+1] = Phi x[j] + g0 u[j] + g1 u[j+1], so
         # x[j] = (K * u)[j] - c1[j] u[0] with c1[m] = Phi^m g1 and K[0] = g1,
         # K[m] = Phi^m g1 + Phi^(m-1) g0 = Phi^(m-1) w (m >= 1), w = Phi g1 + g0.
-        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
+        phi00, phi01, phi10, phi11, g0, g1 = first_order_hold(self.tau, k, d, self.h)
         sigma = 0.5 * (phi00 + phi11)
         half = 0.5 * (phi00 - phi11)
         alpha, beta = transition_sequence(sigma, half * half + phi01 * phi10, n)
@@ -119,7 +132,8 @@ class SpringDamperGrid:
         return out[0], (out[1] if velocities else None)
 
     def tail_positions(self, spring_constant, damping, inputs, start: int) -> np.ndarray:
-        """y[start:] from y = z = 0 (EXACT integrator), (..., D, N - start), without an FFT.
+        """
+        y[start:] from y = z = 0 (EXACT integrator), (..., D, N - start), without an FFT.
 
         For costs that need the positions only after ``start`` (the goal term over the
         extension): the state at ``start`` is one dot product of the kernel with the
@@ -133,6 +147,7 @@ class SpringDamperGrid:
         ------
         ValueError
             If the integrator is not EXACT or ``start`` is not in [0, N).
+
         """
         if self.integrator is not Integrator.EXACT:
             raise ValueError('tail_positions needs the EXACT integrator')
@@ -144,13 +159,13 @@ class SpringDamperGrid:
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
         inputs = np.asarray(inputs, dtype=float)
-        phi00, phi01, phi10, phi11, g0, g1 = _exact_foh(self.tau, k, d, self.h)
+        phi00, phi01, phi10, phi11, g0, g1 = first_order_hold(self.tau, k, d, self.h)
         sigma = 0.5 * (phi00 + phi11)
         half = 0.5 * (phi00 - phi11)
         # (alpha_m, beta_m) pairs, m = 0..max(start, tail): Phi^m = alpha_m I + beta_m N with
         # N = Phi - sigma I, N^2 = q I.
         q = half * half + phi01 * phi10
-        seq = _pair_sequence(sigma, q, max(start, tail) + 1)
+        seq = transition_pairs(sigma, q, max(start, tail) + 1)
         lead = seq.shape[:-2]
         # K[0] = g1 and K[m] = Phi^(m-1) w (m >= 1), w = Phi g1 + g0; Phi^m v = alpha_m v +
         # beta_m N v with (N v)_y = half v_y + phi01 v_z.
@@ -196,7 +211,7 @@ class SpringDamperGrid:
         return padded[..., index]
 
     def _buffer(self, count: int, lead: tuple) -> np.ndarray:
-        """The zero-padded FFT buffer (count, *lead, size) for this batch shape (reused)."""
+        """Return the zero-padded FFT buffer (count, *lead, size) for this batch shape (reused)."""
         shape = (count,) + tuple(lead) + (self._size,)
         buffer = self._buffers.get(shape)
         if buffer is None:
@@ -204,7 +219,8 @@ class SpringDamperGrid:
         return buffer
 
     def _transform(self, buffer: np.ndarray):
-        """Circular convolutions of buffer[:-1] (kernels) with buffer[-1] (signal), full length.
+        """
+        Circular convolutions of buffer[:-1] (kernels) with buffer[-1] (signal), full length.
 
         One FFT call for all rows: at these sizes the per-call overhead, not the arithmetic,
         is what costs. The tails past n stay zero, so the first n values are causal
@@ -223,40 +239,3 @@ class SpringDamperGrid:
             buffer[i, ..., :n] = kernel
         buffer[-1, ..., :n] = signal
         return self._transform(buffer)
-
-
-def _exact_foh(tau, k, d, h):
-    """Entries of Phi = exp(A h) and the first-order-hold input vectors g0, g1, elementwise.
-
-    A = [[0, 1/tau], [-k/tau, -d/tau]], input vector b = [0, 1/tau]. Written out for 2x2
-    matrices (exp(A h) = a I + b (A - sigma I) with entire functions of q h^2) because the
-    optimizer calls it for every batch: far fewer array operations than ``discretize``.
-    Common factors are computed once; the order of operations is kept, so the values are
-    the same to the last bit as the plain transcription.
-    """
-    half = 0.5 * d / tau                                     # N = [[half, 1/tau], [-k/tau, -half]]
-    x = (0.25 * d * d - k) * (h * h / (tau * tau))          # q h^2
-    root = np.sqrt(np.abs(x))
-    over = x > 0.0
-    even = np.where(over, np.cosh(root), np.cos(root))      # x = 0 gives cos(0) = 1
-    odd = np.where(over, np.sinh(root), np.sin(root))
-    odd = np.where(root > 0.0, odd / np.where(root > 0.0, root, 1.0), 1.0)
-    decay = np.exp(-half * h)
-    a = decay * even
-    b = decay * odd * h                                      # so that Phi = a I + b N
-    b_half = b * half
-    phi00 = a + b_half
-    phi01 = b / tau
-    phi10 = -b * k / tau
-    phi11 = a - b_half
-    # A^-1 = [[-d tau / k, -tau / k], [tau, 0]]; only second columns are needed (b = e2 / tau).
-    m00 = -d * tau / k
-    m01 = tau / k
-    i1_0 = m00 * phi01 - m01 * (phi11 - 1.0)                 # A^-1 (Phi - I) e2
-    i1_1 = tau * phi01
-    r0 = phi01 - i1_0 / h                                    # (Phi - phi1 / h) e2
-    t0 = m00 * r0 - m01 * (phi11 - i1_1 / h)                 # phi_t e2
-    t1 = tau * r0
-    g0 = (t0 / tau, t1 / tau)
-    g1 = ((i1_0 - t0) / tau, (i1_1 - t1) / tau)
-    return phi00, phi01, phi10, phi11, g0, g1

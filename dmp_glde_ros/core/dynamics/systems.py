@@ -19,11 +19,11 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The linear and logistic dynamical systems a DMP is made of, with closed-form solutions.
+"""
+The linear and logistic dynamical systems a DMP is made of, with closed-form solutions.
 
 Every system is autonomous and scaled by the movement duration ``tau``. Each comes as
 
-- a right-hand side ``*_rhs(x, ...)`` (dx/dt, for tests and for readers),
 - a closed form ``*_solution(t, ...)`` from the initial state at t = 0, and
 - an exact flow map ``*_advance(x, dt, ...)`` that moves any state forward by ``dt``
   (what the online step uses: it stays exact when the state was perturbed).
@@ -31,7 +31,7 @@ Every system is autonomous and scaled by the movement duration ``tau``. Each com
 All functions are pure and broadcast over numpy arrays: parameters of shape (..., D) and
 times of shape (N,) give results of shape (..., N, D) where documented.
 
-Systems (paper eqs. 1-11, DESIGN.md section 4):
+Systems (paper eqs. 1-11; the tests integrate these right-hand sides with ``solve_ivp``):
 
 - exponential decay         dx/dt = -alpha (x - x_attr) / tau
 - logistic (sigmoid)        dx/dt = -r x (1 - x / K) / tau, decays from x0 < K towards 0
@@ -47,11 +47,6 @@ import numpy as np
 # ------------------------------------------------------------------ exponential
 
 
-def exponential_rhs(x, tau, alpha, attractor=0.0):
-    """dx/dt of the exponential system."""
-    return -alpha * (x - attractor) / tau
-
-
 def exponential_solution(t, tau, alpha, x0=1.0, attractor=0.0):
     """x(t) = x_attr + (x0 - x_attr) exp(-alpha t / tau)."""
     return attractor + (x0 - attractor) * np.exp(-alpha * np.asarray(t) / tau)
@@ -65,13 +60,9 @@ def exponential_advance(x, dt, tau, alpha, attractor=0.0):
 # ------------------------------------------------------------------ logistic (sigmoid)
 
 
-def logistic_rhs(x, tau, rate, capacity):
-    """dx/dt of the decaying logistic system: -r x (1 - x/K) / tau."""
-    return -rate * x * (1.0 - x / capacity) / tau
-
-
 def logistic_solution(t, tau, rate, capacity, x0=1.0):
-    """x(t) = K / (1 + (K/x0 - 1) exp(r t / tau)) for 0 < x0 < K: decays from x0 to 0.
+    """
+    x(t) = K / (1 + (K/x0 - 1) exp(r t / tau)) for 0 < x0 < K: decays from x0 to 0.
 
     Written as K x0 / (x0 + (K - x0) exp(r t / tau)): K/x0 - 1 is about 1e-6 for the KUL
     gating, and forming it loses six digits, which repeated online steps would accumulate.
@@ -95,7 +86,8 @@ def logistic_rate_for_end_value(capacity: float, x0: float, end_value: float) ->
 
 
 def richards_asymptote(alpha, nu, inflection_ratio):
-    """Virtual left asymptote a of the goal-independent generalized logistic (eq. 10).
+    """
+    Virtual left asymptote a of the goal-independent generalized logistic (eq. 10).
 
     a = -1 / (b - 1), b = (1 + nu exp(alpha nu t*/tau))^(1/nu), with t*/tau = inflection_ratio.
     Computed through logs so that large alpha nu t*/tau does not overflow.
@@ -107,14 +99,9 @@ def richards_asymptote(alpha, nu, inflection_ratio):
     return -1.0 / np.expm1(log_b)
 
 
-def richards_rhs(d, tau, alpha, nu, asymptote):
-    """dd/dt of eq. 9 with the sign that makes d rise from 0 to 1 (consistent with eq. 7)."""
-    ratio = (d - asymptote) / (1.0 - asymptote)
-    return alpha / tau * (d - asymptote) * (1.0 - ratio ** nu)
-
-
 def richards_solution(t, tau, alpha, nu, inflection_ratio):
-    """Closed form d(t) of eq. 9 with d(0) = 0: d = a + (1 - a) u(t).
+    """
+    Return the closed form d(t) of eq. 9 with d(0) = 0: d = a + (1 - a) u(t).
 
     u(t) = (1 + Q exp(-alpha nu t / tau))^(-1/nu), Q = nu exp(alpha nu t*/tau). The
     inflection of d is at t = t* = inflection_ratio * tau.
@@ -143,7 +130,8 @@ def richards_advance(d, dt, tau, alpha, nu, asymptote):
 
 
 def richards_goal_eq8(t, tau, alpha, nu, inflection_ratio, start, goal):
-    """Delayed goal of eq. 7 with the asymptote of eq. 8, in closed form (the goal-dependent form).
+    """
+    Delayed goal of eq. 7 with the asymptote of eq. 8, in closed form (the goal-dependent form).
 
     a = (b g0 - g)/(b - 1) with b from eq. 8; g_hat(t) = a + (g - a) u(t). Used to check that
     eqs. 8 and 10 describe the same movement.
@@ -163,11 +151,3 @@ def richards_goal_eq8(t, tau, alpha, nu, inflection_ratio, start, goal):
 def constant_velocity_phase(t, tau):
     """s(t) = min(t / tau, 1): the phase of KUL and SCT, 0 at the start and 1 from tau on."""
     return np.clip(np.asarray(t, dtype=float) / tau, 0.0, 1.0)
-
-
-# ------------------------------------------------------------------ spring-damper
-
-
-def spring_damper_rhs(y, z, goal, tau, spring_constant, damping, forcing=0.0):
-    """(dy/dt, dz/dt) of tau dz/dt = k (g - y) - d z + f, tau dy/dt = z."""
-    return z / tau, (spring_constant * (goal - y) - damping * z + forcing) / tau

@@ -19,4 +19,23 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
+
 """Learning a DMP from demonstrations: costs, PI^BB, forcing-term fit, two-phase training."""
+from dmp_glde_ros.core._lazy import lazy_exports
+
+# Public name -> the module that defines it; imported on first use (cheap package import).
+__all__, __getattr__ = lazy_exports(__name__, {
+    'Cost': 'dmp_glde_ros.core.learning.costs',
+    'DemoCost': 'dmp_glde_ros.core.learning.costs',
+    'FitReport': 'dmp_glde_ros.core.learning.fitting',
+    'evaluate': 'dmp_glde_ros.core.learning.fitting',
+    'fit_dmp': 'dmp_glde_ros.core.learning.fitting',
+    'fit_forcing_term': 'dmp_glde_ros.core.learning.fitting',
+    'LdsFit': 'dmp_glde_ros.core.learning.training',
+    'OptimizationSettings': 'dmp_glde_ros.core.learning.training',
+    'SearchSpace': 'dmp_glde_ros.core.learning.training',
+    'lds_cost': 'dmp_glde_ros.core.learning.training',
+    'optimize_lds': 'dmp_glde_ros.core.learning.training',
+    'quotient_weights': 'dmp_glde_ros.core.learning.training',
+    'train': 'dmp_glde_ros.core.learning.training',
+})

@@ -19,7 +19,8 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Costs of LDS parameters on a demonstration, vectorized over a batch of parameter sets.
+"""
+Costs of LDS parameters on a demonstration, vectorized over a batch of parameter sets.
 
 A ``DemoCost`` is built once per demonstration and precomputes everything that does not
 depend on the LDS parameters (time grid, phase, gating, the demonstration divided by the
@@ -45,13 +46,12 @@ from __future__ import annotations
 
 import enum
 
-import numpy as np
-
-from dmp_glde_ros.core.dmp import Formulation, gating
-from dmp_glde_ros.core.learning.fitting import extended_grid
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.dynamics.spring_damper_grid import SpringDamperGrid
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.learning.fitting import extended_grid
 from dmp_glde_ros.core.trajectory import Trajectory
+import numpy as np
 
 # Dead zone of the authors' goal term (m): goal errors below it cost nothing.
 GOAL_DEAD_ZONE = 0.001
@@ -70,7 +70,8 @@ def default_goal_weight(cost: Cost) -> float:
 
 
 class DemoCost:
-    """Cost of LDS parameter batches on one demonstration (precomputed, reusable).
+    """
+    Cost of LDS parameter batches on one demonstration (precomputed, reusable).
 
     Parameters
     ----------
@@ -79,11 +80,13 @@ class DemoCost:
     cost : Cost
     goal_weight : u
     integrator : how the spring-damper is integrated on the grid
+
     """
 
     def __init__(self, formulation: Formulation, demo: Trajectory, cost: Cost,
                  goal_weight: float, integrator: Integrator = Integrator.EXACT) -> None:
         self.formulation = Formulation.parse(formulation)
+        self._spec = self.formulation.spec
         self.cost = Cost(cost)
         self.goal_weight = float(goal_weight)
         self.integrator = Integrator(integrator)
@@ -100,7 +103,7 @@ class DemoCost:
         # Everything below is time-last, (D, N): the layout of SpringDamperGrid.
         self._t_over_tau = self.times / tau
         self._delta = self.delta[:, None]
-        v = gating(self.formulation, tau, self.times[:self.n_demo])
+        v = self._spec.gating(tau, self.times[:self.n_demo])
         inv_v = 1.0 / v
         # F / v = A + k (Y - p E) + d C with everything but k, d and p precomputed.
         self._a = tau * tau * demo.accelerations.T * inv_v
@@ -115,36 +118,13 @@ class DemoCost:
     # -------------------------------------------------------------- pieces
     def progress(self, goal_rate, inflection_ratio, goal_shape) -> np.ndarray:
         """Delayed-goal progress p on the extended grid, (M, D, L) (time last)."""
-        rate = np.asarray(goal_rate, dtype=float)
-        if self.formulation is Formulation.IJS:
-            return np.ones(rate.shape + (self.times.size,))
-        rate = rate[..., None]
-        if self.formulation is Formulation.KUL:
-            return -np.expm1(-rate * self._t_over_tau)
-        # Generalized logistic (eqs. 9-10) in closed form: p = a + (1 - a) u,
-        # u = (1 + nu exp(alpha nu (t*/tau - t/tau)))^(-1/nu), with the virtual asymptote a
-        # such that p(0) = 0: p = (u - u(0)) / (1 - u(0)) (the grid starts at t = 0, and
-        # 1 - u(0) >= 0.24 within the search bounds). The exponent stays below ~150 there,
-        # so the direct form cannot overflow. log(1 + x) rather than log1p(x) (twice as
-        # fast here): where they differ (x < 1e-16) u = 1 to within 1e-16 either way.
-        nu = np.asarray(goal_shape, dtype=float)[..., None]
-        ratio = np.asarray(inflection_ratio, dtype=float)[..., None]
-        rate_nu = rate * nu
-        # nu exp(x) as exp(x + log nu): one array operation fewer.
-        u = (rate_nu * ratio + np.log(nu)) - rate_nu * self._t_over_tau
-        np.exp(u, out=u)
-        u += 1.0
-        np.log(u, out=u)
-        u *= -1.0 / nu
-        np.exp(u, out=u)
-        u_start = u[..., :1].copy()
-        u -= u_start
-        u *= 1.0 / (1.0 - u_start)
-        return u
+        return self._spec.search_progress(goal_rate, inflection_ratio, goal_shape,
+                                          self._t_over_tau)
 
     def rollout(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape,
                 velocities: bool = True):
-        """Positions y - y0, scaled velocities z (None unless asked) and progress p.
+        """
+        Positions y - y0, scaled velocities z (None unless asked) and progress p.
 
         Each (M, D, L), time last, on the extended grid.
         """
@@ -157,7 +137,8 @@ class DemoCost:
 
     # -------------------------------------------------------------- cost
     def terms(self, spring_constant, damping, goal_rate, inflection_ratio, goal_shape):
-        """Per-dimension cost terms of M parameter sets, each argument (M, D).
+        """
+        Per-dimension cost terms of M parameter sets, each argument (M, D).
 
         Returns
         -------
@@ -165,6 +146,7 @@ class DemoCost:
             |ydd_demo - ydd_repro| (ACCELERATION), per dimension
         goal_error : (M, D) mean over the extension of |g - y_repro| (m), per dimension;
             zeros when the grid has no extension
+
         """
         k = np.asarray(spring_constant, dtype=float)
         d = np.asarray(damping, dtype=float)
@@ -202,7 +184,8 @@ class DemoCost:
         return fit, goal_err
 
     def total(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
-        """The cost (M,) from the per-dimension ``terms`` (M, D): means over dimensions.
+        """
+        Return the cost (M,) from the per-dimension ``terms`` (M, D): means over dimensions.
 
         FORCING_TARGETS applies the dead zone to the goal error averaged over dimensions,
         as the authors' code does.
@@ -215,7 +198,8 @@ class DemoCost:
         return fit + self.goal_weight * np.maximum(goal - GOAL_DEAD_ZONE, 0.0)
 
     def per_dimension(self, fit: np.ndarray, goal_error: np.ndarray) -> np.ndarray:
-        """Per-dimension costs (M, D): the cost of each dimension as a 1-D demonstration.
+        """
+        Per-dimension costs (M, D): the cost of each dimension as a 1-D demonstration.
 
         For ACCELERATION their mean over dimensions is the total cost. For FORCING_TARGETS
         the dead zone applies per dimension here (what D separate 1-D optimizations would

@@ -19,11 +19,12 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Fitting DMPs to demonstrations: forcing-term targets, least-squares fit, fit measures.
+"""
+Fitting DMPs to demonstrations: forcing-term targets, least-squares fit, fit measures.
 
 The paper trains in two phases: (1) LDS parameters (see ``optimize`` and ``training``), then
 (2) the forcing term, here. Targets come from inverting the transformation system on the
-demonstration (DESIGN.md section 4):
+demonstration (the README's method section; paper eq. 1):
 
     v f = F = tau^2 ydd - k (g_hat - y) + d tau yd.
 """
@@ -32,14 +33,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence
 
-import numpy as np
-
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters, gating, goal_progress
-from dmp_glde_ros.core.dmp import phase, phase_range, rollout_batch
-from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, ForcingTerm
-from dmp_glde_ros.core.forcing import RbfBasis, fit_weights
+from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.dynamics.integration import Integrator, is_even_grid
+from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS, fit_weights
+from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.rollout import rollout_batch
 from dmp_glde_ros.core.trajectory import Trajectory
+from dmp_glde_ros.core.validation import steps_for_duration
+import numpy as np
 
 # Rollouts for the goal cost run this far past tau (eq. 13).
 EXTENSION = 1.25
@@ -56,45 +59,49 @@ def check_demonstration(demo: Trajectory, n_dims: Optional[int] = None) -> None:
 
 
 def demo_grid(demo: Trajectory) -> np.ndarray:
-    """The demonstration's time steps from 0: an even grid of N points over [0, tau]."""
+    """Return the demonstration's time steps from 0: an even grid of N points over [0, tau]."""
     return np.linspace(0.0, demo.duration, demo.n_samples)
 
 
 def extended_grid(demo: Trajectory, extension: float = EXTENSION) -> np.ndarray:
-    """The demonstration's grid continued at the same dt while t < extension * tau.
+    """
+    Return the demonstration's grid continued at the same dt while t < extension * tau.
 
     (N + M,) with M = number of extra steps; the first N points are ``demo_grid(demo)``.
     """
     n = demo.n_samples
-    extra = max(int(np.ceil((extension - 1.0) * (n - 1) - 1e-9)) - 1, 0)
+    extra = max(steps_for_duration((extension - 1.0) * (n - 1), 1.0) - 1, 0)
     dt = demo.duration / (n - 1)
     return np.arange(n + extra) * dt
 
 
 def forcing_targets(formulation: Formulation, lds: LdsParameters, demo: Trajectory):
-    """Forcing-term targets of ``demo`` for LDS parameters of shape (..., D).
+    """
+    Forcing-term targets of ``demo`` for LDS parameters of shape (..., D).
 
     Returns
     -------
     targets : (..., N, D) array, F = tau^2 ydd - k (g_hat - y) + d tau yd
     phase : (N,) array
     gating : (N,) array
+
     """
+    spec = Formulation.parse(formulation).spec
     tau = demo.duration
     times = demo_grid(demo)
-    p = goal_progress(formulation, lds, tau, times)
+    p = spec.goal_progress(lds, tau, times)
     goal_hat = demo.start + p * (demo.goal - demo.start)
     k = lds.spring_constant[..., None, :]
     d = lds.damping[..., None, :]
     targets = (tau * tau * demo.accelerations - k * (goal_hat - demo.positions)
                + d * tau * demo.velocities)
-    return targets, phase(formulation, tau, times), gating(formulation, tau, times)
+    return targets, spec.phase(tau, times), spec.gating(tau, times)
 
 
 def default_basis(formulation: Formulation, n_basis: int = DEFAULT_N_BASIS,
                   intersection_height: float = DEFAULT_INTERSECTION) -> RbfBasis:
     """Basis functions spread evenly over the formulation's phase range on [0, tau]."""
-    lo, hi = phase_range(formulation)
+    lo, hi = Formulation.parse(formulation).spec.phase_range()
     return RbfBasis.evenly_spaced(lo, hi, n_basis, intersection_height)
 
 
@@ -102,7 +109,8 @@ def fit_forcing_term(formulation: Formulation, lds: LdsParameters,
                      demos: Sequence[Trajectory], n_basis: int = DEFAULT_N_BASIS,
                      intersection_height: float = DEFAULT_INTERSECTION,
                      regularization: float = 0.0) -> ForcingTerm:
-    """Least-squares forcing term for one or several demonstrations (stacked in phase).
+    """
+    Least-squares forcing term for one or several demonstrations (stacked in phase).
 
     Each demonstration contributes its targets with its own tau, start and goal.
     """
@@ -123,7 +131,7 @@ def fit_forcing_term(formulation: Formulation, lds: LdsParameters,
 
 def dmp_for_demo(formulation: Formulation, demo: Trajectory,
                  lds: Optional[LdsParameters] = None) -> Dmp:
-    """A DMP without forcing term whose tau, start and goal are the demonstration's."""
+    """Return a DMP without forcing term whose tau, start and goal are the demonstration's."""
     formulation = Formulation.parse(formulation)
     check_demonstration(demo)
     lds = LdsParameters.defaults(formulation, demo.n_dims) if lds is None else lds
@@ -133,7 +141,7 @@ def dmp_for_demo(formulation: Formulation, demo: Trajectory,
 def fit_dmp(formulation: Formulation, demo: Trajectory, lds: Optional[LdsParameters] = None,
             n_basis: int = DEFAULT_N_BASIS,
             intersection_height: float = DEFAULT_INTERSECTION) -> Dmp:
-    """A DMP with LDS parameters ``lds`` (default: the formulation's) and a fitted forcing term."""
+    """Return a DMP with LDS parameters ``lds`` (default: the formulation's) fitted to ``demo``."""
     dmp = dmp_for_demo(formulation, demo, lds)
     if n_basis == 0:
         return dmp
@@ -143,7 +151,8 @@ def fit_dmp(formulation: Formulation, demo: Trajectory, lds: Optional[LdsParamet
 
 @dataclass(frozen=True)
 class FitReport:
-    """How well a DMP reproduces a demonstration.
+    """
+    How well a DMP reproduces a demonstration.
 
     Attributes
     ----------
@@ -152,6 +161,7 @@ class FitReport:
     cost_goal : eq. 13, mean |g - y_repro| over the 25 % extension past tau
     final_error : m, Euclidean distance between the goal and the rollout at tau
     weights_mean, weights_std : statistics of all forcing-term weights (0 without one)
+
     """
 
     position_rmse: float
@@ -167,7 +177,8 @@ class FitReport:
 
 def evaluate(dmp: Dmp, demo: Trajectory, integrator: Integrator = Integrator.EXACT
              ) -> FitReport:
-    """Roll ``dmp`` out on the demonstration's time steps (plus 25 %) and compare.
+    """
+    Roll ``dmp`` out on the demonstration's time steps (plus 25 %) and compare.
 
     The rollout starts at the demonstration's start and goes to its goal, so a model can be
     evaluated on a demonstration other than the one it was trained on.
