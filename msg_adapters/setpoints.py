@@ -32,7 +32,7 @@ output mode) use `msg_adapters.joint_trajectory.build_joint_trajectory` and `bui
 from __future__ import annotations
 
 from array import array
-from typing import Any, Optional, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 from msg_adapters.stamps import build_duration, build_time, sec_to_ns
 import numpy as np
@@ -100,17 +100,24 @@ class JointSetpointBuilder:
         return self.msg
 
     def update_serialized(self, positions: np.ndarray, velocities: np.ndarray,
-                          accelerations: np.ndarray) -> bytes:
+                          accelerations: np.ndarray, time_from_start_ns: int = 0) -> bytes:
         """
         Return the same setpoint as CDR bytes, for ``Publisher.publish(bytes)``.
 
         Converting the Python message to C on every publish (names, nested points) costs more
         than the DMP step; the serialized message has a fixed layout for a fixed number of
         joints, so the numbers are written straight into a serialized template.
+        ``time_from_start_ns`` > 0 states the interval the point covers (a late tick that
+        advanced several periods says so); 0 keeps the one period of the constructor.
         """
         np.copyto(self._cdr_fields[0], positions)
         np.copyto(self._cdr_fields[1], velocities)
         np.copyto(self._cdr_fields[2], accelerations)
+        duration = self._cdr_duration
+        if time_from_start_ns > 0:
+            duration[0], duration[1] = divmod(int(time_from_start_ns), 1_000_000_000)
+        else:
+            duration[0], duration[1] = self._period_duration
         return bytes(self._cdr)
 
     def _make_template(self) -> None:
@@ -123,7 +130,11 @@ class JointSetpointBuilder:
         for view, values in zip((self._positions, self._velocities, self._accelerations),
                                 sentinels):
             np.copyto(view, values)
+        point = self.msg.points[0]
+        period = (point.time_from_start.sec, point.time_from_start.nanosec)
+        point.time_from_start.sec, point.time_from_start.nanosec = 1_987_654_321, 987_654_321
         template = bytearray(serialize_rclpy(self.msg))
+        point.time_from_start.sec, point.time_from_start.nanosec = period
         if template[:2] != b'\x00\x01':
             raise ValueError('expected little-endian CDR from rclpy')
         fields = []
@@ -132,8 +143,16 @@ class JointSetpointBuilder:
             if offset < 0:
                 raise ValueError('could not locate a setpoint field in the serialized message')
             fields.append(np.frombuffer(template, dtype='<f8', count=n, offset=offset))
+        offset = bytes(template).find(np.array([1_987_654_321, 987_654_321],
+                                               dtype='<u4').tobytes())
+        if offset < 0:
+            raise ValueError('could not locate time_from_start in the serialized message')
         self._cdr = template
         self._cdr_fields = fields
+        # int32 sec, uint32 nanosec (both below 2^31 here, so one unsigned view serves).
+        self._cdr_duration = np.frombuffer(template, dtype='<u4', count=2, offset=offset)
+        self._period_duration = period
+        self._cdr_duration[:] = period
 
 
 class PoseSetpointBuilder:
@@ -217,36 +236,36 @@ def build_path(positions: np.ndarray, orientations: Optional[np.ndarray], frame_
     return path
 
 
-def joint_goal(msg: Any, names: Sequence[str]) -> np.ndarray:
+def joint_goal(msg: Any, names: Sequence[str]) -> Tuple[np.ndarray, List[str]]:
     """
-    Goal positions (D,) for the model's joints ``names`` from a JointState-like ``msg``.
+    Return goal positions (D,) for the model's joints ``names`` and the extra names ignored.
 
-    The message must name every model joint and no other (a goal for a different robot or a
-    typo must not be half-applied).
+    The message must name every model joint (a goal for a different robot or a typo must
+    not be half-applied); joints the model does not have (a full-robot goal that also names
+    a gripper) are ignored and returned, so the caller can say so.
 
     Raises
     ------
     ValueError
-        Naming unknown or missing joints, a position list of the wrong length, or NaN/inf.
+        Naming missing joints, a joint named twice, a position list of the wrong length, or
+        NaN/inf among the model's joints.
 
     """
     msg_names = [str(n) for n in msg.name]
     values = np.asarray(msg.position, dtype=float)
     if values.shape != (len(msg_names),):
         raise ValueError(f'goal has {values.size} positions for {len(msg_names)} names')
-    unknown = [n for n in msg_names if n not in names]
-    if unknown:
-        raise ValueError(f'goal names unknown joint(s) {unknown}; the model has {list(names)}')
     where = {n: i for i, n in enumerate(msg_names)}
     if len(where) != len(msg_names):
         raise ValueError(f'goal names a joint twice: {msg_names}')
     missing = [n for n in names if n not in where]
     if missing:
-        raise ValueError(f'goal is missing joint(s) {missing}')
+        raise ValueError(f'goal is missing joint(s) {missing} (it names {msg_names})')
     goal = values[[where[n] for n in names]]
     if not np.all(np.isfinite(goal)):
         raise ValueError(f'goal contains NaN or inf: {goal.tolist()}')
-    return goal
+    extras = [n for n in msg_names if n not in set(names)]
+    return goal, extras
 
 
 def pose_goal(msg: Any, frame_id: str) -> Tuple[np.ndarray, np.ndarray]:

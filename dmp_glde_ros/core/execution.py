@@ -20,12 +20,7 @@
 # THE SOFTWARE.
 
 """
-Fixed-rate execution helpers without ROS: setpoint limits and the tick schedule.
-
-`TickSchedule` turns wall-clock tick times into a whole number of DMP steps: a tick that
-arrives late integrates the time that actually elapsed, in steps of exactly one period, so
-the executed sequence stays on the grid of the offline rollout. It also keeps the timing
-statistics the executor reports (achieved rate, tick timing error percentiles, late ticks).
+Setpoint limits for fixed-rate execution, without ROS (the tick schedule: tick_schedule.py).
 
 `SetpointLimits` limits setpoints to position bounds and a speed limit (rate-limiting the
 position step, with the velocity and acceleration sent made consistent with the step taken),
@@ -301,64 +296,3 @@ class SetpointLimits:
         for buf, value in zip((self._sent_position, self._sent_velocity, self._lagging), saved):
             np.copyto(buf, value)
         return out[0], out[1], out[2], problem
-
-
-class TickSchedule:
-    """
-    Map tick times to whole DMP steps and collect timing statistics.
-
-    Parameters
-    ----------
-    period_ns : nominal control period, ns
-    capacity : ticks whose timing error is kept for the percentiles (older ones are dropped)
-
-    """
-
-    def __init__(self, period_ns: int, capacity: int = 200_000) -> None:
-        if period_ns <= 0:
-            raise ValueError(f'period must be positive, got {period_ns} ns')
-        self.period_ns = int(period_ns)
-        self._errors = np.zeros(int(capacity), dtype=np.int64)
-        self.start(0)
-
-    def start(self, t0_ns: int) -> None:
-        """Begin a movement at monotonic time ``t0_ns`` (step 0)."""
-        self.t0_ns = int(t0_ns)
-        self.steps_done = 0
-        self.ticks = 0
-        self.late_ticks = 0
-        self.early_ticks = 0
-        self.last_tick_ns = int(t0_ns)
-
-    def due(self, now_ns: int) -> int:
-        """Return the steps to take at a tick at ``now_ns`` (0: early tick, > 1: late one)."""
-        elapsed = now_ns - self.t0_ns
-        target = (elapsed + self.period_ns // 2) // self.period_ns
-        steps = target - self.steps_done
-        if self.ticks < self._errors.size:
-            self._errors[self.ticks] = elapsed - target * self.period_ns
-        self.ticks += 1
-        self.last_tick_ns = now_ns
-        if steps <= 0:
-            self.early_ticks += 1
-            return 0
-        if steps > 1:
-            self.late_ticks += 1
-        self.steps_done = target
-        return int(steps)
-
-    def stats(self) -> Dict[str, float]:
-        """Ticks, late ticks, achieved rate (Hz), delivered share, timing error p50/p99 (us)."""
-        elapsed = (self.last_tick_ns - self.t0_ns) * 1e-9
-        n = min(self.ticks, self._errors.size)
-        errors = np.abs(self._errors[:n]) * 1e-3
-        expected = self.steps_done
-        return {
-            'ticks': self.ticks, 'steps': self.steps_done, 'late_ticks': self.late_ticks,
-            'early_ticks': self.early_ticks,
-            'achieved_rate_hz': self.ticks / elapsed if elapsed > 0 else 0.0,
-            # Share of due steps that got a tick of their own (a late tick serves several).
-            'delivered': (self.ticks - self.early_ticks) / expected if expected else 1.0,
-            'tick_error_p50_us': float(np.percentile(errors, 50)) if n else 0.0,
-            'tick_error_p99_us': float(np.percentile(errors, 99)) if n else 0.0,
-        }

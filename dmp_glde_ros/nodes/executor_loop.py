@@ -24,25 +24,30 @@ from __future__ import annotations
 
 # Every message type a callback may touch is imported here, with the node, never in a callback:
 # a first import inside the tick, a goal or a state callback stalls the control loop.
+import os
 import time
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Tuple
 
 from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.stamps)
 from dmp_glde_ros.core import model_io, parametric
-from dmp_glde_ros.core.execution import Limits, SetpointLimits, TickSchedule
+from dmp_glde_ros.core.execution import Limits, SetpointLimits
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.robot_state import StateMonitor
 from dmp_glde_ros.core.rotations import OrientationFollower
 from dmp_glde_ros.core.stepper import OnlineStepper
+from dmp_glde_ros.core.tick_schedule import TickSchedule
 from dmp_glde_ros.core.validation import steps_for_duration
 from dmp_glde_ros.io import model_files
 from dmp_glde_ros.nodes import params, qos
+from dmp_glde_ros.nodes.executor_inputs import ExecutorInputs, guarded
+from dmp_glde_ros.nodes.executor_inputs import STATE_FUTURE_TOLERANCE
 from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
 from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
                                                 POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
 from geometry_msgs.msg import PoseStamped
 from msg_adapters.joint_state import JointStateSelector
-from msg_adapters.setpoints import (joint_goal, JointSetpointBuilder, pose_goal,
-                                    PoseSetpointBuilder, TrajectorySerializer)
+from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder,
+                                    TrajectorySerializer)
 from nav_msgs.msg import Path
 import numpy as np
 from rclpy.clock import Clock, ClockType
@@ -52,8 +57,13 @@ from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
+def _file_signature(path: str) -> Tuple[int, int, int]:
+    """(inode, size, mtime ns) of ``path``: a model rewritten in place changes it."""
+    st = os.stat(path)
+    return st.st_ino, st.st_size, st.st_mtime_ns
 
-class ExecutorNode(ExecutorOutputs, Node):
+
+class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
     """
     Plays DMP models; see the module docstring of ``executor.py`` for the interface.
 
@@ -78,18 +88,23 @@ class ExecutorNode(ExecutorOutputs, Node):
         self.model_source = ''
         self.state = 'idle'
         self.message = 'no model yet' if not cfg['model_path'] else ''
+        self.fault_reason = ''
+        self.faults = 0
         self.stepper: Optional[OnlineStepper] = None
         self.orientation: Optional[OrientationFollower] = None
         self.goal: Optional[np.ndarray] = None
         self.goal_orientation: Optional[np.ndarray] = None
-        self.measured: Optional[np.ndarray] = None
-        self.measured_orientation: Optional[np.ndarray] = None
-        self._measured_ns = 0  # monotonic receive time of the latest robot state
+        self._states = StateMonitor(cfg['state_conflict_tolerance'])
+        self._measured_ns = 0  # node-clock receive time of the latest robot state
         self.final_error: Optional[float] = None
         self.last_movement: Optional[Dict[str, Any]] = None  # how the last movement ended
         self.clamped_ticks = 0
         self._clamp_warned_ns = 0
+        self._stall_warned_ns = 0
         self.rejected_goals = 0
+        self.last_rejected_goal = ''
+        self.rejected_states = 0
+        self._ignored_goal_joints: tuple = ()
         self._replan = False
         self._kind = ''
         self._kind_of_model = ''
@@ -97,7 +112,8 @@ class ExecutorNode(ExecutorOutputs, Node):
         self._builder: Any = None
         self._plan_writer: Optional[TrajectorySerializer] = None
         self._limits: Optional[SetpointLimits] = None
-        self._loaded_path = ''
+        self._model_file: Tuple[str, Optional[tuple]] = ('', None)  # path, signature loaded
+        self._model_path_error = ''  # why model_path cannot be used ('' if it can)
         self._model_error = ''  # why the last model offered was refused ('' if it was not)
         self._run: Dict[str, Any] = {}
         self.task_parameter: Optional[list] = None
@@ -109,7 +125,10 @@ class ExecutorNode(ExecutorOutputs, Node):
         self._timer = self.create_timer(self.period, self._tick, clock=steady, autostart=False)
         self._status_every = max(1, int(round(cfg['rate_hz'] / cfg['status_rate_hz'])))
         self._status_pub = self.create_publisher(String, '~/status', qos.LATCHED)
-        self._preview_pubs: Dict[str, Any] = {}
+        # While idle, a changed counter (a refused goal, state, model) is published from here.
+        self._status_dirty = False
+        self.create_timer(1.0 / cfg['status_rate_hz'], self._idle_status, clock=steady)
+        self._preview_pubs: Dict[Any, Any] = {}
         self.create_service(Trigger, '~/execute', self._on_execute)
         self.create_service(Trigger, '~/stop', self._on_stop)
         if cfg['model_topic']:
@@ -117,22 +136,42 @@ class ExecutorNode(ExecutorOutputs, Node):
                                      qos.LATCHED)
         if cfg['model_path']:
             self._load_path(cfg['model_path'])
+        if self.model is None:
+            self.get_logger().info(
+                'no model yet: set model_path or publish one on '
+                f'{cfg["model_topic"] or "a model topic"}'
+                + (f' (model_path: {self._model_path_error})' if self._model_path_error else ''))
         self._publish_status()
 
     # ---------------------------------------------------------------- models
     def _load_path(self, path: str) -> bool:
-        self._loaded_path = path
+        """Load ``model_path`` if it is new or its file changed; False (and why) if refused."""
         try:
-            model = model_files.load(path)
-            self._install(model, f'file {path}')
-        except ValueError as exc:
-            self.get_logger().error(f'cannot use model_path: {exc}; keeping '
+            signature = _file_signature(path)
+        except OSError as exc:
+            signature = None
+            error = f'cannot read {path}: {exc.strerror or exc}'
+        else:
+            if (path, signature) == self._model_file and not self._model_path_error:
+                return True
+            try:
+                model = model_files.load(path)
+                self._check_model(model)
+                error = ''
+            except ValueError as exc:
+                error = str(exc)
+        self._model_file = (path, signature)
+        if error:
+            self._model_path_error = f'cannot use model_path {path}: {error}'
+            self.get_logger().error(f'{self._model_path_error}; keeping '
                                     f'{self.model_source or "no model"}')
-            self.message = str(exc)
-            self._model_error = f'cannot use model_path {path}: {exc}'
+            self.message = self._model_path_error
             return False
+        self._model_path_error = ''
+        self._install(model, f'file {path}')
         return True
 
+    @guarded('model topic callback')
     def _on_model_msg(self, msg: String) -> None:
         try:
             model = model_io.loads(msg.data)
@@ -141,6 +180,7 @@ class ExecutorNode(ExecutorOutputs, Node):
             self.get_logger().warning(f'ignoring model from {self.config["model_topic"]}: '
                                       f'{exc}; keeping {self.model_source or "no model"}')
             self._model_error = f'ignored the model from {self.config["model_topic"]}: {exc}'
+            self._counters_changed()
             return
         if self.state == 'executing':
             self.pending_model = model
@@ -181,6 +221,10 @@ class ExecutorNode(ExecutorOutputs, Node):
                 if handle is not None:
                     (self.destroy_publisher if handle is self._output_pub
                      else self.destroy_subscription)(handle)
+            # One ~/preview topic, one type at a time: the other kind's publisher goes first.
+            for preview in self._preview_pubs.values():
+                self.destroy_publisher(preview)
+            self._preview_pubs.clear()
             OutType, StateType = ((PoseStamped, PoseStamped) if kind == 'pose'
                                   else (JointTrajectory, JointState))
             out_topic = cfg['output_topic'] or (POSE_OUTPUT_TOPIC if kind == 'pose'
@@ -211,72 +255,15 @@ class ExecutorNode(ExecutorOutputs, Node):
         self.goal = None
         self.goal_orientation = None
         if not same_robot:
-            self.measured = None
-            self.measured_orientation = None
+            self._states.clear()
         self.message = f'model from {source}'
         self.get_logger().info(f'model from {source}: {model.dmp.formulation.value}, '
                                f'{model.dmp.n_dims} dimensions, tau {model.dmp.tau:.3g} s, '
                                f'output {kind}')
         self._publish_status()
 
-    # ---------------------------------------------------------------- inputs
-    def _on_state(self, msg) -> None:
-        try:
-            if self._kind == 'pose':
-                self.measured, self.measured_orientation = pose_goal(msg, self.frame_id)
-                self._measured_ns = time.monotonic_ns()
-            else:
-                values = self._selector.select(msg)
-                if values is None:
-                    return  # another publisher's joints (e.g. a gripper) on the same topic
-                if not np.all(np.isfinite(values)):
-                    raise ValueError(f'state contains NaN or inf: {values.tolist()}')
-                self.measured = values
-                self._measured_ns = time.monotonic_ns()
-        except ValueError as exc:
-            self.get_logger().warning(f'ignoring robot state: {exc}', throttle_duration_sec=1.0)
-
-    def _on_goal(self, msg) -> None:
-        model = self.model
-        try:
-            if self._kind == 'pose':
-                goal, orientation = pose_goal(msg, self.frame_id)
-            else:
-                goal, orientation = joint_goal(msg, model.names), None
-        except ValueError as exc:
-            self.rejected_goals += 1
-            self.get_logger().warning(f'rejected goal: {exc}; continuing to the last good goal',
-                                      throttle_duration_sec=0.5)
-            return
-        self.goal = goal
-        if orientation is not None:
-            self.goal_orientation = orientation
-        if self.state == 'executing':
-            self.stepper.set_goal(goal)
-            if orientation is not None and self.orientation is not None:
-                self.orientation.set_goal(orientation)
-            self._replan = self.config['output_mode'] == 'trajectory'
-
-    def _on_task_parameter(self, msg: Float64MultiArray) -> None:
-        """Keep a task parameter for the next ~/execute if the current model accepts it."""
-        try:
-            if self.model is None:
-                raise ValueError('no model yet')
-            parametric.dmp_for_model(self.model, list(msg.data),
-                                     self.get_parameter('allow_extrapolation').value)
-        except ValueError as exc:
-            self.rejected_task_parameters += 1
-            self.get_logger().warning(f'rejected task parameter {list(msg.data)}: {exc}; '
-                                      f'keeping {self.task_parameter}')
-            if self.state != 'executing':  # while executing, the next tick's status says it
-                self._publish_status()
-            return
-        self.task_parameter = list(msg.data)
-        self.get_logger().info(f'task parameter {self.task_parameter} for the next ~/execute')
-        if self.state != 'executing':
-            self._publish_status()
-
     # ---------------------------------------------------------------- services
+    @guarded('~/execute')
     def _on_execute(self, request, response):
         try:
             response.message = self._start()
@@ -285,21 +272,56 @@ class ExecutorNode(ExecutorOutputs, Node):
             response.success = False
             response.message = str(exc)
             self.get_logger().warning(f'~/execute refused: {exc}')
+            self._counters_changed()
         return response
+
+    def _current_model(self, cfg: Dict[str, Any]) -> Model:
+        """Return the model to play now (re-reading model_path if its file changed)."""
+        if cfg['model_path']:
+            if not self._load_path(cfg['model_path']):
+                raise ValueError(f'{self._model_path_error}; not playing '
+                                 f'{self.model_source or "any model"} instead')
+        if self.pending_model is not None:
+            self._install(self.pending_model, f'topic {cfg["model_topic"]}')
+            self.pending_model = None
+        if self.model is None:
+            raise ValueError(self._model_error or 'no model: set model_path or publish one on '
+                             f'{cfg["model_topic"] or "a model topic"}')
+        return self.model
+
+    def _start_state(self, cfg, source, restart: bool):
+        """Return (start, velocity, origin text, use_measured) or raise why it cannot start."""
+        now = self.get_clock().now().nanoseconds
+        topic = self._state_sub.topic_name
+        if restart:
+            # While moving, a state older than state_timeout lags the robot: the setpoint
+            # being commanded is a better start than where the robot was then.
+            age = (now - self._measured_ns) * 1e-9
+            values, _ = self._states.usable(now, cfg['state_timeout'] or 2.0 * self.period,
+                                            STATE_FUTURE_TOLERANCE)
+            if values is not None:
+                return values.copy(), None, 'the measured state', True
+            origin = 'the current setpoint'
+            if self.measured is not None:
+                origin += f' (the latest robot state is {age:.2f} s old)'
+            return (self._limits.sent_position.copy(), self._limits.sent_velocity.copy(),
+                    origin, False)
+        values, why = self._states.usable(now, cfg['state_warn_age'], STATE_FUTURE_TOLERANCE)
+        if values is not None:
+            return values.copy(), None, 'the measured state', True
+        if not cfg['start_without_state']:
+            raise ValueError(f'refusing to start blind: {why} on {topic}; publish the robot '
+                             'state (complete, stamped) or set start_without_state to start '
+                             "from the model's start")
+        self.get_logger().warning(f'{why} on {topic}: starting from the model\'s start '
+                                  '(start_without_state)')
+        return (source.start.copy(), None,
+                f"the model's start (start_without_state: {why} on {topic})", False)
 
     def _start(self) -> str:
         cfg = params.read(self, SCHEMA)
         self.config = cfg
-        if cfg['model_path'] and cfg['model_path'] != self._loaded_path:
-            if not self._load_path(cfg['model_path']):
-                raise ValueError(self.message)
-        if self.pending_model is not None:
-            self._install(self.pending_model, f'topic {cfg["model_topic"]}')
-            self.pending_model = None
-        model = self.model
-        if model is None:
-            raise ValueError(self._model_error or 'no model: set model_path or publish one on '
-                             f'{cfg["model_topic"] or "a model topic"}')
+        model = self._current_model(cfg)
         task_parameter = self.task_parameter or cfg['task_parameter'] or None
         try:
             source = parametric.dmp_for_model(model, task_parameter,
@@ -315,27 +337,7 @@ class ExecutorNode(ExecutorOutputs, Node):
         if cfg['output_mode'] == 'trajectory' and self._kind == 'pose':
             raise ValueError('output_mode trajectory needs joint_trajectory output')
         restart = self.state == 'executing'
-        age = (time.monotonic_ns() - self._measured_ns) * 1e-9
-        # While moving, a state older than state_timeout lags the robot: the setpoint being
-        # commanded is a better start than where the robot was then.
-        fresh = age <= (cfg['state_timeout'] or 2.0 * self.period)
-        use_measured = self.measured is not None and (fresh or not restart)
-        old = ''
-        if use_measured:
-            start, origin, velocity = self.measured.copy(), 'the measured state', None
-            if age > cfg['state_warn_age']:
-                old = (f' (warning: the latest state on {self._state_sub.topic_name} is '
-                       f'{age:.2f} s old)')
-                self.get_logger().warning(f'starting from a robot state {age:.2f} s old')
-        elif restart:
-            start, origin = self._limits.sent_position.copy(), 'the current setpoint'
-            velocity = self._limits.sent_velocity.copy()
-            if self.measured is not None:
-                origin += f' (the latest robot state is {age:.2f} s old)'
-        else:
-            start, origin, velocity = source.start.copy(), "the model's start", None
-            self.get_logger().warning(f'no robot state on {self._state_sub.topic_name} yet: '
-                                      "starting from the model's start")
+        start, velocity, origin, use_measured = self._start_state(cfg, source, restart)
         goal = source.goal if self.goal is None else self.goal
         new_limits = SetpointLimits(limits, n, model.names)
         # Clamping would make the first setpoint jump to the bound (or aim at a goal it can
@@ -349,8 +351,6 @@ class ExecutorNode(ExecutorOutputs, Node):
         dmp = source.with_tau(source.tau * cfg['time_scale'])
         stepper = OnlineStepper(dmp, self.period, cfg['goal_filter_time_constant'])
         stepper.reset(start, goal, velocity)
-        self._limits = new_limits
-        self._limits.reset(stepper.position, stepper.velocity)
         orientation = None
         if self._kind == 'pose':
             if use_measured and self.measured_orientation is not None:
@@ -364,24 +364,36 @@ class ExecutorNode(ExecutorOutputs, Node):
                 else model.goal_orientation
             orientation = OrientationFollower(q0, q0 if q1 is None else q1,
                                               stepper.filter_gain)
-        self._run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
-                     'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
-        n_plan = steps_for_duration(self._run['end'], self.period)
-        plan = stepper.plan(n_plan)
-        problem = self._limits.check_plan(plan[1], plan[2], plan[3], self.period)[3]
+        run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
+               'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
+        plan = stepper.plan(steps_for_duration(run['end'], self.period))
+        new_limits.reset(stepper.position, stepper.velocity)
+        problem = new_limits.check_plan(plan[1], plan[2], plan[3], self.period)[3]
         if problem and limits.action.value == 'stop':
             raise ValueError(f'the planned movement violates the limits: {problem}')
-        self.stepper, self.orientation = stepper, orientation
+        if not (np.all(np.isfinite(plan[1])) and np.all(np.isfinite(plan[3]))):
+            raise ValueError('the planned movement is not finite (NaN or inf): refusing the '
+                             'model')
+        # Everything checked: the movement becomes current only now.
+        self._limits = new_limits
+        self._limits.reset(stepper.position, stepper.velocity)
+        self.stepper, self.orientation, self._run = stepper, orientation, run
+        # A plan is played by the controller on its own clock: in trajectory mode the DMP
+        # must keep wall-clock time for replans to join it, so late ticks catch up there.
+        policy = 'catch_up' if run['mode'] == 'trajectory' else cfg['late_tick_policy']
+        self.schedule = TickSchedule(int(round(self.period * 1e9)), policy,
+                                     cfg['max_steps_per_tick'])
         self._publish_preview(plan)
         self.final_error = None
         self.clamped_ticks = 0
         self._replan = False
         self.state = 'executing'
+        self.fault_reason = ''
         self.message = (f'{"restarted" if restart else "executing"} from {origin} to goal '
                         f'{np.round(goal, 4).tolist()} over tau {dmp.tau:.3g} s at '
                         f'{cfg["rate_hz"]:g} Hz'
                         + ('' if task_parameter is None else
-                           f' for task parameter {list(task_parameter)}') + old)
+                           f' for task parameter {list(task_parameter)}'))
         self.schedule.start(time.monotonic_ns())
         if cfg['output_mode'] == 'trajectory':
             self._publish_plan(plan, self._ros_time_of_step(0))
@@ -390,6 +402,7 @@ class ExecutorNode(ExecutorOutputs, Node):
         self._publish_status()
         return self.message
 
+    @guarded('~/stop')
     def _on_stop(self, request, response):
         if self.state != 'executing':
             response.success = False
@@ -402,21 +415,36 @@ class ExecutorNode(ExecutorOutputs, Node):
         return response
 
     # ---------------------------------------------------------------- the tick
+    @guarded('the control tick')
     def _tick(self) -> None:
         if self.state != 'executing':
             return
-        steps = self.schedule.due(time.monotonic_ns())
+        schedule = self.schedule
+        steps = schedule.due(time.monotonic_ns())
         if steps == 0:
             return
+        if schedule.last_gap_ns > schedule.stall_ns and \
+                schedule.last_tick_ns - self._stall_warned_ns >= 1_000_000_000:
+            self._stall_warned_ns = schedule.last_tick_ns
+            self.get_logger().warning(
+                f'control loop stalled {schedule.last_gap_ns * 1e-6:.1f} ms '
+                f'({schedule.stalls} stalls this movement); '
+                + ('the movement slowed down' if schedule.policy.value == 'slow_down'
+                   else 'catching up'))
         stepper = self.stepper
         orientation = self.orientation
         for _ in range(steps):
             stepper.step()
             if orientation is not None:
                 orientation.step()
+        if not (np.isfinite(stepper.position).all() and np.isfinite(stepper.velocity).all()
+                and np.isfinite(stepper.acceleration).all()):
+            # Checked before the limits record it as sent: the hold repeats the last finite.
+            self._fault(f'the DMP produced a non-finite setpoint at t = {stepper.time:.3f} s')
+            return
         # Describe a clamp only when its (1 s throttled) warning is due: formatting costs
         # more than the rest of the tick.
-        describe = self.schedule.last_tick_ns - self._clamp_warned_ns >= 1_000_000_000
+        describe = schedule.last_tick_ns - self._clamp_warned_ns >= 1_000_000_000
         position, velocity, acceleration, problem = self._limits.check(
             stepper.position, stepper.velocity, stepper.acceleration, steps * self.period,
             describe)
@@ -428,10 +456,10 @@ class ExecutorNode(ExecutorOutputs, Node):
                 return
             self.clamped_ticks += 1
             if describe:
-                self._clamp_warned_ns = self.schedule.last_tick_ns
+                self._clamp_warned_ns = schedule.last_tick_ns
                 self.get_logger().warning(f'setpoint clamped: {problem}')
         if self._run['mode'] == 'stream':
-            self._publish_setpoint(position, velocity, acceleration)
+            self._publish_setpoint(position, velocity, acceleration, steps)
         elif self._replan:
             self._replan = False
             remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
@@ -442,11 +470,21 @@ class ExecutorNode(ExecutorOutputs, Node):
             # Judge what was sent (limits may hold it back from the DMP's state).
             error = float(np.linalg.norm(self._limits.sent_position - stepper.goal))
             speed = float(np.linalg.norm(self._limits.sent_velocity))
-            if (error <= self._run['tol'] and speed <= self._run['tol']) \
-                    or t >= self._run['end']:
+            if error <= self._run['tol'] and speed <= self._run['tol']:
                 self._finish('finished', f'finished at t = {t:.3f} s, {error:.3g} from the goal')
                 return
-        if self.schedule.ticks % self._status_every == 0:
+            if t >= self._run['end']:
+                self._finish('timed_out', f'timed out at t = {t:.3f} s (max_duration_ratio '
+                             f'{self.config["max_duration_ratio"]:g} tau), {error:.3g} from '
+                             f'the goal (goal_tolerance {self._run["tol"]:g})')
+                self._hold()
+                return
+        if schedule.ticks % self._status_every == 0:
+            self._publish_status()
+
+    @guarded('the idle status timer')
+    def _idle_status(self) -> None:
+        if self._status_dirty and self.state != 'executing':
             self._publish_status()
 
     def _finish(self, state: str, message: str) -> None:
@@ -459,8 +497,32 @@ class ExecutorNode(ExecutorOutputs, Node):
                               'final_error': self.final_error,
                               'position': self._limits.sent_position.tolist(),
                               'goal': self.stepper.goal.tolist(), 'model': self.model_source}
-        self.get_logger().info(message)
+        (self.get_logger().info if state == 'finished' else self.get_logger().warning)(message)
         self._publish_status()
         if self.pending_model is not None:
             self._install(self.pending_model, f'topic {self.config["model_topic"]}')
             self.pending_model = None
+
+    def _fault(self, reason: str, details: str = '') -> None:
+        """Hold the robot, enter ``fault`` with ``reason``; never raises (the node keeps on)."""
+        self.faults += 1
+        self.fault_reason = reason
+        was_moving = self.state == 'executing'
+        try:
+            self._timer.cancel()
+        except Exception:  # noqa: B902 - faulting must not fault
+            pass
+        self.state = 'fault'
+        self.message = f'{reason}; holding the last safe setpoint' if was_moving else reason
+        self.get_logger().error(self.message + (f'\n{details}' if details else ''))
+        try:
+            if was_moving:
+                self._hold()
+                self.last_movement = {'state': 'fault', 'message': self.message,
+                                      'time': self.stepper.time, 'final_error': None,
+                                      'position': self._limits.sent_position.tolist(),
+                                      'goal': self.stepper.goal.tolist(),
+                                      'model': self.model_source}
+            self._publish_status()
+        except Exception as exc:  # noqa: B902
+            self.get_logger().error(f'could not hold/report after the fault: {exc}')

@@ -28,6 +28,7 @@ attribute used here).
 from __future__ import annotations
 
 import json
+import math
 import time
 from typing import Any, Dict
 
@@ -43,12 +44,15 @@ from trajectory_msgs.msg import JointTrajectory
 class ExecutorOutputs:
     """Publishing helpers of `ExecutorNode`."""
 
-    def _publish_setpoint(self, position, velocity, acceleration) -> None:
+    def _publish_setpoint(self, position, velocity, acceleration, steps: int = 1) -> None:
+        """Publish one setpoint that covers ``steps`` control periods (its time_from_start)."""
         if self._kind == 'pose':
             q = self.orientation.at(self.stepper.mean_progress)
             msg = self._builder.update(position, q, self.get_clock().now().nanoseconds)
         else:
-            msg = self._builder.update_serialized(position, velocity, acceleration)
+            msg = self._builder.update_serialized(
+                position, velocity, acceleration,
+                0 if steps == 1 else steps * self.schedule.period_ns)
         self._output_pub.publish(msg)
 
     def _hold(self) -> None:
@@ -115,7 +119,13 @@ class ExecutorOutputs:
         out: Dict[str, Any] = {'state': self.state, 'message': self.message,
                                'model': self.model_source, 'output_kind': self._kind,
                                'rate_hz': 1.0 / self.period,
+                               'fault': self.fault_reason, 'faults': self.faults,
+                               'model_path_error': self._model_path_error,
                                'rejected_goals': self.rejected_goals,
+                               'last_rejected_goal': self.last_rejected_goal,
+                               'rejected_states': self.rejected_states,
+                               'out_of_order_states': self._states.out_of_order,
+                               'state_conflicts': self._states.conflicts,
                                'clamped_ticks': self.clamped_ticks,
                                'task_parameter': self.task_parameter,
                                'rejected_task_parameters': self.rejected_task_parameters,
@@ -131,4 +141,18 @@ class ExecutorOutputs:
         return out
 
     def _publish_status(self) -> None:
-        self._status_pub.publish(String(data=json.dumps(self.status())))
+        self._status_dirty = False
+        # Strict JSON always: a non-finite number (a hostile model) becomes null, not Infinity.
+        self._status_pub.publish(String(data=json.dumps(_finite(self.status()),
+                                                        allow_nan=False)))
+
+
+def _finite(value: Any) -> Any:
+    """Return ``value`` with every non-finite float (in dicts and lists) replaced by None."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value

@@ -55,8 +55,16 @@ SCHEMA = (
     ParamSpec('state_timeout', Kind.DOUBLE, 0.0, 'a second ~/execute while executing '
               'restarts from the robot state only if it arrived within this time, else from '
               'the current setpoint, s; 0: two control periods', 0.0, 60.0),
-    ParamSpec('state_warn_age', Kind.DOUBLE, 1.0, '~/execute while idle starts from the '
-              'latest robot state, with a warning if it is older than this, s', 0.0, 3600.0),
+    ParamSpec('state_warn_age', Kind.DOUBLE, 1.0, '~/execute while idle needs a robot state '
+              'stamped (unstamped: received) no older than this, s; older, missing, partial, '
+              'future-stamped or conflicting states are refused (see start_without_state)',
+              0.0, 3600.0),
+    ParamSpec('start_without_state', Kind.BOOL, False, 'allow ~/execute without a usable '
+              "robot state: the movement starts from the model's start (for a demo without "
+              'a robot; the reply says so)'),
+    ParamSpec('state_conflict_tolerance', Kind.DOUBLE, 0.02, 'states from two publishers '
+              'that alternate and differ by more than this (rad or m) are a conflict; '
+              '~/execute refuses while one is recent', 1e-9, 1e6),
     ParamSpec('frame_id', Kind.STRING, '', 'frame of Cartesian setpoints and goals; empty: '
               "the model's", read_only=True),
     ParamSpec('time_scale', Kind.DOUBLE, 1.0, 'multiplies the model duration tau (2: twice '
@@ -68,6 +76,16 @@ SCHEMA = (
     ParamSpec('limit_action', Kind.STRING, 'clamp', 'a setpoint outside the limits is clamped '
               '(with a warning) or stops the execution with an error',
               choices=('clamp', 'stop')),
+    ParamSpec('goal_range_factor', Kind.DOUBLE, 2.0, 'without position limits, a goal more '
+              "than this many start-goal spans (+ 0.1 rad or m) outside the model's start-goal "
+              'box is refused', 0.0, 1e6),
+    ParamSpec('late_tick_policy', Kind.STRING, 'slow_down', 'a late tick advances the DMP by '
+              'at most max_steps_per_tick steps and the movement slows down (slow_down), or '
+              "by every due step (catch_up); either way the point's time_from_start states the "
+              'interval it covers; takes effect at the next ~/execute',
+              choices=('slow_down', 'catch_up')),
+    ParamSpec('max_steps_per_tick', Kind.INTEGER, 2, 'slow_down: most DMP steps one published '
+              'point covers', 1, 1000),
     ParamSpec('goal_filter_time_constant', Kind.DOUBLE, 0.05, 'time constant of each stage of '
               'the critically damped goal filter (SCT, IJS), s; 0: off', 0.0, 10.0),
     ParamSpec('max_duration_ratio', Kind.DOUBLE, 2.0, 'a movement ends at the latest after '

@@ -50,6 +50,20 @@ def test_serialized_template_equals_the_message():
         np.testing.assert_array_equal(again.points[0].positions, y)
 
 
+def test_serialized_setpoint_states_the_interval_it_covers():
+    builder = JointSetpointBuilder(NAMES, 0.002)
+    y = np.arange(7.0)
+    late = deserialize_message(builder.update_serialized(y, y, y, 6_000_000), JointTrajectory)
+    assert (late.points[0].time_from_start.sec, late.points[0].time_from_start.nanosec) == \
+        (0, 6_000_000)
+    long = deserialize_message(builder.update_serialized(y, y, y, 2_500_000_000), JointTrajectory)
+    assert (long.points[0].time_from_start.sec, long.points[0].time_from_start.nanosec) == \
+        (2, 500_000_000)
+    again = deserialize_message(builder.update_serialized(y, y, y), JointTrajectory)
+    assert again.points[0].time_from_start.nanosec == 2_000_000
+    np.testing.assert_array_equal(again.points[0].positions, y)
+
+
 def test_builder_reuses_its_message():
     builder = JointSetpointBuilder(NAMES, 0.01)
     first = builder.update(np.zeros(7), np.zeros(7), np.zeros(7))
@@ -72,10 +86,17 @@ def test_pose_builder_and_path():
 
 def test_joint_goal_by_name():
     msg = JointState(name=list(reversed(NAMES)), position=[float(i) for i in range(7)])
-    np.testing.assert_array_equal(joint_goal(msg, NAMES), np.arange(7.0)[::-1])
+    goal, extras = joint_goal(msg, NAMES)
+    np.testing.assert_array_equal(goal, np.arange(7.0)[::-1])
+    assert extras == []
+    # A full-robot goal: the model's joints are used, the gripper is ignored (and named).
+    full = JointState(name=NAMES + ['gripper'], position=[float(i) for i in range(8)])
+    goal, extras = joint_goal(full, NAMES)
+    np.testing.assert_array_equal(goal, np.arange(7.0))
+    assert extras == ['gripper']
     cases = [
         (JointState(name=NAMES[:3], position=[0.0] * 3), 'missing'),
-        (JointState(name=NAMES + ['typo'], position=[0.0] * 8), 'unknown'),
+        (JointState(name=NAMES[:6] + ['typo'], position=[0.0] * 7), 'missing'),
         (JointState(name=NAMES, position=[0.0] * 6), 'positions'),
         (JointState(name=NAMES, position=[float('nan')] + [0.0] * 6), 'NaN'),
     ]

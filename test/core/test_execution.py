@@ -20,25 +20,54 @@
 # THE SOFTWARE.
 
 """Tick schedule (late ticks on the grid, statistics) and setpoint limits, without ROS."""
-from dmp_glde_ros.core.execution import LimitAction, Limits, SetpointLimits, TickSchedule
+from dmp_glde_ros.core.execution import LimitAction, Limits, SetpointLimits
+from dmp_glde_ros.core.tick_schedule import LatePolicy, TickSchedule
 import numpy as np
 import pytest
 
 MS = 1_000_000
 
 
-def test_on_time_late_and_early_ticks():
+def test_a_late_tick_slows_the_movement_down_by_default():
     s = TickSchedule(10 * MS)
     s.start(0)
     assert s.due(10 * MS + 300_000) == 1          # jitter: one step
     assert s.due(20 * MS - 400_000) == 1          # a little early: still the next step
-    assert s.due(47 * MS) == 3                    # late by 1.7 periods: catch up on the grid
+    assert s.due(47 * MS) == 2                    # 3 due: at most 2, the movement slows down
+    assert s.t0_ns == 10 * MS                     # ... by the one period dropped
     assert s.due(48 * MS) == 0                    # nothing due yet (an early tick)
-    assert s.due(60 * MS) == 1
+    assert s.due(60 * MS) == 1                    # no catching up afterwards
     stats = s.stats()
-    assert (stats['steps'], stats['late_ticks'], stats['early_ticks']) == (6, 1, 1)
-    assert stats['ticks'] == 5
-    assert stats['tick_error_p99_us'] <= 5000.0
+    assert (stats['steps'], stats['late_ticks'], stats['early_ticks']) == (5, 1, 1)
+    assert stats['ticks'] == 5 and stats['slowed_s'] == pytest.approx(0.010)
+
+
+def test_catch_up_takes_every_due_step():
+    s = TickSchedule(10 * MS, LatePolicy.CATCH_UP)
+    s.start(0)
+    assert s.due(10 * MS) == 1
+    assert s.due(47 * MS) == 4                    # steps 2 to 5 of the grid, in one tick
+    assert s.due(60 * MS) == 1
+    assert s.steps_done == 6
+    assert s.stats()['slowed_s'] == 0.0
+
+
+def test_stalls_largest_gap_and_true_lateness_are_reported():
+    s = TickSchedule(2 * MS, max_steps_per_tick=1, stall_periods=5.0)
+    s.start(0)
+    t = 0
+    for _ in range(100):
+        t += 2 * MS
+        assert s.due(t) == 1
+    t += 300 * MS  # a 300 ms stall
+    assert s.due(t) == 1
+    stats = s.stats()
+    assert stats['stalls'] == 1
+    assert stats['largest_gap_ms'] == pytest.approx(300.0)
+    # The stalled tick was ~300 ms late: the p99 of 101 ticks is not capped at half a period.
+    assert s._percentile_us(1.0) >= 0.95 * 298_000
+    assert stats['tick_error_p50_us'] <= 1.0 + 1e-9
+    assert stats['slowed_s'] == pytest.approx(0.298)
 
 
 def test_schedule_statistics_of_a_regular_clock():
@@ -47,11 +76,17 @@ def test_schedule_statistics_of_a_regular_clock():
     for n in range(1, 501):
         assert s.due(5 * MS + n * 2 * MS + (n % 3) * 10_000) == 1
     stats = s.stats()
-    assert stats['delivered'] == 1.0 and stats['late_ticks'] == 0
+    assert stats['delivered'] == 1.0 and stats['late_ticks'] == 0 and stats['stalls'] == 0
     assert stats['achieved_rate_hz'] == pytest.approx(500.0, rel=1e-3)
-    assert stats['tick_error_p50_us'] == pytest.approx(10.0)
+    # Lateness 0, 10 or 20 us: the percentiles are the upper edges of 5 % bins.
+    assert 20.0 <= stats['tick_error_p99_us'] <= 20.0 * 1.05 + 1e-9
+    assert 10.0 <= stats['tick_error_p50_us'] <= 10.0 * 1.05 + 1e-9
     with pytest.raises(ValueError, match='period'):
         TickSchedule(0)
+    with pytest.raises(ValueError, match='late_tick_policy'):
+        TickSchedule(MS, 'hurry')
+    with pytest.raises(ValueError, match='max_steps_per_tick'):
+        TickSchedule(MS, max_steps_per_tick=0)
 
 
 def test_limits_from_parameter_lists():

@@ -69,6 +69,9 @@ class ExecutorGraph:
         if trainer is not None:
             self.trainer = TrainerNode(context=self.ctx,
                                        parameter_overrides=typed(TRAINER_SCHEMA, trainer))
+        # Most tests play without a robot: they start from the model's start unless they
+        # publish states and say start_without_state=False.
+        overrides.setdefault('start_without_state', True)
         self.node = ExecutorNode(context=self.ctx,
                                  parameter_overrides=typed(EXECUTOR_SCHEMA, overrides))
         self.client = rclpy.create_node('executor_test_client', context=self.ctx)
@@ -204,8 +207,14 @@ def bag_joint_states(path: Path, topic: str = '/joint_states') -> List[Tuple[int
     return out
 
 
-def replay(publisher, messages: List[Tuple[int, Any]], speed: float = 1.0) -> None:
-    """Publish ``messages`` (receive time ns, msg) with their recorded spacing / ``speed``."""
+def replay(publisher, messages: List[Tuple[int, Any]], speed: float = 1.0,
+           restamp_clock=None) -> None:
+    """
+    Publish ``messages`` (receive time ns, msg) with their recorded spacing / ``speed``.
+
+    With ``restamp_clock`` (an rclpy Clock) each message is stamped with its time at
+    publishing, as the robot's driver would stamp a live state.
+    """
     if not messages:
         return
     t0 = messages[0][0]
@@ -215,4 +224,6 @@ def replay(publisher, messages: List[Tuple[int, Any]], speed: float = 1.0) -> No
         delay = (due - time.monotonic_ns()) * 1e-9
         if delay > 0:
             time.sleep(delay)
+        if restamp_clock is not None:
+            msg.header.stamp = restamp_clock.now().to_msg()
         publisher.publish(msg)

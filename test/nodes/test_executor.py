@@ -127,12 +127,16 @@ def test_bad_goals_are_rejected_and_execution_continues(graph_factory, model_fil
     assert g.call('execute').success
     g.joint_goal([np.nan] * 7)
     g.joint_goal(good[:3], JOINTS[:3])
-    g.joint_goal(list(good) + [0.0], JOINTS + ['elbow_typo'])
+    g.joint_goal(list(good[:6]) + [0.0], JOINTS[:6] + ['elbow_typo'])
     wait_for(lambda: g.node.rejected_goals == 3, 5.0, 'three rejected goals')
     assert g.status()['state'] == 'executing'
+    # A full-robot goal (the model's joints plus a gripper) is used for the model's joints.
+    better = good - 0.05
+    g.joint_goal(list(better) + [0.02], JOINTS + ['gripper'])
+    wait_for(lambda: np.allclose(g.node.goal, better), 5.0, 'the full-robot goal')
     status = g.wait_state('finished', timeout=15.0)
     assert status['rejected_goals'] == 3
-    np.testing.assert_allclose(status['goal'], good)
+    np.testing.assert_allclose(status['goal'], better)
     assert status['final_error'] < 2e-3
 
 
@@ -183,7 +187,7 @@ def test_velocity_clamp_limits_the_motion_and_status_reports_what_was_sent(
     """
     g = graph_factory(model_path=model_file, velocity_max=[0.1], rate_hz=100.0)
     assert g.call('execute').success
-    status = g.wait_state('finished', timeout=15.0)
+    status = g.wait_state('timed_out', timeout=15.0)
     g.wait_setpoints(status['ticks'] - status['early_ticks'])
     y = g.positions()
     v = np.array([list(m.points[0].velocities) for m in g.setpoints])
@@ -197,8 +201,8 @@ def test_velocity_clamp_limits_the_motion_and_status_reports_what_was_sent(
     periods = dy / (v[1:, 0] * 0.01)
     moving = np.abs(v[1:, 0]) >= 0.1 - 1e-12  # limited ticks
     np.testing.assert_allclose(periods[moving], np.round(periods[moving]), atol=1e-6)
-    # Joint 1 needs 0.9 rad at <= 0.1 rad/s: the movement ends (max duration) far from the
-    # goal, and ~/status says so about what was sent.
+    # Joint 1 needs 0.9 rad at <= 0.1 rad/s: the movement times out (max duration) far from
+    # the goal, and ~/status says so about what was sent.
     np.testing.assert_allclose(status['position'], y[-1], atol=1e-12)
     assert status['final_error'] > 0.5
     assert float(status['message'].split(', ')[1].split()[0]) > 0.5
@@ -219,12 +223,11 @@ def test_start_or_goal_outside_the_position_limits_is_refused(graph_factory, mod
     assert not reply.success and 'goal' in reply.message and 'joint1' in reply.message
 
 
-def test_a_joint_held_at_a_limit_is_not_reported_at_the_goal(graph_factory, model_file, demo):
+def test_a_live_goal_beyond_a_position_limit_is_refused(graph_factory, model_file, demo):
     """
-    A live goal beyond a limit (clamp).
+    A live goal beyond a limit is refused (it used to be clamped and held at the bound).
 
-    The joint is held at the bound, and ~/status and the finished message give the distance of what
-    was sent, not of the DMP's state.
+    The movement goes on to the last good goal and finishes there; ~/status names the refusal.
     """
     hi = float(demo.goal[0]) + 0.05
     g = graph_factory(model_path=model_file, time_scale=2.0,
@@ -234,10 +237,13 @@ def test_a_joint_held_at_a_limit_is_not_reported_at_the_goal(graph_factory, mode
     goal = demo.goal.copy()
     goal[0] = hi + 0.3
     g.joint_goal(goal)
+    wait_for(lambda: g.node.rejected_goals == 1, 5.0, 'the refused goal')
     status = g.wait_state('finished', timeout=15.0)
-    assert status['position'][0] == hi
-    assert status['final_error'] == pytest.approx(0.3, abs=1e-3)
-    assert 'finished' in status['message'] and '0.3 from the goal' in status['message']
+    assert status['rejected_goals'] == 1
+    assert 'position limits' in status['last_rejected_goal']
+    assert 'joint1' in status['last_rejected_goal']
+    np.testing.assert_allclose(status['goal'], demo.goal)
+    assert status['final_error'] < 2e-3
 
 
 def test_trajectory_mode_replans_when_the_goal_moves(graph_factory, model_file, demo):
@@ -337,7 +343,8 @@ def test_installed_executor_runs_with_each_executor_type(executor_type, model_fi
     if not exe.exists():
         pytest.skip('console script executor not installed in this environment')
     proc = subprocess.Popen([str(exe), '--ros-args', '-p', f'executor_type:={executor_type}',
-                             '-p', f'model_path:={model_file}', '-p', 'rate_hz:=500.0'],
+                             '-p', f'model_path:={model_file}', '-p', 'rate_hz:=500.0',
+                             '-p', 'start_without_state:=true'],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     ctx = Context()
     rclpy.init(context=ctx)
@@ -418,7 +425,8 @@ def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_facto
 
     While moving, it restarts from the setpoint being commanded when the
     robot state is old (it restarted 0.26 rad back from a 0.7 s old state), from the state
-    when one arrived within state_timeout; an old state at an idle ~/execute is warned of.
+    when one arrived within state_timeout; an idle ~/execute refuses a state older than
+    state_warn_age (it would start blind).
 
     The restart is judged by where the new movement starts (its preview's first point is one
     DMP step from a setpoint already sent), not by the step between two received setpoints,
@@ -429,13 +437,22 @@ def test_restart_uses_the_current_setpoint_unless_the_state_is_fresh(graph_facto
     from sensor_msgs.msg import JointState
 
     g = graph_factory(model_path=model_file, time_scale=3.0, state_timeout=0.3,
-                      state_warn_age=0.2)
+                      state_warn_age=0.2, start_without_state=False)
     g.wait_subscribers(g.state_pub)
     g.state_pub.publish(JointState(name=JOINTS, position=list(demo.start)))
     wait_for(lambda: g.node.measured is not None, 5.0, 'robot state')
     time.sleep(0.5)  # at least 0.5 s: the state is older than state_warn_age
     reply = g.call('execute')
-    assert reply.success and 'measured state' in reply.message and 's old' in reply.message
+    assert not reply.success and 'blind' in reply.message and 's old' in reply.message
+    assert not g.setpoints
+    from rclpy.parameter import Parameter
+
+    g.node.set_parameters([Parameter('state_warn_age', value=10.0)])
+    g.state_pub.publish(JointState(name=JOINTS, position=list(demo.start)))
+    wait_for(lambda: g.node.get_clock().now().nanoseconds - g.node._states.receive_ns
+             < 5_000_000_000, 5.0, 'a new robot state')
+    reply = g.call('execute')
+    assert reply.success and 'measured state' in reply.message, reply.message
     # Far enough into the movement that the setpoint has left the (old) robot state.
     wait_for(lambda: g.status().get('time', 0.0) > 1.5, 15.0, 'movement past t = 1.5 s')
     previews = len(g.previews)

@@ -150,15 +150,17 @@ def test_execute_starts_from_the_replayed_robot_state(tmp_path, demos):
     arm = [m for _, m in tail if list(m.name) == JOINTS]
     assert arm and len(arm) < len(tail), 'the tail mixes arm and gripper messages'
     last = np.array(arm[-1].position)
-    g = ExecutorGraph(model_path=write_model(joint_model(demos[1]), tmp_path / 'model.json'))
+    g = ExecutorGraph(model_path=write_model(joint_model(demos[1]), tmp_path / 'model.json'),
+                      start_without_state=False)
     try:
         g.wait_subscribers(g.state_pub)
-        replay(g.state_pub, tail, speed=5.0)
+        replay(g.state_pub, tail, speed=5.0, restamp_clock=g.client.get_clock())
 
         def arrived():
             # State QoS is best effort: a real robot keeps publishing, so does this one.
             if g.node.measured is not None and np.array_equal(g.node.measured, last):
                 return True
+            arm[-1].header.stamp = g.client.get_clock().now().to_msg()
             g.state_pub.publish(arm[-1])
             return False
 

@@ -1,0 +1,300 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+The executor under hostile input, broken state streams and stalls (README: executor safety).
+
+Each test drives the real node (rclpy, in process) and judges what it promises: no setpoint
+asks for more motion than its own time_from_start carries, a refused input leaves the node
+serving, and a movement never starts from a state it cannot trust.
+"""
+import json
+import time
+
+from dmp_glde_ros.core import model_io
+from harness.data import cartesian_demos, cartesian_model, joint_demos, joint_model, JOINTS
+from harness.data import write_model
+from harness.executor_graph import ExecutorGraph
+from harness.ros import wait_for
+import numpy as np
+import pytest
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+
+@pytest.fixture(scope='module')
+def demo():
+    return joint_demos()[0]
+
+
+@pytest.fixture
+def graph_factory():
+    graphs = []
+
+    def make(**kwargs):
+        g = ExecutorGraph(**kwargs)
+        graphs.append(g)
+        return g
+
+    yield make
+    for g in graphs:
+        g.close()
+
+
+def _state(g, values, names=JOINTS, age=0.0):
+    msg = JointState(name=list(names), position=[float(v) for v in values])
+    stamp = g.client.get_clock().now().nanoseconds - int(age * 1e9)
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
+    g.state_pub.publish(msg)
+
+
+def test_a_stalled_tick_never_asks_for_more_than_its_interval(graph_factory, tmp_path, demo):
+    """
+    A 150 ms stall of the executor's thread every 0.4 s at 500 Hz.
+
+    Each setpoint step stays within the motion the DMP makes over the point's stated
+    time_from_start (the first version published ~75 periods of motion as one period).
+    """
+    model = joint_model(demo)
+    g = graph_factory(model_path=write_model(model, tmp_path / 'm.json'), rate_hz=500.0)
+    g.node.create_timer(0.4, lambda: time.sleep(0.15))  # the same thread as the tick
+    assert g.call('execute').success
+    status = g.wait_state('finished', timeout=30.0)
+    g.wait_setpoints(status['steps'] // 2)
+    assert status['stalls'] >= 2 and status['largest_gap_ms'] >= 140.0
+    assert status['tick_error_p99_us'] > 1000.0  # true lateness, not capped at a period
+    assert status['slowed_s'] > 0.2
+    msgs = g.setpoints
+    y = np.array([list(m.points[0].positions) for m in msgs])
+    tfs = np.array([m.points[0].time_from_start.nanosec for m in msgs]) * 1e-9
+    ref = model.dmp.rollout(model.dmp.time_grid(0.002, 2.0)).positions
+    steps = np.round(tfs / 0.002).astype(int)
+    assert steps.max() <= 2 and steps.min() >= 1
+    most = {m: np.abs(ref[m:] - ref[:-m]).max(axis=0) for m in (1, 2)}
+    moved = np.abs(np.diff(y, axis=0))
+    allowed = np.array([most[m] for m in steps[1:]])
+    assert np.all(moved <= 1.05 * allowed + 1e-12), (moved / (allowed + 1e-12)).max()
+
+
+def test_catch_up_is_an_explicit_option_and_its_points_say_so(graph_factory, tmp_path, demo):
+    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'),
+                      rate_hz=500.0, late_tick_policy='catch_up')
+    g.node.create_timer(0.3, lambda: time.sleep(0.1))
+    assert g.call('execute').success
+    status = g.wait_state('finished', timeout=30.0)
+    assert status['slowed_s'] == 0.0
+    g.wait_setpoints(status['ticks'] - status['early_ticks'])
+    tfs = np.array([m.points[0].time_from_start.nanosec for m in g.setpoints])
+    assert tfs.max() >= 20 * 2_000_000  # a caught-up point states the periods it covers
+
+
+def test_hostile_model_messages_never_kill_the_executor(graph_factory, tmp_path, demo):
+    good = joint_model(demo)
+    g = graph_factory(model_path='')
+    g.wait_subscribers(g.model_pub)
+    for text in ('[' * 100_000 + ']' * 100_000, '{"a": ' * 50_000 + '1' + '}' * 50_000,
+                 'x' * 1_000_000, '{"format": "dmp_glde_ros/model", "version": 1}'):
+        g.model_pub.publish(String(data=text))
+    wait_for(lambda: g.node._model_error, 10.0, 'the refusal')
+    g.model_pub.publish(String(data=model_io.dumps(good)))
+    wait_for(lambda: g.node.model is not None, 10.0, 'the good model')
+    reply = g.call('execute')
+    assert reply.success, reply.message
+    g.wait_state('finished', timeout=15.0)
+
+
+def test_joint_and_cartesian_models_swap_in_both_directions(tmp_path, demo):
+    """
+    Retraining from joint to Cartesian data and back, three times, on the installed executor.
+
+    It used to die creating the preview publisher for the other message type.
+    """
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from std_srvs.srv import Trigger
+
+    from dmp_glde_ros.nodes.qos import LATCHED
+    import threading
+
+    exe = Path(sys.executable).with_name('executor')
+    proc = subprocess.Popen([str(exe), '--ros-args', '-p', 'start_without_state:=true'],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    ctx = Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('swap_client', context=ctx)
+    statuses = []
+    node.create_subscription(String, '/executor/status',
+                             lambda m: statuses.append(json.loads(m.data)), LATCHED)
+    pub = node.create_publisher(String, '/trainer/model', LATCHED)
+    execute = node.create_client(Trigger, '/executor/execute')
+    stop = node.create_client(Trigger, '/executor/stop')
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    thread = threading.Thread(target=ex.spin, daemon=True)
+    thread.start()
+    try:
+        assert execute.wait_for_service(timeout_sec=20.0)
+        joint = joint_model(demo)
+        pose = cartesian_model(cartesian_demos()[0])
+        for model, kind in [(joint, 'joint_trajectory'), (pose, 'pose')] * 3:
+            pub.publish(String(data=model_io.dumps(model)))
+            wait_for(lambda: statuses and statuses[-1].get('output_kind') == kind, 10.0,
+                     f'the {kind} model')
+            future = execute.call_async(Trigger.Request())
+            wait_for(future.done, 10.0, '~/execute')
+            assert future.result().success, future.result().message
+            future = stop.call_async(Trigger.Request())
+            wait_for(future.done, 10.0, '~/stop')
+        assert proc.poll() is None, proc.stderr.read()
+        assert statuses[-1]['faults'] == 0
+    finally:
+        ex.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+def test_an_absurd_goal_is_refused_and_reported_while_idle(graph_factory, tmp_path, demo):
+    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'))
+    g.wait_subscribers(g.goal_pub)
+    g.joint_goal([1e9] * 7)
+    status = wait_for(lambda: g.status().get('rejected_goals') == 1 and g.status(), 5.0,
+                      'the refusal in ~/status while idle')
+    assert 'start-goal range' in status['last_rejected_goal']
+    assert g.node.goal is None
+    g.joint_goal(demo.goal + 0.05)  # plausible: accepted
+    wait_for(lambda: g.node.goal is not None, 5.0, 'the plausible goal')
+
+
+@pytest.mark.parametrize('case', ['none', 'foreign', 'partial', 'stale', 'future'])
+def test_execute_refuses_to_start_blind(graph_factory, tmp_path, demo, case):
+    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'),
+                      start_without_state=False, state_warn_age=1.0)
+    g.wait_subscribers(g.state_pub)
+    if case == 'foreign':
+        _state(g, [0.1, 0.2], ['gripper_left', 'gripper_right'])
+    elif case == 'partial':  # a 6-joint robot for a 7-joint model
+        _state(g, demo.start[:6], JOINTS[:6])
+        wait_for(lambda: g.node.rejected_states > 0, 5.0, 'the partial state refused')
+    elif case == 'stale':
+        _state(g, demo.start, age=10.0)
+    elif case == 'future':
+        _state(g, demo.start, age=-3600.0)
+    if case == 'stale':
+        wait_for(lambda: g.node.measured is not None, 5.0, 'the state')
+    elif case == 'future':
+        wait_for(lambda: g.node.rejected_states > 0, 5.0, 'the future state refused')
+    else:
+        time.sleep(0.2)  # give a wrong state the chance to be (wrongly) taken
+    reply = g.call('execute')
+    assert not reply.success and 'blind' in reply.message, reply.message
+    expected = {'none': 'no robot state', 'foreign': 'no robot state', 'partial':
+                'is missing joint', 'stale': 's old', 'future': 'in the future'}[case]
+    assert expected in reply.message
+    assert not g.setpoints and g.node.state == 'idle'
+    # A fresh, complete state: it starts from it.
+    _state(g, demo.start + 0.01)
+    wait_for(lambda: g.node.measured is not None and
+             np.allclose(g.node.measured, demo.start + 0.01), 5.0, 'the fresh state')
+    reply = g.call('execute')
+    assert reply.success and 'measured state' in reply.message, reply.message
+
+
+def test_older_states_arriving_late_and_conflicting_publishers(graph_factory, tmp_path, demo):
+    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'),
+                      start_without_state=False)
+    g.wait_subscribers(g.state_pub)
+    _state(g, demo.start)
+    wait_for(lambda: g.node.measured is not None, 5.0, 'the state')
+    _state(g, demo.start + 0.3, age=0.5)  # older than the newest: must not replace it
+    wait_for(lambda: g.node._states.out_of_order == 1, 5.0, 'the late state dropped')
+    np.testing.assert_array_equal(g.node.measured, demo.start)
+    # A second publisher 0.2 rad away, interleaved with the first.
+    other = g.client.create_publisher(JointState, '/joint_states', g.state_pub.qos_profile)
+    g.wait_subscribers(other)
+    for _ in range(5):
+        _state(g, demo.start)
+        msg = JointState(name=JOINTS, position=[float(v) + 0.2 for v in demo.start])
+        msg.header.stamp = g.client.get_clock().now().to_msg()
+        other.publish(msg)
+        time.sleep(0.01)
+    wait_for(lambda: g.node._states.conflicts > 0, 5.0, 'the conflict detected')
+    reply = g.call('execute')
+    assert not reply.success and 'inconsistent' in reply.message, reply.message
+    wait_for(lambda: g.status().get('state_conflicts', 0) > 0, 5.0, 'the conflict in ~/status')
+
+
+def test_start_without_state_is_explicit_and_said(graph_factory, tmp_path, demo):
+    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'),
+                      start_without_state=True)
+    reply = g.call('execute')
+    assert reply.success and "model's start" in reply.message
+    assert 'start_without_state' in reply.message
+
+
+def test_a_model_rewritten_at_the_same_path_is_read_again(graph_factory, tmp_path, demo):
+    path = tmp_path / 'm.json'
+    write_model(joint_model(demo, 'sct'), path)
+    g = graph_factory(model_path=str(path))
+    assert g.node.model.dmp.formulation.value == 'sct'
+    write_model(joint_model(demo, 'kul'), path)
+    reply = g.call('execute')
+    assert reply.success, reply.message
+    assert g.node.model.dmp.formulation.value == 'kul'
+    g.call('stop')
+    # A broken rewrite: refused at every ~/execute, never the previous model instead.
+    path.write_text('{"format": "dmp_glde_ros/model", "version": 1, "tau": "x"}')
+    for _ in range(2):
+        reply = g.call('execute')
+        assert not reply.success and 'cannot use model_path' in reply.message, reply.message
+    wait_for(lambda: g.status().get('model_path_error'), 5.0, 'the error in ~/status')
+    write_model(joint_model(demo, 'ijs'), path)
+    assert g.call('execute').success
+    assert g.node.model.dmp.formulation.value == 'ijs'
+
+
+def test_an_unexpected_error_faults_holds_and_the_node_serves_on(graph_factory, tmp_path, demo):
+    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'))
+    assert g.call('execute').success
+    g.wait_setpoints(5)
+    stepper = g.node.stepper
+
+    def broken():
+        raise RuntimeError('injected')
+
+    stepper.step = broken  # the next tick raises
+    status = g.wait_state('fault', timeout=5.0)
+    assert 'injected' in status['fault'] and 'holding' in status['message']
+    hold = g.setpoints[-1].points[0]
+    assert list(hold.velocities) == [0.0] * 7
+    np.testing.assert_allclose(hold.positions, g.setpoints[-2].points[0].positions)
+    reply = g.call('execute')  # a correct request afterwards works
+    assert reply.success, reply.message
+    g.wait_state('finished', timeout=15.0)
