@@ -34,7 +34,9 @@ The file is one JSON object::
      "parametric": {...} | null, "training": {...}}
 
 Floats are written with ``repr`` precision, so a dumps/loads round trip is exact. Loading
-validates every field and names the first one that is wrong. Reading and writing files
+validates every field and names the first one that is wrong: text size and nesting depth are
+limited before parsing, every number must be finite, and every DMP number must lie within
+the plausibility bounds of ``dmp_glde_ros.core.plausibility`` (README, "Model files"). Reading and writing files
 (atomically) is ``dmp_glde_ros.io.model_files``; this module only converts.
 """
 from __future__ import annotations
@@ -43,12 +45,14 @@ from dataclasses import dataclass, field
 import enum
 import json
 import math
+import re
 from typing import Any, Dict, Optional
 
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
 from dmp_glde_ros.core.formulations import Formulation, LDS_FIELDS
 from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.plausibility import check_bounds, MAX_JSON_DEPTH, MAX_MODEL_CHARS
 from dmp_glde_ros.core.rotations import check_unit
 from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np
@@ -218,6 +222,10 @@ def model_from_dict(data: Any) -> Model:
         raise ValueError("model field 'training' must be an object")
     try:
         dmp = Dmp(formulation, float(tau), start, goal, lds, forcing)
+    except ValueError as exc:
+        raise ValueError(f'model: {exc}') from None
+    check_bounds(dmp)
+    try:
         return Model(dmp, space, tuple(names), frame_id, orientations['start_orientation'],
                      orientations['goal_orientation'], parametric, training)
     except ValueError as exc:
@@ -232,10 +240,67 @@ def dumps(model: Model) -> str:
     return json.dumps(model_to_dict(model), indent=1, allow_nan=False)
 
 
+# A JSON string literal (escapes included): removed before counting brackets.
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
+_OPEN = np.zeros(256, dtype=np.int8)
+_OPEN[[ord('['), ord('{')]] = 1
+_OPEN[[ord(']'), ord('}')]] = -1
+
+
+def json_depth(text: str) -> int:
+    """Return the deepest nesting of arrays/objects in ``text`` (strings ignored), vectorized."""
+    skeleton = _STRING.sub('""', text).encode('utf-8', 'replace')
+    if not skeleton:
+        return 0
+    steps = _OPEN[np.frombuffer(skeleton, dtype=np.uint8)]
+    return int(np.max(np.cumsum(steps, dtype=np.int64), initial=0))
+
+
+def _finite_float(literal: str) -> float:
+    value = float(literal)
+    if not math.isfinite(value):
+        raise ValueError(f'model has a number out of the float range: {literal[:40]}')
+    return value
+
+
+def _int(literal: str):
+    # Huge integers become floats (then bounded like any number); no 4300-digit conversions.
+    return int(literal) if len(literal) <= 18 else _finite_float(literal)
+
+
+def _no_constant(name: str):
+    raise ValueError(f'model has a non-finite number ({name}); every number must be finite')
+
+
 def loads(text: str) -> Model:
-    """Parse and validate a model from a JSON string."""
+    """
+    Parse and validate a model from a JSON string.
+
+    The text must be at most ``MAX_MODEL_CHARS`` characters and nest arrays/objects at most
+    ``MAX_JSON_DEPTH`` deep (checked before parsing); NaN, Infinity and numbers beyond the
+    float range are refused; then ``model_from_dict`` validates every field.
+
+    Raises
+    ------
+    ValueError
+        With one sentence: too large, too deep, not JSON, a non-finite number, or the first
+        invalid field. Nothing else escapes (no RecursionError, no MemoryError from nesting).
+
+    """
+    if not isinstance(text, str):
+        raise ValueError(f'model must be a JSON string, got {type(text).__name__}')
+    if len(text) > MAX_MODEL_CHARS:
+        raise ValueError(f'model is too large: {len(text)} characters (at most '
+                         f'{MAX_MODEL_CHARS} are accepted)')
+    depth = json_depth(text)
+    if depth > MAX_JSON_DEPTH:
+        raise ValueError(f'model nests arrays/objects {depth} deep (at most {MAX_JSON_DEPTH} '
+                         'is accepted)')
     try:
-        data = json.loads(text)
-    except (json.JSONDecodeError, TypeError) as exc:
+        data = json.loads(text, parse_float=_finite_float, parse_int=_int,
+                          parse_constant=_no_constant)
+    except json.JSONDecodeError as exc:
         raise ValueError(f'model is not valid JSON: {exc}') from None
+    except (RecursionError, MemoryError):
+        raise ValueError('model is not valid JSON: it nests too deep') from None
     return model_from_dict(data)

@@ -32,6 +32,7 @@ import os
 import tempfile
 
 from dmp_glde_ros.core.model_io import dumps, loads, Model
+from dmp_glde_ros.core.plausibility import MAX_MODEL_CHARS
 
 __all__ = ['load', 'save']
 
@@ -83,7 +84,7 @@ def load(path: str | os.PathLike) -> Model:
         raise ValueError(f'model file {path!r} does not exist')
     try:
         with open(path, encoding='utf-8') as f:
-            text = f.read()
+            text = f.read(MAX_MODEL_CHARS + 1)  # a larger file is refused by loads
     except (OSError, UnicodeDecodeError) as exc:
         raise ValueError(f'cannot read model file {path!r}: {exc}') from None
     try:
