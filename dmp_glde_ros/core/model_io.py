@@ -34,10 +34,11 @@ The file is one JSON object::
      "parametric": {...} | null, "training": {...}}
 
 Floats are written with ``repr`` precision, so a dumps/loads round trip is exact. Loading
-validates every field and names the first one that is wrong: text size and nesting depth are
-limited before parsing, every number must be finite, and every DMP number must lie within
-the plausibility bounds of ``dmp_glde_ros.core.plausibility`` (README, "Model files"). Reading and writing files
-(atomically) is ``dmp_glde_ros.io.model_files``; this module only converts.
+validates every field and names the first one that is wrong: text size and nesting depth
+are limited before parsing, every number must be finite, and every DMP number must lie
+within the plausibility bounds of ``core.plausibility`` (README, "Model files"). Reading
+and writing files (atomically) is ``dmp_glde_ros.io.model_files``; this module only
+converts.
 """
 from __future__ import annotations
 

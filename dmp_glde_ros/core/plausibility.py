@@ -180,7 +180,8 @@ def demonstration_peaks(demos: Sequence[Any]) -> Dict[str, list]:
 
     Parameters
     ----------
-    demos : Trajectories (``velocities``, ``accelerations`` (N, D)) of equal D
+    demos : sequence of Trajectory
+        Demonstrations (``velocities``, ``accelerations`` (N, D)) of equal D.
 
     Returns
     -------
@@ -227,9 +228,14 @@ def check_rollout(dmp: Dmp, peaks: Optional[Mapping[str, Any]] = None, start=Non
 
     Parameters
     ----------
-    dmp : the DMP to check
-    peaks : the demonstration's peaks record, or None
-    start, goal : (D,) to roll out from/to (default: the DMP's own)
+    dmp : Dmp
+        The DMP to check.
+    peaks : mapping or None
+        The demonstration's peaks record.
+    start : array (D,) or None
+        Start of the rollout (default: the DMP's own).
+    goal : array (D,) or None
+        Goal of the rollout (default: the DMP's own).
 
     Returns
     -------
@@ -274,8 +280,10 @@ def check_execution(dmp: Dmp, period: float) -> int:
 
     Parameters
     ----------
-    dmp : the DMP as it will be played (tau after time scaling), s
-    period : control period, s
+    dmp : Dmp
+        The DMP as it will be played (tau after time scaling, s).
+    period : float
+        Control period, s.
 
     Returns
     -------

@@ -50,6 +50,15 @@ follows the goal exponentially, so it is never filtered.
 
 Steps always advance by exactly ``dt``: a late caller takes several steps (see the executor
 node), so the online sequence stays on the grid of ``Dmp.rollout(dmp.time_grid(dt))``.
+
+Bounded per-movement work: the time-only rows are computed in chunks of `TABLE_CHUNK` steps,
+on demand, into buffers allocated once per stepper and refilled in place, so ``reset`` costs
+the same at any tau and memory does not grow with the movement. A refill (the closed forms for
+2048 steps) takes ~0.2 ms for 7 dimensions here (README, "Model files"); the step that
+crosses a chunk boundary pays it, every 2048 steps (2 s at 1 kHz). ``plan`` computes its own
+rows for its horizon; ``every=k`` keeps every k-th step and integrates only those (exact
+spring-damper transition over k dt with the input linear between kept samples), so a preview
+costs O(points kept). Plans longer than `MAX_PLAN_POINTS` points are refused.
 """
 from __future__ import annotations
 
@@ -61,7 +70,14 @@ from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
 from dmp_glde_ros.core.validation import check_finite_array, check_positive
 import numpy as np
 
-__all__ = ['OnlineStepper']
+__all__ = ['MAX_PLAN_POINTS', 'MAX_PLAN_STEPS', 'OnlineStepper', 'TABLE_CHUNK']
+
+TABLE_CHUNK = 2048
+"""Steps of time-only rows computed per refill (buffers of this many rows, reused)."""
+MAX_PLAN_POINTS = 200_000
+"""Most points one ``plan`` returns (~50 MB for 7 dimensions); decimate with ``every``."""
+MAX_PLAN_STEPS = 100_000_000
+"""Longest horizon ``plan`` accepts, steps (28 h at 1 kHz)."""
 
 # Filter transients shorter than this fraction of the goal step are snapped to the goal.
 _FILTER_SNAP = 1e-13
@@ -98,35 +114,13 @@ class OnlineStepper:
         self._from_progress = spec.goal_hat_from_progress
         n = dmp.n_dims
         self.n_dims = n
-        tau = dmp.tau
-        k = dmp.lds.spring_constant
-        d = dmp.lds.damping
         self._filtered = goal_filter_time_constant > 0.0 and self._from_progress
         self._alpha = (-math.expm1(-self.dt / goal_filter_time_constant)
                        if self._filtered else 1.0)
         if self._alpha >= 1.0:
             self._filtered, self._alpha = False, 1.0
-        disc = discretize(tau, k, d, self.dt, Integrator.EXACT)
-        g10, g11 = disc.g1[:, 0], disc.g1[:, 1]
-        # g_hat[n+1] = decay g_hat[n] + (1 - decay) g_in[n+1] (decay 0 but for KUL).
-        decay = spec.goal_hat_decay(dmp.lds, tau, self.dt)
-        ch, cg = np.diag(decay), np.diag(1.0 - decay)
-        # Outputs [y, yd, u, g_hat, ydd] from inputs [y, yd, u, g_hat, g_in] (yd = z / tau).
-        zero = np.zeros((n, n))
-        ghat = np.hstack([zero, zero, zero, ch, cg])
-        u1 = k[:, None] * ghat
-        y1 = (np.hstack([np.diag(disc.phi[:, 0, 0]), np.diag(disc.phi[:, 0, 1] * tau),
-                         np.diag(disc.g0[:, 0]), zero, zero]) + g10[:, None] * u1)
-        z1 = (np.hstack([np.diag(disc.phi[:, 1, 0]), np.diag(disc.phi[:, 1, 1] * tau),
-                         np.diag(disc.g0[:, 1]), zero, zero]) + g11[:, None] * u1)
-        acc1 = (u1 - k[:, None] * y1 - d[:, None] * z1) / (tau * tau)
-        self._matrix = np.ascontiguousarray(np.vstack([y1, z1 / tau, u1, ghat, acc1]))
-        # How a time-only input e (added to g_hat) and the forcing f (added to u) enter each
-        # output row: c[n] = e[n] * e_rows + f[n] * f_rows.
-        self._e_rows = np.vstack([g10 * k, g11 * k / tau, k, np.ones(n),
-                                  (k - k * g10 * k - d * g11 * k) / tau ** 2])
-        self._f_rows = np.vstack([g10, g11 / tau, np.ones(n), np.zeros(n),
-                                  (1.0 - k * g10 - d * g11) / tau ** 2])
+        self._matrix, self._e_rows, self._f_rows = self._transition(self.dt)
+        self._transitions = {1: (self._matrix, self._e_rows, self._f_rows)}
         self._buffers = (np.zeros(5 * n), np.zeros(5 * n))
         self._views = tuple(self._make_views(b) for b in self._buffers)
         self._cur = 0
@@ -135,9 +129,20 @@ class OnlineStepper:
         self._filter_steps = -1
         self._tmp = np.zeros(n)
         self._n = 0
-        self._n_table = 0
         self._start = np.zeros(n)
         self._ready = False
+        # The time-only rows of steps chunk_first .. chunk_first + TABLE_CHUNK - 1, refilled in
+        # place; the row views are made once (indexing a 2-D array per step costs more than
+        # the add itself) and stay valid across refills.
+        self._chunk_first = 0
+        self._const = np.zeros((TABLE_CHUNK, 5 * n))
+        self._phase = np.zeros(TABLE_CHUNK)
+        self._gating = np.zeros(TABLE_CHUNK)
+        self._progress = np.zeros((TABLE_CHUNK, n))
+        self._forcing = np.zeros((TABLE_CHUNK, n))
+        self._const_rows = list(self._const)
+        self._progress_rows = list(self._progress)
+        self._chunk_steps = np.arange(TABLE_CHUNK)
 
     # ---------------------------------------------------------------- set-up
     def _make_views(self, buf: np.ndarray) -> dict:
@@ -150,24 +155,58 @@ class OnlineStepper:
         views['state'] = buf
         return views
 
-    def _extend_tables(self, n_points: int) -> None:
-        """Time-only tables for t_n = n dt, n < n_points (closed forms of ``rollout_batch``)."""
+    def _transition(self, dt: float):
+        """Return (matrix, e_rows, f_rows) of one step of ``dt`` s (see the module docstring)."""
+        dmp, spec, n = self.dmp, self._spec, self.n_dims
+        tau = dmp.tau
+        k = dmp.lds.spring_constant
+        d = dmp.lds.damping
+        disc = discretize(tau, k, d, dt, Integrator.EXACT)
+        g10, g11 = disc.g1[:, 0], disc.g1[:, 1]
+        # g_hat[n+1] = decay g_hat[n] + (1 - decay) g_in[n+1] (decay 0 but for KUL).
+        decay = spec.goal_hat_decay(dmp.lds, tau, dt)
+        ch, cg = np.diag(decay), np.diag(1.0 - decay)
+        # Outputs [y, yd, u, g_hat, ydd] from inputs [y, yd, u, g_hat, g_in] (yd = z / tau).
+        zero = np.zeros((n, n))
+        ghat = np.hstack([zero, zero, zero, ch, cg])
+        u1 = k[:, None] * ghat
+        y1 = (np.hstack([np.diag(disc.phi[:, 0, 0]), np.diag(disc.phi[:, 0, 1] * tau),
+                         np.diag(disc.g0[:, 0]), zero, zero]) + g10[:, None] * u1)
+        z1 = (np.hstack([np.diag(disc.phi[:, 1, 0]), np.diag(disc.phi[:, 1, 1] * tau),
+                         np.diag(disc.g0[:, 1]), zero, zero]) + g11[:, None] * u1)
+        acc1 = (u1 - k[:, None] * y1 - d[:, None] * z1) / (tau * tau)
+        matrix = np.ascontiguousarray(np.vstack([y1, z1 / tau, u1, ghat, acc1]))
+        # How a time-only input e (added to g_hat) and the forcing f (added to u) enter each
+        # output row: c[n] = e[n] * e_rows + f[n] * f_rows.
+        e_rows = np.vstack([g10 * k, g11 * k / tau, k, np.ones(n),
+                            (k - k * g10 * k - d * g11 * k) / tau ** 2])
+        f_rows = np.vstack([g10, g11 / tau, np.ones(n), np.zeros(n),
+                            (1.0 - k * g10 - d * g11) / tau ** 2])
+        return matrix, e_rows, f_rows
+
+    def _rows(self, steps: np.ndarray, e_rows: np.ndarray, f_rows: np.ndarray):
+        """Time-only rows at t = steps dt (closed forms of ``rollout_batch``): s, v, p, f, c."""
         dmp = self.dmp
-        times = np.arange(n_points) * self.dt
+        times = steps * self.dt
         with np.errstate(over='ignore'):  # KUL's logistic gating saturates to 0 far past tau
             s = self._spec.phase(dmp.tau, times)
             v = self._spec.gating(dmp.tau, times)
         p = self._spec.goal_progress(dmp.lds, dmp.tau, times)
         f = (v[:, None] * dmp.forcing.evaluate(s) if dmp.forcing is not None
-             else np.zeros((n_points, self.n_dims)))
+             else np.zeros((steps.size, self.n_dims)))
         e = (1.0 - p) * self._start if self._from_progress else 0.0 * p
-        const = (e[:, None, :] * self._e_rows + f[:, None, :] * self._f_rows)
-        self._const = const.reshape(n_points, -1)
-        # Row views made once: indexing a 2-D array per step costs more than the add itself.
-        self._const_rows = list(self._const)
-        self._progress_rows = list(p)
-        self._phase, self._gating, self._progress, self._forcing = s, v, p, f
-        self._n_table = n_points
+        const = (e[:, None, :] * e_rows + f[:, None, :] * f_rows).reshape(steps.size, 5 * self.n_dims)
+        return s, v, p, f, const
+
+    def _fill(self, first: int) -> None:
+        """Refill the chunk buffers in place with the rows of steps first .. first+CHUNK-1."""
+        s, v, p, f, const = self._rows(self._chunk_steps + first, self._e_rows, self._f_rows)
+        np.copyto(self._phase, s)
+        np.copyto(self._gating, v)
+        np.copyto(self._progress, p)
+        np.copyto(self._forcing, f)
+        np.copyto(self._const, const)
+        self._chunk_first = first
 
     def reset(self, start, goal, velocity=None) -> None:
         """
@@ -184,8 +223,8 @@ class OnlineStepper:
         goal = check_finite_array('goal', goal, (n,))
         velocity = (np.zeros(n) if velocity is None
                     else check_finite_array('velocity', velocity, (n,)))
-        self._start = start.copy()
-        self._extend_tables(max(self._n_table, int(math.ceil(2.0 * self.dmp.tau / self.dt)) + 2))
+        self._start[:] = start
+        self._fill(0)
         self._n = 0
         self._cur = 0
         self._goal[:] = goal
@@ -227,19 +266,21 @@ class OnlineStepper:
         if not self._ready:
             raise ValueError('reset() must be called before step()')
         n1 = self._n + 1
-        if n1 >= self._n_table:
-            self._extend_tables(2 * self._n_table)
+        j = n1 - self._chunk_first
+        if j >= TABLE_CHUNK:
+            self._fill(n1)
+            j = 0
         if self._filter_steps >= 0:
             self._filter_step()
         cur = self._views[self._cur]
         if self._from_progress:
-            np.multiply(self._progress_rows[n1], self._goal_stage[1], out=cur['goal_input'])
+            np.multiply(self._progress_rows[j], self._goal_stage[1], out=cur['goal_input'])
         else:
             np.copyto(cur['goal_input'], self._goal_stage[1])
         self._cur = nxt = 1 - self._cur
         out = self._buffers[nxt]
         np.dot(self._matrix, cur['state'], out=out)
-        np.add(out, self._const_rows[n1], out=out)
+        np.add(out, self._const_rows[j], out=out)
         self._n = n1
 
     def _filter_step(self) -> None:
@@ -275,22 +316,22 @@ class OnlineStepper:
 
     @property
     def phase(self) -> float:
-        return float(self._phase[self._n])
+        return float(self._phase[self._n - self._chunk_first])
 
     @property
     def gating(self) -> float:
-        return float(self._gating[self._n])
+        return float(self._gating[self._n - self._chunk_first])
 
     @property
     def progress(self) -> np.ndarray:
         """Delayed-goal progress p (D,) in [0, 1] (IJS: 1)."""
-        return self._progress[self._n]
+        return self._progress[self._n - self._chunk_first]
 
     @property
     def mean_progress(self) -> float:
         """Return what drives the orientation (the formulation's ``orientation_progress``)."""
-        return float(self._spec.orientation_progress(self._phase[self._n],
-                                                     self._progress[self._n]))
+        j = self._n - self._chunk_first
+        return float(self._spec.orientation_progress(self._phase[j], self._progress[j]))
 
     @property
     def position(self) -> np.ndarray:
@@ -332,8 +373,8 @@ class OnlineStepper:
         return self._alpha
 
     # ---------------------------------------------------------------- planning
-    def plan(self, n_steps: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                          np.ndarray]:
+    def plan(self, n_steps: int, every: int = 1
+             ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """
         Return the next ``n_steps`` states from the current one, without changing this stepper.
 
@@ -341,50 +382,95 @@ class OnlineStepper:
         a closed form (two equal first-order stages: e2[m] = (1-a)^m (e2[0] + m a e1[0]) for
         the stages' distances to the goal), so the goal input of every step is known, and the
         recurrence s[k+1] = A s[k] + w[k] on s = [y, yd, u, g_hat] is an inclusive scan, done
-        in log2(n) batched products with A^1, A^2, A^4, ... (Hillis-Steele). Agrees with
-        stepping to ~1e-14 (the filter's snap to the goal, < 1e-13 of the step, is not
-        reproduced).
+        in log2(n) batched products with A^1, A^2, A^4, ... (Hillis-Steele). The time-only
+        rows are computed for the plan's own horizon (never from the stepper's chunk). With
+        ``every=1`` it agrees with stepping to ~1e-14 (the filter's snap to the goal, < 1e-13
+        of the step, is not reproduced).
+
+        ``every=k`` keeps steps k, 2k, ... (and the last step, ``n_steps``): it integrates only
+        those, by the exact spring-damper transition over k dt with the input (forcing term,
+        delayed goal) linear between the kept samples, so time and memory are O(points kept).
+        It agrees with stepping as closely as the input is linear over k dt (for the test
+        models at k dt = 0.1 tau: ~1e-4 of the movement).
+
+        Parameters
+        ----------
+        n_steps : int
+            Horizon, steps of dt (at most `MAX_PLAN_STEPS`).
+        every : int
+            Keep every ``every``-th step (>= 1); at most `MAX_PLAN_POINTS` points are kept.
 
         Returns
         -------
-        times (n,) s since the start, positions, velocities, accelerations (n, D), and the
-        orientation-driving progress (n,)
+        times (m,) s since the start, positions, velocities, accelerations (m, D), and the
+        orientation-driving progress (m,); m = ceil(n_steps / every)
+
+        Raises
+        ------
+        ValueError
+            If ``n_steps`` < 0 or beyond `MAX_PLAN_STEPS`, ``every`` < 1, more than
+            `MAX_PLAN_POINTS` points would be kept, or before ``reset``.
 
         """
         n_steps = int(n_steps)
-        if n_steps < 0:
-            raise ValueError(f'n_steps must be >= 0, got {n_steps}')
+        every = int(every)
+        if n_steps < 0 or n_steps > MAX_PLAN_STEPS:
+            raise ValueError(f'n_steps must be in [0, {MAX_PLAN_STEPS}], got {n_steps}')
+        if every < 1:
+            raise ValueError(f'every must be >= 1, got {every}')
+        n_full, rest = divmod(n_steps, every)
+        if n_full + (rest > 0) > MAX_PLAN_POINTS:
+            raise ValueError(f'a plan of {n_steps} steps keeping every {every} has '
+                             f'{n_full + (rest > 0)} points (at most {MAX_PLAN_POINTS}): '
+                             'decimate with a larger every')
         if not self._ready:
             raise ValueError('reset() must be called before plan()')
+        n = self.n_dims
+        state = self._views[self._cur]['state'][:4 * n]
+        offsets = np.arange(1, n_full + 1) * every
+        parts = [self._plan_part(state, offsets, every)]
+        if rest:
+            last = self._plan_part(parts[0][5] if n_full else state,
+                                   np.array([n_steps]), rest)
+            parts.append(last)
+        times, y, yd, acc, prog = (np.concatenate([part[i] for part in parts])
+                                   for i in range(5))
+        return times, y, yd, acc, prog
+
+    def _plan_part(self, state: np.ndarray, offsets: np.ndarray, stride: int):
+        """Scan from ``state`` (4D,) to the step offsets (m,) ``stride`` apart; + final state."""
         n, big = self.n_dims, 4 * self.n_dims
-        if self._n + n_steps + 1 >= self._n_table:
-            self._extend_tables(max(2 * self._n_table, self._n + n_steps + 2))
-        idx = np.arange(self._n + 1, self._n + n_steps + 1)
+        m = offsets.size
+        if stride not in self._transitions:
+            if len(self._transitions) > 8:
+                self._transitions = {1: self._transitions[1]}
+            self._transitions[stride] = self._transition(stride * self.dt)
+        matrix, e_rows, f_rows = self._transitions[stride]
+        steps = self._n + offsets
+        phase, _, progress, _, const = self._rows(steps, e_rows, f_rows)
         first, second = self._goal_stage
         if self._filter_steps >= 0:
             a = self._alpha
-            m = np.arange(1, n_steps + 1, dtype=float)[:, None]
-            decay = (1.0 - a) ** m
+            mm = offsets.astype(float)[:, None]
+            decay = (1.0 - a) ** mm
             goal_in = self._goal + decay * ((second - self._goal)
-                                            + m * a * (first - self._goal))
+                                            + mm * a * (first - self._goal))
         else:
-            goal_in = np.broadcast_to(second, (n_steps, n))
+            goal_in = np.broadcast_to(second, (m, n))
         if self._from_progress:
-            goal_in = self._progress[idx] * goal_in
-        const = self._const[idx]
-        matrix = self._matrix
+            goal_in = progress * goal_in
         a_pow = matrix[:big, :big].copy()
-        states = np.empty((n_steps + 1, big))
-        states[0] = self._views[self._cur]['state'][:big]
+        states = np.empty((m + 1, big))
+        states[0] = state
         states[1:] = goal_in @ matrix[:big, big:].T + const[:, :big]
         d = 1
-        while d <= n_steps:
+        while d <= m:
             states[d:] += states[:-d] @ a_pow.T
             a_pow = a_pow @ a_pow
             d *= 2
         acc = states[:-1] @ matrix[big:, :big].T + goal_in @ matrix[big:, big:].T \
             + const[:, big:]
-        times = idx * self.dt
-        prog = self._spec.orientation_progress(self._phase[idx], self._progress[idx])
+        times = steps * self.dt
+        prog = np.asarray(self._spec.orientation_progress(phase, progress), dtype=float)
         return (times, states[1:, :n].copy(), states[1:, n:2 * n].copy(), acc,
-                np.asarray(prog, dtype=float))
+                np.broadcast_to(prog, (m,)).copy(), states[-1])
