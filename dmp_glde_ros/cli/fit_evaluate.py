@@ -31,6 +31,7 @@ from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.plausibility import demonstration_peaks, PEAKS_KEY
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.demos import load_demonstrations
@@ -96,7 +97,7 @@ def run_fit(args: argparse.Namespace) -> int:
     training = {'demonstrations': [{'source': args.demo, 'duration': demo.duration,
                                     'n_samples': demo.n_samples}],
                 'n_basis': args.n_basis, 'decoupled': bool(args.decoupled),
-                'optimized': fit is not None}
+                'optimized': fit is not None, PEAKS_KEY: demonstration_peaks([demo])}
     if fit is not None:
         training['optimization'] = fit.as_record()
     model = Model(dmp, _space_of(demo), demo.names, demo.frame_id,

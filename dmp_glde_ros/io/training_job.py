@@ -51,6 +51,7 @@ from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.plausibility import demonstration_peaks, PEAKS_KEY
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
 from dmp_glde_ros.io.model_files import save
@@ -300,6 +301,7 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
         'optimization': record,
         'position_rmse': list(rmse),
         'position_rmse_default_lds': list(base_rmse),
+        PEAKS_KEY: demonstration_peaks(demos),
     }
     model = Model(dmp, space, first.names, first.frame_id, start_q, goal_q, None, training)
     baseline = Model(base_dmp, space, first.names, first.frame_id, start_q, goal_q, None,
@@ -391,7 +393,7 @@ def train_parametric(formulation, demos: Sequence[Trajectory], task_parameters,
     pdmp = par.fit_parametric(formulation, demos, task_parameters, lds, n_basis,
                               intersection_height, forcing_fit, endpoints, max_covariance,
                               length_scale, noise)
-    info = dict(training or {}, optimization=record,
+    info = dict(training or {}, optimization=record, **{PEAKS_KEY: demonstration_peaks(demos)},
                 task_parameters=pdmp.task_parameters.tolist())
     return par.to_model(pdmp, info, **model_fields)
 
