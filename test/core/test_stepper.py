@@ -296,3 +296,106 @@ def test_the_tick_path_does_not_allocate(dmps):
     assert after - before < 2000
     # The only transient per tick is the bytes object handed to publish (~300 bytes).
     assert peak - before < 4000
+
+
+def test_the_tick_path_keeps_no_memory_across_a_chunk_boundary(dmps):
+    """A refill of the time-only rows reuses its buffers: nothing is kept, O(chunk) transient."""
+    import tracemalloc
+
+    from dmp_glde_ros.core.stepper import TABLE_CHUNK
+
+    dmp = dmps[Formulation.SCT]
+    stepper = OnlineStepper(dmp, 0.001, 0.05)
+    stepper.reset(dmp.start, dmp.goal)
+    for _ in range(TABLE_CHUNK - 100):
+        stepper.step()
+    tracemalloc.start()
+    before, _ = tracemalloc.get_traced_memory()
+    for _ in range(2 * TABLE_CHUNK):  # crosses two boundaries
+        stepper.step()
+    after, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert after - before < 2000
+    assert peak - before < 2_000_000
+
+
+def test_chunked_tables_equal_the_offline_rollout_past_several_chunks(dmps):
+    from dmp_glde_ros.core.stepper import TABLE_CHUNK
+
+    dmp = dmps[Formulation.SCT].with_tau(6.0)
+    dt = 0.001
+    times = dmp.time_grid(dt, 1.0)
+    assert times.size > 2 * TABLE_CHUNK
+    ref = dmp.rollout(times)
+    stepper = OnlineStepper(dmp, dt)
+    stepper.reset(dmp.start, dmp.goal)
+    y, yd, _ = _run(stepper, times.size)
+    np.testing.assert_allclose(y, ref.positions, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(yd, ref.velocities, rtol=0, atol=1e-11)
+
+
+def test_the_longest_allowed_tau_is_bounded_in_memory_and_time(dmps):
+    """tau at the plausibility bound, 1 kHz: reset, 10 000 steps, a decimated preview."""
+    import time
+    import tracemalloc
+
+    from dmp_glde_ros.core.plausibility import BOUNDS
+
+    dmp = dmps[Formulation.SCT].with_tau(BOUNDS['tau'].high)
+    stepper = OnlineStepper(dmp, 0.001, 0.05)
+    tracemalloc.start()
+    costs = {}
+    t0 = time.perf_counter()
+    stepper.reset(dmp.start, dmp.goal)
+    costs['reset'] = time.perf_counter() - t0
+    worst = 0.0
+    for _ in range(10_000):
+        t0 = time.perf_counter()
+        stepper.step()
+        worst = max(worst, time.perf_counter() - t0)
+    costs['step'] = worst
+    n_steps = int(2.0 * dmp.tau / 0.001)
+    t0 = time.perf_counter()
+    plan = stepper.plan(n_steps, every=n_steps // 1000)
+    costs['plan'] = time.perf_counter() - t0
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert peak < 4_000_000, peak
+    assert plan[0].size == 1000 and plan[0][-1] == pytest.approx(stepper.time + 2 * dmp.tau)
+    assert np.all(np.isfinite(plan[1]))
+    # Loose on purpose (a loaded machine): the work is a few ms; 15.8 s before the chunks.
+    assert max(costs.values()) < 1.0, costs
+
+
+@pytest.mark.parametrize('formulation', FORMULATIONS)
+def test_a_decimated_plan_follows_the_full_plan(dmps, formulation):
+    dmp = dmps[formulation]
+    stepper = OnlineStepper(dmp, 0.002, 0.05)
+    stepper.reset(dmp.start, dmp.goal)
+    for _ in range(30):
+        stepper.step()
+    stepper.set_goal(dmp.goal + 0.05)
+    full = stepper.plan(700)
+    every = 6
+    coarse = stepper.plan(700, every=every)
+    keep = np.r_[np.arange(every - 1, 700, every), 699]
+    np.testing.assert_allclose(coarse[0], full[0][keep], rtol=0, atol=1e-12)
+    span = np.ptp(full[1], axis=0).max()
+    np.testing.assert_allclose(coarse[1], full[1][keep], rtol=0, atol=1e-3 * span)
+    np.testing.assert_allclose(coarse[4], full[4][keep], rtol=0, atol=1e-9)
+    assert stepper.step_index == 30
+
+
+def test_plan_refuses_beyond_its_cap(dmps):
+    from dmp_glde_ros.core.stepper import MAX_PLAN_POINTS, MAX_PLAN_STEPS
+
+    dmp = dmps[Formulation.SCT]
+    stepper = OnlineStepper(dmp, 0.001)
+    stepper.reset(dmp.start, dmp.goal)
+    with pytest.raises(ValueError, match='every'):
+        stepper.plan(MAX_PLAN_POINTS + 1)
+    with pytest.raises(ValueError, match='n_steps'):
+        stepper.plan(MAX_PLAN_STEPS + 1, every=10 ** 6)
+    with pytest.raises(ValueError, match='every'):
+        stepper.plan(10, every=0)
+    assert stepper.plan(MAX_PLAN_POINTS * 3, every=3)[0].size == MAX_PLAN_POINTS
