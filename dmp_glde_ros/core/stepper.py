@@ -195,7 +195,8 @@ class OnlineStepper:
         f = (v[:, None] * dmp.forcing.evaluate(s) if dmp.forcing is not None
              else np.zeros((steps.size, self.n_dims)))
         e = (1.0 - p) * self._start if self._from_progress else 0.0 * p
-        const = (e[:, None, :] * e_rows + f[:, None, :] * f_rows).reshape(steps.size, 5 * self.n_dims)
+        const = e[:, None, :] * e_rows + f[:, None, :] * f_rows
+        const = const.reshape(steps.size, 5 * self.n_dims)
         return s, v, p, f, const
 
     def _fill(self, first: int) -> None:

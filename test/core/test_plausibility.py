@@ -29,8 +29,8 @@ import re
 from dmp_glde_ros.core import model_io, plausibility
 from dmp_glde_ros.core.forcing import ForcingTerm
 from dmp_glde_ros.core.formulations import Formulation
-from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 import numpy as np

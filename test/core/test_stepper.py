@@ -335,7 +335,7 @@ def test_chunked_tables_equal_the_offline_rollout_past_several_chunks(dmps):
 
 
 def test_the_longest_allowed_tau_is_bounded_in_memory_and_time(dmps):
-    """tau at the plausibility bound, 1 kHz: reset, 10 000 steps, a decimated preview."""
+    """At the largest tau the bounds allow, 1 kHz: reset, 10 000 steps, a decimated preview."""
     import time
     import tracemalloc
 
