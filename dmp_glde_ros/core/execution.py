@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import enum
-from typing import Dict, Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple
 
 from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np

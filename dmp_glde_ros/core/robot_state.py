@@ -116,7 +116,7 @@ class StateMonitor:
         return True
 
     def age(self, now_ns: int) -> float:
-        """Return the age (s) of the newest state: by its stamp, else by its receive time."""
+        """Return how old (s) the newest state is: by its stamp, else by its receive time."""
         reference = self.stamp_ns or self.receive_ns
         return (int(now_ns) - reference) * 1e-9
 

@@ -29,12 +29,12 @@ import time
 from typing import Any, Dict, Optional, Tuple
 
 from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.stamps)
-from dmp_glde_ros.core import model_io, parametric
+from dmp_glde_ros.core import model_io, parametric, plausibility
 from dmp_glde_ros.core.execution import Limits, SetpointLimits
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.robot_state import StateMonitor
 from dmp_glde_ros.core.rotations import OrientationFollower
-from dmp_glde_ros.core.stepper import OnlineStepper
+from dmp_glde_ros.core.stepper import MAX_PLAN_POINTS, OnlineStepper
 from dmp_glde_ros.core.tick_schedule import TickSchedule
 from dmp_glde_ros.core.validation import steps_for_duration
 from dmp_glde_ros.io import model_files
@@ -56,6 +56,10 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
+
+# Previews (and limit checks of long movements) keep at most this many points.
+PREVIEW_POINTS = 20_000
+
 
 def _file_signature(path: str) -> Tuple[int, int, int]:
     """(inode, size, mtime ns) of ``path``: a model rewritten in place changes it."""
@@ -201,6 +205,9 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
         return kind
 
     def _check_model(self, model: Model) -> None:
+        """Raise ValueError if ``model`` cannot be played here (kind) or is implausible."""
+        # Bounds are checked when the model is parsed; the movement it makes here.
+        plausibility.check_rollout(model.dmp, model.training.get(plausibility.PEAKS_KEY))
         kind = self._output_kind(model)
         if kind == 'pose' and model.dmp.n_dims != 3:
             raise ValueError(f'pose output needs a 3-D Cartesian model, this one has '
@@ -313,7 +320,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
             raise ValueError(f'refusing to start blind: {why} on {topic}; publish the robot '
                              'state (complete, stamped) or set start_without_state to start '
                              "from the model's start")
-        self.get_logger().warning(f'{why} on {topic}: starting from the model\'s start '
+        self.get_logger().warning(f"{why} on {topic}: starting from the model's start "
                                   '(start_without_state)')
         return (source.start.copy(), None,
                 f"the model's start (start_without_state: {why} on {topic})", False)
@@ -331,6 +338,9 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
                 self.rejected_task_parameters += 1
                 self._publish_status()
             raise
+        if source is not model.dmp:  # a DMP generated for a task parameter
+            plausibility.check_bounds(source)
+            plausibility.check_rollout(source, model.training.get(plausibility.PEAKS_KEY))
         n = model.dmp.n_dims
         limits = Limits.from_lists(cfg['position_min'], cfg['position_max'],
                                    cfg['velocity_max'], n, cfg['limit_action'])
@@ -349,6 +359,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
                                  f'the position limits: {problem}; move it inside or widen '
                                  'position_min/position_max')
         dmp = source.with_tau(source.tau * cfg['time_scale'])
+        plausibility.check_execution(dmp, self.period)
         stepper = OnlineStepper(dmp, self.period, cfg['goal_filter_time_constant'])
         stepper.reset(start, goal, velocity)
         orientation = None
@@ -366,9 +377,16 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
                                               stepper.filter_gain)
         run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
                'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
-        plan = stepper.plan(steps_for_duration(run['end'], self.period))
+        n_plan = steps_for_duration(run['end'], self.period)
+        if run['mode'] == 'trajectory' and n_plan > MAX_PLAN_POINTS:
+            raise ValueError(f'output_mode trajectory would send {n_plan} points (at most '
+                             f'{MAX_PLAN_POINTS}): use output_mode stream or a lower '
+                             'rate_hz')
+        # A long movement is previewed (and its limits checked) on a decimated plan.
+        every = 1 if run['mode'] == 'trajectory' else -(-n_plan // PREVIEW_POINTS)
+        plan = stepper.plan(n_plan, every)
         new_limits.reset(stepper.position, stepper.velocity)
-        problem = new_limits.check_plan(plan[1], plan[2], plan[3], self.period)[3]
+        problem = new_limits.check_plan(plan[1], plan[2], plan[3], self.period * every)[3]
         if problem and limits.action.value == 'stop':
             raise ValueError(f'the planned movement violates the limits: {problem}')
         if not (np.all(np.isfinite(plan[1])) and np.all(np.isfinite(plan[3]))):

@@ -122,7 +122,7 @@ for target in (start, goal + 0.01):  # a state, execute, a goal, ticks (called d
     msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, target)
     msg.pose.orientation.w = 1.0
     if target is start:
-        node._on_state(msg)
+        node._on_state(msg, None)
         reply = node._on_execute(Trigger.Request(), Trigger.Response())
         assert reply.success, reply.message
     else:
