@@ -24,7 +24,8 @@
 Model files: ``core.model_io``'s JSON written atomically and read back with validation.
 
 Files are written atomically (a temporary file in the same folder, then a rename), so a
-reader never sees half a model.
+reader never sees half a model, and get the permissions of any file the process creates
+(``0o666 & ~umask``, e.g. 0644 under the usual umask 022), not `tempfile`'s 0600.
 """
 from __future__ import annotations
 
@@ -33,7 +34,26 @@ import tempfile
 
 from dmp_glde_ros.core.model_io import dumps, loads, Model
 
-__all__ = ['load', 'save']
+__all__ = ['default_file_mode', 'load', 'save']
+
+
+def default_file_mode() -> int:
+    """
+    Return the mode ``open()`` gives a new file in this process: ``0o666 & ~umask``.
+
+    Read from ``/proc/self/status`` where the kernel reports it (Linux >= 4.7); elsewhere the
+    umask is set and restored at once, which is what Python offers.
+    """
+    try:
+        with open('/proc/self/status', encoding='ascii') as status:
+            for line in status:
+                if line.startswith('Umask:'):
+                    return 0o666 & ~int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
 
 
 def save(model: Model, path: str | os.PathLike) -> None:
@@ -57,6 +77,7 @@ def save(model: Model, path: str | os.PathLike) -> None:
         raise ValueError(f'cannot write model {path!r}: {exc.strerror}') from None
     try:
         with os.fdopen(fd, 'w', encoding='utf-8') as f:
+            os.fchmod(f.fileno(), default_file_mode())
             f.write(text)
             f.flush()
             os.fsync(f.fileno())

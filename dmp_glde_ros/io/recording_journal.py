@@ -97,6 +97,7 @@ class RecordingJournal:
         self._file: Optional[BinaryIO] = open(self.staging / _JOURNAL, 'ab')
         self._last_flush = time.monotonic()
         self.count = 0
+        self.saved = 0  # messages on the disk (survive a kill) as of the last flush
 
     def _write_meta(self) -> None:
         meta = {'bag': self.path.name, 'storage': self.storage,
@@ -128,16 +129,30 @@ class RecordingJournal:
         self._file.write(_RECORD.pack(index, int(timestamp_ns), len(data)))
         self._file.write(data)
         self.count += 1
-        now = time.monotonic()
-        if now - self._last_flush >= self.flush_interval:
+        if time.monotonic() - self._last_flush >= self.flush_interval:
             self.flush()
-            self._last_flush = now
 
     def flush(self) -> None:
         """Put everything written so far on the disk."""
         if self._file is not None:
             self._file.flush()
             os.fsync(self._file.fileno())
+            self.saved = self.count
+            self._last_flush = time.monotonic()
+
+    @property
+    def pending(self) -> int:
+        """Messages written since the last flush (lost if the process dies now)."""
+        return self.count - self.saved
+
+    def abandon(self) -> None:
+        """Stop recording but keep the journal for `recover_interrupted` (after an error)."""
+        if self._file is not None:
+            try:
+                self._file.close()
+            except OSError:
+                pass
+            self._file = None
 
     def close(self, keep: bool = True) -> Optional[Path]:
         """Write the bag (``keep``) or discard the recording; return the bag's path or None."""

@@ -315,14 +315,21 @@ def _check_model_folder(config: TrainingConfig) -> None:
         raise ValueError(f'model_path {config.model_path!r}: folder {folder!r} does not exist')
 
 
-def run(config: TrainingConfig, progress: Optional[Progress] = None) -> TrainingResult:
+def run(config: TrainingConfig, progress: Optional[Progress] = None,
+        on_saved: Optional[Callable[[TrainingResult], None]] = None) -> TrainingResult:
     """
-    Load the bags, train, write the model atomically and (optionally) the report PNG.
+    Load the bags, train, write the model atomically, then (optionally) the report PNG.
+
+    The order is the promise: the model file is replaced first, ``on_saved(result)`` runs
+    next (the trainer node publishes the model there), and only then the optional report is
+    drawn. A report that cannot be written (no matplotlib, disk full, a folder in the way)
+    is a note in ``result.notes`` (a ``warning: ...`` one for a write failure), never a
+    failed training.
 
     Raises
     ------
     ValueError
-        For any problem with the configuration, the bags or the output path.
+        For any problem with the configuration, the bags or the model path.
 
     """
     emit = progress or (lambda event: None)
@@ -332,7 +339,10 @@ def run(config: TrainingConfig, progress: Optional[Progress] = None) -> Training
     result = train(config, loaded.trajectories, loaded.space, loaded.sources, progress)
     save(result.model, config.model_path)
     result = replace(result, model_path=config.model_path)
+    if on_saved is not None:
+        on_saved(result)
     if config.report:
+        emit({'stage': 'report'})
         result = _write_report(result, config.model_path)
     emit({'stage': 'done', 'summary': result.summary()})
     return result
@@ -352,6 +362,11 @@ def _write_report(result: TrainingResult, model_path: str) -> TrainingResult:
         training_report(result.demos, result.baseline, result.model, path)
     except ImportError:
         return replace(result, notes=result.notes + ('no report: matplotlib is not installed',))
+    except Exception as exc:  # optional output: whatever went wrong, the model stands
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        return replace(result, notes=result.notes + (
+            f'warning: report {path} not written ({type(exc).__name__}: {reason}); the model '
+            'was saved and published',))
     return replace(result, report_path=path)
 
 

@@ -71,7 +71,7 @@ def _spin(node: ExecutorNode) -> None:
 
 def main(args=None) -> int:
     """Entry point of ``ros2 run dmp_glde_ros executor`` (console script ``executor``)."""
-    return run_node('executor', ExecutorNode, _spin, args)
+    return run_node('executor', ExecutorNode, _spin, args, SCHEMA)
 
 
 if __name__ == '__main__':

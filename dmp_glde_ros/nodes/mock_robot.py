@@ -295,7 +295,7 @@ def _spin(node: MockRobotNode) -> None:
 
 def main(args=None) -> int:
     """Entry point of ``ros2 run dmp_glde_ros mock_robot`` (console script ``mock_robot``)."""
-    return run_node('mock_robot', MockRobotNode, _spin, args)
+    return run_node('mock_robot', MockRobotNode, _spin, args, SCHEMA)
 
 
 if __name__ == '__main__':

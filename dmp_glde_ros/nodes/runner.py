@@ -25,11 +25,14 @@ The one way our nodes start and stop (the ros2/demos pattern, shared by every ex
 ``rclpy.init`` (a params file that is not valid YAML fails here), build the node, spin,
 leave quietly on Ctrl-C or an external shutdown, and always destroy the node and shut rclpy
 down. A configuration error (bad parameter value or type, unreadable file) is one FATAL log
-line and exit code 1, never a traceback.
+line and exit code 1, never a traceback. ``-h``/``--help`` before ``--ros-args`` prints the
+node's usage and parameters (from its schema) and exits 0 without starting ROS.
 """
 from __future__ import annotations
 
-from typing import Callable, List, Optional
+import os
+import sys
+from typing import Callable, List, Optional, Sequence, TextIO
 
 import rclpy
 from rclpy.exceptions import InvalidParameterValueException, ParameterException
@@ -38,6 +41,43 @@ from rclpy.node import Node
 
 CONFIG_ERRORS = (ValueError, ParameterException, InvalidParameterValueException)
 SPIN_SLICE_S = 0.5
+HELP_FLAGS = ('-h', '--help')
+README_URL = "dmp_glde_ros's README.md"
+
+
+def wants_help(args: Sequence[str]) -> bool:
+    """Return whether ``args`` (``sys.argv`` style) ask for help before any ``--ros-args``."""
+    for arg in list(args)[1:]:
+        if arg == '--ros-args':
+            return False
+        if arg in HELP_FLAGS:
+            return True
+    return False
+
+
+def usage(name: str, schema: Sequence = (), out: Optional[TextIO] = None) -> None:
+    """
+    Print how to start node ``name`` and its parameters (``ParamSpec``s) to ``out``.
+
+    One line per parameter: name, type, default, whether ``ros2 param set`` can change it
+    while the node runs, and the description; the README's section on the node has the
+    same table and the services and topics.
+    """
+    out = out or sys.stdout
+    print(f'usage: {name} [-h] [--ros-args [-p NAME:=VALUE]... [--params-file FILE]]\n'
+          f'       ros2 run dmp_glde_ros {name} [--ros-args ...]\n', file=out)
+    if schema:
+        print('parameters (runtime: can change with `ros2 param set` while the node runs):',
+              file=out)
+        width = max(len(spec.name) for spec in schema)
+        for spec in schema:
+            default = spec.default if spec.default != '' else "''"
+            runtime = 'start-up only' if spec.read_only else 'runtime'
+            print(f'  {spec.name:<{width}}  {spec.kind.name.lower()}, default {default}, '
+                  f'{runtime}: {spec.descriptor().description}', file=out)
+        print(file=out)
+    print(f'Services, topics, QoS and examples: see the {name} section of {README_URL}.',
+          file=out)
 
 
 def spin_until_shutdown(executor, context=None, slice_s: float = SPIN_SLICE_S) -> None:
@@ -64,9 +104,13 @@ def spin_until_shutdown(executor, context=None, slice_s: float = SPIN_SLICE_S) -
 
 
 def run_node(name: str, make_node: Callable[[], Node],
-             spin: Callable[[Node], None], args: Optional[List[str]] = None) -> int:
+             spin: Callable[[Node], None], args: Optional[List[str]] = None,
+             schema: Sequence = ()) -> int:
     """
     Run one node until shutdown; return the process exit code (0, or 1 on a config error).
+
+    With ``-h``/``--help`` (before ``--ros-args``) print `usage` and return 0 without
+    initializing rclpy.
 
     Parameters
     ----------
@@ -78,8 +122,17 @@ def run_node(name: str, make_node: Callable[[], Node],
         command-line arguments for ``rclpy.init`` (default: ``sys.argv``).
     spin
         spins the node until shutdown (chooses the executor)
+    schema
+        the node's ``ParamSpec``s, listed by ``--help``
 
     """
+    if wants_help(sys.argv if args is None else args):
+        try:
+            usage(name, schema)
+            sys.stdout.flush()
+        except BrokenPipeError:  # `trainer --help | head`: the reader has had enough
+            sys.stdout = open(os.devnull, 'w')
+        return 0
     logger = rclpy.logging.get_logger(name)
     try:
         rclpy.init(args=args)

@@ -41,18 +41,19 @@ import datetime
 import importlib
 import json
 import os
-import queue
+from pathlib import Path
 import sys
 import threading
 import time
 import traceback
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 from dmp_glde_ros.core import parametric
 from dmp_glde_ros.core.model_io import dumps, Model
 from dmp_glde_ros.io import training_job
-from dmp_glde_ros.io.bag_writer import BagRecorder
 from dmp_glde_ros.io.demos import load_bags
+from dmp_glde_ros.io.recording_journal import (FLUSH_INTERVAL_S, RecordingJournal,
+                                               recover_interrupted, staging_folder)
 from dmp_glde_ros.nodes import params
 from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
@@ -68,6 +69,12 @@ from std_srvs.srv import Trigger
 NODE_NAME = 'trainer'
 RECORDABLE_TYPES = ('sensor_msgs/msg/JointState', 'geometry_msgs/msg/PoseStamped',
                     'tf2_msgs/msg/TFMessage', 'trajectory_msgs/msg/JointTrajectory')
+# The recording's journal is flushed this often by a timer (besides every FLUSH_INTERVAL_S
+# at a write), so what arrived more than about a second before a kill -9 is on the disk.
+FLUSH_PERIOD_S = FLUSH_INTERVAL_S / 2
+# At shutdown, how long a running training gets to notice the cancellation (it does at its
+# next progress event: an optimizer update, a stage) before the node is destroyed anyway.
+SHUTDOWN_WAIT_S = 5.0
 
 
 @dataclass(frozen=True)
@@ -87,12 +94,19 @@ def _message_class(msgtype: str):
     return getattr(importlib.import_module(f'{package}.msg'), name)
 
 
+class TrainingCancelled(Exception):
+    """Raised from the progress callback when the node shuts down during a training."""
+
+
 class _Recording:
     """
-    One live recording: raw-CDR subscriptions feeding a `BagRecorder` on its own thread.
+    One live recording: raw-CDR subscriptions appending to a `RecordingJournal`.
 
-    sqlite3 connections may only be used by the thread that opened them, and the executor
-    runs callbacks on any of its threads, so one writer thread owns the bag.
+    The journal reaches the disk every `FLUSH_PERIOD_S` (a timer, so also after the last
+    message) and whenever `FLUSH_INTERVAL_S` has passed at a write, so a ``kill -9`` loses
+    at most the last second; `finish` turns it into the bag. The subscriptions, the timer
+    and the record services share one mutually exclusive callback group; the lock also
+    covers the node's shutdown, which runs outside the executor.
     """
 
     def __init__(self, node: 'TrainerNode', path: str, storage: str, topic: str,
@@ -101,60 +115,87 @@ class _Recording:
         topics = [(topic, msgtype)]
         if msgtype == 'tf2_msgs/msg/TFMessage':
             topics.append(('/tf_static', msgtype))
-        self._queue: queue.Queue = queue.Queue()
-        self._opened: queue.Queue = queue.Queue()
+        self._node = node
+        self._lock = threading.Lock()
         self._error: Optional[str] = None
-        self._thread = threading.Thread(target=self._write, args=(storage, topics),
-                                        name='trainer-recorder', daemon=True)
-        self._thread.start()
-        error = self._opened.get()
-        if error:
-            raise ValueError(error)
+        self._reported = -1
+        try:
+            self._journal = RecordingJournal(path, storage)
+            for name, kind in topics:
+                self._journal.add_topic(name, kind)
+        except (ValueError, OSError) as exc:
+            raise ValueError(f'cannot create bag {path!r}: {exc}') from None
         # Best effort matches reliable and best-effort publishers; a deep queue keeps a
-        # fast stream while the writer is busy.
+        # fast stream while a callback is busy.
         qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT,
                          history=HistoryPolicy.KEEP_LAST)
         self.subscriptions = [node.create_subscription(
-            _message_class(kind), name, self._enqueue(node, name),
+            _message_class(kind), name, self._on_message(name),
             LATCHED if name == '/tf_static' else qos, raw=True, callback_group=group)
             for name, kind in topics]
+        self.timer = node.create_timer(FLUSH_PERIOD_S, self._flush, callback_group=group)
 
-    def _enqueue(self, node: Node, topic: str):
+    def _on_message(self, topic: str):
         def on_message(raw: bytes) -> None:
-            self._queue.put((topic, node.get_clock().now().nanoseconds, raw))
-            if topic == self.topic:
-                self.count += 1
+            stamp = self._node.get_clock().now().nanoseconds
+            with self._lock:
+                if self._error is not None or self._journal is None:
+                    return
+                try:
+                    self._journal.write(topic, stamp, raw)
+                except (OSError, ValueError) as exc:  # disk full: stop, keep what is saved
+                    self._fail(exc)
+                    return
+                if topic == self.topic:
+                    self.count += 1
         return on_message
 
-    def _write(self, storage: str, topics) -> None:
-        try:
-            bag = BagRecorder(self.path, storage)
-            for name, kind in topics:
-                bag.add_topic(name, kind)
-        except (ValueError, OSError) as exc:
-            self._opened.put(f'cannot create bag {self.path!r}: {exc}')
-            return
-        self._opened.put('')
-        keep = False
-        try:
-            while True:
-                item = self._queue.get()
-                if not isinstance(item, tuple):
-                    keep = bool(item)
-                    break
-                bag.write(*item)
-        except Exception as exc:  # a write error ends the recording; record_stop reports it
-            self._error = f'writing {self.path!r} failed: {type(exc).__name__}: {exc}'
-        if keep and self._error is None:
-            bag.close()
-        else:
-            bag.abort()
+    def _fail(self, exc: Exception) -> None:
+        self._error = (f'writing the recording {self.path!r} failed ({type(exc).__name__}: '
+                       f'{exc}); what reached the disk stays in '
+                       f'{staging_folder(Path(self.path))} and is recovered at the next start')
+        self._journal.abandon()
+        self._node.get_logger().error(self._error)
 
-    def finish(self, keep: bool) -> Optional[str]:
-        """Close (``keep``) or discard the bag; returns the writer's error, if any."""
-        self._queue.put(keep)
-        self._thread.join()
-        return self._error
+    def _flush(self) -> None:
+        with self._lock:
+            if self._error is not None or self._journal is None:
+                return
+            try:
+                if self._journal.pending:
+                    self._journal.flush()
+            except OSError as exc:
+                self._fail(exc)
+                return
+            saved = self._journal.saved
+        if saved != self._reported:
+            self._reported = saved
+            self._node.publish_progress({'stage': 'recording', 'bag': self.path,
+                                         'messages': self.count, 'saved': saved})
+
+    def finish(self, keep: bool) -> Tuple[Optional[str], Optional[str]]:
+        """
+        Close into the bag (``keep``) or discard the recording.
+
+        Returns
+        -------
+        (bag path or None, error or None). After an error the journal is left for recovery.
+
+        """
+        with self._lock:
+            journal, self._journal = self._journal, None
+            if journal is None:
+                return None, self._error
+            if self._error is not None:
+                return None, self._error
+            try:
+                bag = journal.close(keep=keep)
+            except Exception as exc:  # the journal stays in its staging folder
+                journal.abandon()
+                return None, (f'closing the recording {self.path!r} failed '
+                              f'({type(exc).__name__}: {exc}); the journal stays in '
+                              f'{journal.staging} and is recovered at the next start')
+            return (None if bag is None else str(bag)), None
 
 
 class TrainerNode(Node):
@@ -178,7 +219,9 @@ class TrainerNode(Node):
         self._config_from_parameters()  # fail at start-up, not at the first request
         self._train_lock = threading.Lock()
         self._training_since = 0.0
+        self._stopping = threading.Event()
         self._recording: Optional[_Recording] = None
+        self._startup_notes = self._recover_recordings()
         train_group = ReentrantCallbackGroup()  # a second request must run, to be refused
         self._record_group = MutuallyExclusiveCallbackGroup()
         self._progress_pub = self.create_publisher(String, '~/progress', RELIABLE)
@@ -196,14 +239,43 @@ class TrainerNode(Node):
         values = params.read(self, SCHEMA)
         return training_job.TrainingConfig.from_mapping(values)
 
+    def _recover_recordings(self) -> List[str]:
+        """Turn what a killed recorder left in the record folder into bags; log each."""
+        try:
+            folder = self._record_folder()
+        except ValueError:
+            return []
+        notes = []
+        for recovery in recover_interrupted(folder):
+            text = recovery.describe()
+            if recovery.bag is None:
+                self.get_logger().warning(text)
+            else:
+                text += ' (not added to bag_paths: add it to train on it)'
+                self.get_logger().info(text)
+            notes.append(text)
+        return notes
+
+    def publish_progress(self, event: Dict[str, Any]) -> None:
+        """Publish one ``~/progress`` event (nothing once the node is shutting down)."""
+        if not self._stopping.is_set():
+            self._progress_pub.publish(String(data=json.dumps(event)))
+
+    def _publish_model(self, model: Model) -> None:
+        if self._stopping.is_set():
+            raise TrainingCancelled('the node is shutting down')
+        self._model_pub.publish(String(data=dumps(model)))
+
     def _publish_progress(self, event: Dict[str, Any]) -> None:
+        if self._stopping.is_set():
+            raise TrainingCancelled('the node is shutting down')
         if 'update' in event:
             # update i: cost of the search mean before update i (i = n_updates: final mean)
             self.get_logger().info(f'LDS update {event["update"]}/{event["n_updates"]}: '
                                    f'cost {event["cost"]:.6g}')
         elif event.get('stage') != 'done':
             self.get_logger().info(f'training: {event["stage"]}')
-        self._progress_pub.publish(String(data=json.dumps(event)))
+        self.publish_progress(event)
 
     def _on_train(self, request: Trigger.Request, response: Trigger.Response
                   ) -> Trigger.Response:
@@ -215,16 +287,25 @@ class TrainerNode(Node):
             self.get_logger().warning(response.message)
             return response
         self._training_since = time.monotonic()
+        notes, self._startup_notes = self._startup_notes, []
         try:
             config = self._config_from_parameters()
             if config.parametric is not None:
                 result = self._train_parametric(config)
+                self._publish_model(result.model)
             else:
-                result = training_job.run(config, self._publish_progress)
-            self._model_pub.publish(String(data=dumps(result.model)))
+                # Saved, then published, then the optional report (a warning if it fails).
+                result = training_job.run(config, self._publish_progress,
+                                          on_saved=lambda r: self._publish_model(r.model))
             response.success = True
             response.message = result.summary()
-            self.get_logger().info(response.message)
+            if any(n.startswith('warning:') for n in getattr(result, 'notes', ())):
+                self.get_logger().warning(response.message)
+            else:
+                self.get_logger().info(response.message)
+        except TrainingCancelled as exc:
+            response.success = False
+            response.message = f'training cancelled: {exc}'
         except ValueError as exc:
             response.success = False
             response.message = f'training failed: {exc}'
@@ -235,9 +316,10 @@ class TrainerNode(Node):
             self.get_logger().error(f'{response.message}\n{traceback.format_exc()}')
         finally:
             if not response.success:
-                self._progress_pub.publish(String(data=json.dumps(
-                    {'stage': 'failed', 'message': response.message})))
+                self.publish_progress({'stage': 'failed', 'message': response.message})
             self._train_lock.release()
+        if notes:
+            response.message += ''.join(f'; at start-up: {n}' for n in notes)
         return response
 
     def _train_parametric(self, config: training_job.TrainingConfig) -> TrainedParametric:
@@ -265,16 +347,20 @@ class TrainerNode(Node):
                                  '"topic" to the demonstration topic)')
             time.sleep(0.05)
 
-    def _new_bag_path(self) -> str:
+    def _record_folder(self) -> str:
         folder = self.get_parameter('record_dir').value or os.path.dirname(
             os.path.abspath(os.path.expanduser(self.get_parameter('model_path').value)))
         folder = os.path.expanduser(folder)
         if not os.path.isdir(folder):
             raise ValueError(f'record_dir {folder!r} does not exist')
+        return folder
+
+    def _new_bag_path(self) -> str:
+        folder = self._record_folder()
         stamp = datetime.datetime.now().strftime('%Y%m%d_%H%M%S')
         path = os.path.join(folder, f'demo_{stamp}')
         k = 1
-        while os.path.exists(path):
+        while os.path.exists(path) or staging_folder(Path(path)).exists():
             path = os.path.join(folder, f'demo_{stamp}_{k}')
             k += 1
         return path
@@ -309,9 +395,8 @@ class TrainerNode(Node):
         if recording is None:
             response.message = 'not recording: call ~/record_start first'
             return response
-        for sub in recording.subscriptions:
-            self.destroy_subscription(sub)
-        error = recording.finish(keep=recording.count > 0)
+        self._stop_callbacks(recording)
+        _, error = recording.finish(keep=recording.count > 0)
         if error or recording.count == 0:
             response.message = error or (f'no message arrived on {recording.topic}; '
                                          'nothing recorded')
@@ -335,10 +420,35 @@ class TrainerNode(Node):
         self.get_logger().info(response.message)
         return response
 
+    def _stop_callbacks(self, recording: _Recording) -> None:
+        for sub in recording.subscriptions:
+            self.destroy_subscription(sub)
+        self.destroy_timer(recording.timer)
+
     def destroy_node(self) -> None:
-        if self._recording is not None:
-            self._recording.finish(keep=False)
-            self._recording = None
+        """
+        Shut down cleanly: cancel a running training, close a recording into its bag.
+
+        A training stops at its next progress event (`TrainingCancelled`); the node waits
+        for it up to `SHUTDOWN_WAIT_S`. A recording in progress becomes its bag (not added
+        to ``bag_paths``); if that fails, its journal stays and the next start recovers it.
+        """
+        self._stopping.set()
+        if self._train_lock.acquire(timeout=SHUTDOWN_WAIT_S):
+            self._train_lock.release()
+        else:
+            self.get_logger().warning(f'a training still runs after {SHUTDOWN_WAIT_S} s of '
+                                      'shutdown; destroying the node anyway')
+        recording, self._recording = self._recording, None
+        if recording is not None:
+            self._stop_callbacks(recording)
+            bag, error = recording.finish(keep=recording.count > 0)
+            if error:
+                self.get_logger().error(error)
+            elif bag:
+                self.get_logger().info(f'shutting down: closed the recording of '
+                                       f'{recording.count} messages into {bag} (not added '
+                                       'to bag_paths)')
         super().destroy_node()
 
 
@@ -350,7 +460,7 @@ def _spin(node: Node) -> None:
 
 def main(args: Optional[List[str]] = None) -> int:
     """Entry point of the ``trainer`` executable; returns the exit code."""
-    return run_node(NODE_NAME, TrainerNode, _spin, args)
+    return run_node(NODE_NAME, TrainerNode, _spin, args, SCHEMA)
 
 
 if __name__ == '__main__':
