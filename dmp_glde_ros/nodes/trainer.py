@@ -220,6 +220,9 @@ class TrainerNode(Node):
         self._train_lock = threading.Lock()
         self._training_since = 0.0
         self._stopping = threading.Event()
+        # SIGINT/SIGTERM shut the context down at once, before destroy_node runs: stop
+        # publishing from a running training then, not when the node is destroyed.
+        self.context.on_shutdown(self._stopping.set)
         self._recording: Optional[_Recording] = None
         self._startup_notes = self._recover_recordings()
         train_group = ReentrantCallbackGroup()  # a second request must run, to be refused
@@ -256,18 +259,26 @@ class TrainerNode(Node):
             notes.append(text)
         return notes
 
+    def _shutting_down(self) -> bool:
+        return self._stopping.is_set() or not self.context.ok()
+
     def publish_progress(self, event: Dict[str, Any]) -> None:
         """Publish one ``~/progress`` event (nothing once the node is shutting down)."""
-        if not self._stopping.is_set():
+        if self._shutting_down():
+            return
+        try:
             self._progress_pub.publish(String(data=json.dumps(event)))
+        except Exception:  # the context went down between the check and the call
+            if not self._shutting_down():
+                raise
 
     def _publish_model(self, model: Model) -> None:
-        if self._stopping.is_set():
+        if self._shutting_down():
             raise TrainingCancelled('the node is shutting down')
         self._model_pub.publish(String(data=dumps(model)))
 
     def _publish_progress(self, event: Dict[str, Any]) -> None:
-        if self._stopping.is_set():
+        if self._shutting_down():
             raise TrainingCancelled('the node is shutting down')
         if 'update' in event:
             # update i: cost of the search mean before update i (i = n_updates: final mean)
@@ -289,6 +300,16 @@ class TrainerNode(Node):
         self._training_since = time.monotonic()
         notes, self._startup_notes = self._startup_notes, []
         try:
+            self._train(response)
+        finally:
+            self._train_lock.release()
+        if notes:
+            response.message += ''.join(f'; at start-up: {n}' for n in notes)
+        return response
+
+    def _train(self, response: Trigger.Response) -> None:
+        response.success = False
+        try:
             config = self._config_from_parameters()
             if config.parametric is not None:
                 result = self._train_parametric(config)
@@ -297,30 +318,27 @@ class TrainerNode(Node):
                 # Saved, then published, then the optional report (a warning if it fails).
                 result = training_job.run(config, self._publish_progress,
                                           on_saved=lambda r: self._publish_model(r.model))
+        except TrainingCancelled as exc:
+            response.message = f'training cancelled: {exc}'
+            return
+        except ValueError as exc:
+            response.message = f'training failed: {exc}'
+            self.get_logger().error(response.message)
+        except Exception as exc:  # a bug must not take the node down; say what happened
+            if self._shutting_down():  # e.g. a publish just after SIGINT: not a bug
+                response.message = 'training cancelled: the node is shutting down'
+                return
+            response.message = f'training failed unexpectedly: {type(exc).__name__}: {exc}'
+            self.get_logger().error(f'{response.message}\n{traceback.format_exc()}')
+        else:
             response.success = True
             response.message = result.summary()
             if any(n.startswith('warning:') for n in getattr(result, 'notes', ())):
                 self.get_logger().warning(response.message)
             else:
                 self.get_logger().info(response.message)
-        except TrainingCancelled as exc:
-            response.success = False
-            response.message = f'training cancelled: {exc}'
-        except ValueError as exc:
-            response.success = False
-            response.message = f'training failed: {exc}'
-            self.get_logger().error(response.message)
-        except Exception as exc:  # a bug must not take the node down; say what happened
-            response.success = False
-            response.message = f'training failed unexpectedly: {type(exc).__name__}: {exc}'
-            self.get_logger().error(f'{response.message}\n{traceback.format_exc()}')
-        finally:
-            if not response.success:
-                self.publish_progress({'stage': 'failed', 'message': response.message})
-            self._train_lock.release()
-        if notes:
-            response.message += ''.join(f'; at start-up: {n}' for n in notes)
-        return response
+            return
+        self.publish_progress({'stage': 'failed', 'message': response.message})
 
     def _train_parametric(self, config: training_job.TrainingConfig) -> TrainedParametric:
         """Parametric mode of ~/train: the same bags, one task parameter per demonstration."""
