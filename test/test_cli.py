@@ -93,3 +93,41 @@ def test_console_script_is_installed(tmp_path):
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert 'position RMSE' in result.stdout
+
+
+@pytest.mark.parametrize('argv', [
+    ['fit', str(DEMO), '--out', '/nonexistent/m.json'],
+    ['rollout', '{model}', '--out', '/nonexistent/x.txt'],
+    ['rollout', '{model}', '--out', '{tmp}'],
+    ['rollout', '{model}', '--out', '{model}/x.txt'],
+    ['fit-parametric', str(DEMO), str(DEMO), '--task-parameters', '1,2', '--out',
+     '/nonexistent/p.json'],
+    ['evaluate-parametric', '{model}', str(DEMO), '--task-parameter', '1', '--out',
+     '/nonexistent/g.txt'],
+    ['reproduce', 'fig3', '--plot', '/nonexistent/fig3.png'],
+])
+def test_unwritable_outputs_are_one_sentence_with_exit_code_2(tmp_path, capsys, argv):
+    model = tmp_path / 'model.json'
+    assert main(['fit', str(DEMO), '--out', str(model)]) == 0
+    capsys.readouterr()
+    argv = [a.format(model=model, tmp=tmp_path) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert err.startswith(f'dmp-glde {argv[0]}: error: ') and 'Traceback' not in err
+    assert argv[argv.index('--out' if '--out' in argv else '--plot') + 1] in err
+
+
+def test_a_write_error_after_the_checks_is_one_sentence(tmp_path, capsys, monkeypatch):
+    model = tmp_path / 'model.json'
+    assert main(['fit', str(DEMO), '--out', str(model)]) == 0
+    capsys.readouterr()
+
+    def disk_full(self, path):
+        raise OSError(28, 'No space left on device', str(path))
+
+    monkeypatch.setattr(Trajectory, 'save_text', disk_full)
+    out = tmp_path / 'r.txt'
+    assert main(['rollout', str(model), '--out', str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"dmp-glde rollout: error: cannot write '{out}': No space left on device"

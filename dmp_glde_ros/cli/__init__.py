@@ -25,17 +25,40 @@ The ``dmp-glde`` command: fit, roll out, evaluate and reproduce without a ROS gr
 Each subcommand lives in its own module of this package, which exposes
 ``register(subparsers)``; the parser calls ``args.run(args)``, which returns the exit code.
 Errors that come from the user's input are ``ValueError``s: they print as one sentence on
-stderr with exit code 2.
+stderr with exit code 2. So do output files that cannot be written (``--out``, ``--plot``):
+their folder is checked before any work starts, and an ``OSError`` while writing is caught.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from typing import List, Optional
 
 # Subcommand modules, in the order they appear in --help.
 _SUBCOMMANDS = ('fit_evaluate', 'segments', 'reproduce', 'parametric')
+# Options of the subcommands that name an output file.
+_OUTPUT_FILES = ('out', 'plot')
+
+
+def check_output_file(path: str, option: str) -> None:
+    """
+    Refuse an output file that cannot be created, before any work is done.
+
+    Raises
+    ------
+    ValueError
+        Naming ``option`` and ``path``, if its folder is missing or not a folder, or the path
+        is a folder.
+
+    """
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise ValueError(f'{option} {path!r} is a folder, not a file')
+    if not os.path.isdir(folder):
+        what = 'is not a folder' if os.path.exists(folder) else 'does not exist'
+        raise ValueError(f'cannot write {option} {path!r}: folder {folder!r} {what}')
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -54,9 +77,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        for name in _OUTPUT_FILES:
+            if getattr(args, name, None):
+                check_output_file(getattr(args, name), f'--{name}')
         return int(args.run(args) or 0)
     except ValueError as exc:
         print(f'dmp-glde {args.command}: error: {exc}', file=sys.stderr)
+        return 2
+    except OSError as exc:  # e.g. disk full or no permission while writing an output
+        where = f' {exc.filename!r}' if exc.filename else ''
+        print(f'dmp-glde {args.command}: error: cannot write{where}: '
+              f'{exc.strerror or exc}', file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

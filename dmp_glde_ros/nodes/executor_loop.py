@@ -117,6 +117,9 @@ class ExecutorNode(ExecutorOutputs, Node):
                                      qos.LATCHED)
         if cfg['model_path']:
             self._load_path(cfg['model_path'])
+        else:
+            self.get_logger().info('no model yet: set model_path or publish one on '
+                                   f'{cfg["model_topic"] or "model_topic (empty: none)"}')
         self._publish_status()
 
     # ---------------------------------------------------------------- models

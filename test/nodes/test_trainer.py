@@ -322,3 +322,37 @@ def test_training_works_without_matplotlib(tmp_path, monkeypatch):
     result = training_job.run(config)
     assert 'no report: matplotlib is not installed' in result.summary()
     assert (tmp_path / 'm.json').exists() and not (tmp_path / 'm.report.png').exists()
+
+
+def test_report_write_failure_is_a_warning_after_the_model_is_saved_and_published(
+        graph, tmp_path):
+    (tmp_path / 'model.json').write_text('{"the": "previous model"}')
+    # A non-empty folder where the report PNG should go: the rename onto it must fail.
+    blocker = tmp_path / 'model.report.png'
+    blocker.mkdir()
+    (blocker / 'keep').write_text('x')
+    graph.configure(report=True, optimize_lds=False, segments=[0])
+    reply = graph.call('train')
+    assert reply.success, reply.message
+    assert 'warning: report' in reply.message and str(blocker) in reply.message
+    assert 'IsADirectoryError' in reply.message
+    text = (tmp_path / 'model.json').read_text()
+    model = model_io.loads(text)  # the new model, not the previous file
+    assert model.training['segments'] == [0]
+    assert graph.latched_model() == text
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['model.json', 'model.report.png']
+
+
+def test_model_and_report_files_get_the_umask_permissions(graph, tmp_path):
+    import os
+
+    graph.configure(report=True, optimize_lds=False, segments=[0])
+    old = os.umask(0o027)
+    try:
+        reply = graph.call('train')
+    finally:
+        os.umask(old)
+    assert reply.success, reply.message
+    for name in ('model.json', 'model.report.png'):
+        mode = (tmp_path / name).stat().st_mode & 0o777
+        assert mode == 0o640, (name, oct(mode))
