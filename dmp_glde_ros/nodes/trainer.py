@@ -32,7 +32,10 @@ Topics: ``~/model`` (``std_msgs/String``, model JSON, latched), ``~/progress``
 
 The pipeline itself is ROS-free (`dmp_glde_ros.io.training_job`); this node converts
 parameters into a `TrainingConfig`, runs it off the executor's other callbacks and
-publishes the result.
+publishes the model as soon as it is saved, before the optional report. Recordings go
+through a `RecordingJournal` (a kill -9 loses at most the last second; the next start
+recovers them, see `TrainerNode.destroy_node` for a clean shutdown). The README's trainer
+section documents all of it.
 """
 from __future__ import annotations
 

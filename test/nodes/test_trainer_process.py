@@ -300,3 +300,19 @@ def test_help_prints_the_parameters_and_exits_without_ros(exe):
     assert result.stderr == ''  # no node started: nothing logged
     for spec in schema:
         assert f'  {spec.name} ' in result.stdout, spec.name
+
+
+def test_executor_says_at_start_up_that_it_has_no_model_yet(tmp_path):
+    exe = Path(sys.executable).with_name('executor')
+    proc = subprocess.Popen([str(exe)], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    lines: List[str] = []
+    reader = threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True)
+    reader.start()
+    try:
+        wait_for(lambda: any('no model yet' in line for line in lines), 30.0,
+                 'the no-model line')
+    finally:
+        proc.send_signal(signal.SIGINT)
+        code = proc.wait(timeout=15.0)
+    assert code == 0
