@@ -343,7 +343,7 @@ def run(config: TrainingConfig, progress: Optional[Progress] = None,
         on_saved(result)
     if config.report:
         emit({'stage': 'report'})
-        result = _write_report(result, config.model_path)
+        result = _write_report(result, config.model_path, on_saved is not None)
     emit({'stage': 'done', 'summary': result.summary()})
     return result
 
@@ -354,7 +354,8 @@ def report_path_for(model_path: str) -> str:
     return root + '.report.png'
 
 
-def _write_report(result: TrainingResult, model_path: str) -> TrainingResult:
+def _write_report(result: TrainingResult, model_path: str,
+                  published: bool = False) -> TrainingResult:
     from dmp_glde_ros.report import training_report
 
     path = report_path_for(model_path)
@@ -366,7 +367,7 @@ def _write_report(result: TrainingResult, model_path: str) -> TrainingResult:
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
         return replace(result, notes=result.notes + (
             f'warning: report {path} not written ({type(exc).__name__}: {reason}); the model '
-            'was saved and published',))
+            f'was saved{" and published" if published else ""}',))
     return replace(result, report_path=path)
 
 
