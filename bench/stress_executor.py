@@ -34,8 +34,9 @@ setpoint stream is one continuous path and every consecutive pair of setpoints i
 
 Reported per rate:
 
-- ``delivered``: setpoints received / control periods elapsed while executing;
-- ``largest_gap_ms``: the longest wait between two setpoints of a movement (as received here);
+- ``delivered``: the smallest share, over the movements, of control periods that got a tick
+  with a step (as the executor reports it in ``~/status``);
+- ``largest_gap_ms``: the longest gap between two ticks of a movement (the executor's own);
 - ``step_ratio_max``: the largest setpoint step relative to what the point's own timing
   allows, i.e. |y_k - y_{k-1}| / (the most the DMP itself moves in ``time_from_start`` of
   point k, from the offline rollout of both directions), per joint, the worst joint; the goal
@@ -138,7 +139,7 @@ def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
                              raw=True)
     node.create_subscription(
         String, '/executor/status', lambda m: statuses.append(json.loads(m.data)),
-        QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+        QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                    durability=DurabilityPolicy.TRANSIENT_LOCAL))
     state_pub = node.create_publisher(JointState, '/joint_states', qos_profile_sensor_data)
     goal_pub = node.create_publisher(JointState, '/executor/goal',
@@ -190,12 +191,13 @@ def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
                     break
                 time.sleep(0.02)
             time.sleep(0.1)  # the robot state settles at the last setpoint
+        ended = [st for st in statuses if st.get('state') not in ('executing', 'idle')
+                 and 'largest_gap_ms' in st]
         alive_future = execute.call_async(Trigger.Request())
         t0 = time.monotonic()
         while not alive_future.done() and time.monotonic() - t0 < 10.0:
             time.sleep(0.01)
         alive = proc.poll() is None and alive_future.done()
-        final_status = statuses[-1] if statuses else {}
     finally:
         for hog in hogs:
             hog.kill()
@@ -212,29 +214,34 @@ def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
     y = np.array([list(m.points[0].positions) for m in msgs])
     tfs = np.array([m.points[0].time_from_start.sec + 1e-9 * m.points[0].time_from_start.nanosec
                     for m in msgs])
-    t = np.array(receive_ns) * 1e-9
     non_finite = int((~np.isfinite(y)).any(axis=1).sum())
     steps = np.abs(np.diff(y, axis=0))
     m = np.clip(np.ceil(tfs[1:] / period - 1e-6).astype(int), 1, max_steps)
     ratio = steps / np.maximum(allowed[m - 1], floor)
     worst = int(np.argmax(ratio.max(axis=1))) if len(ratio) else 0
-    # Executing spans: consecutive setpoints closer than 0.3 s belong to one movement.
-    gaps = np.diff(t)
-    moving = gaps < 0.3
-    executing_s = float(gaps[moving].sum()) + movements * period
+    delivered = min((st.get('delivered', 1.0) for st in ended), default=1.0)
+    largest_gap = max((st.get('largest_gap_ms', 0.0) for st in ended), default=0.0)
     return {
         'rate_hz': rate_hz, 'duration_s': duration, 'hogs': n_hogs, 'movements': movements,
         'refused': refused[:5], 'setpoints': len(y),
-        'delivered': float(len(y) / max(executing_s / period, 1.0)),
-        'largest_gap_ms': float(gaps[moving].max() * 1e3) if moving.any() else 0.0,
+        'delivered': float(delivered), 'largest_gap_ms': float(largest_gap),
         'step_ratio_max': float(ratio.max()) if len(ratio) else 0.0,
         'worst_step': {'index': worst + 1, 'step': float(steps[worst].max()) if len(ratio)
                        else 0.0, 'time_from_start_s': float(tfs[worst + 1]) if len(ratio)
                        else 0.0},
         'non_finite': non_finite, 'alive': bool(alive),
-        'executor_status': {k: final_status.get(k) for k in
-                            ('late_ticks', 'delivered', 'tick_error_p99_us', 'largest_gap_ms',
-                             'stalls', 'state')},
+        # What the executor itself reported at the end of its movements (worst and sums).
+        'executor': {
+            'outcomes': sorted({st['state'] for st in ended}),
+            'stalls': int(sum(st.get('stalls', 0) for st in ended)),
+            'largest_gap_ms': max((st.get('largest_gap_ms', 0.0) for st in ended),
+                                  default=0.0),
+            'tick_error_p99_us_max': max((st.get('tick_error_p99_us', 0.0) for st in ended),
+                                         default=0.0),
+            'delivered_min': min((st.get('delivered', 1.0) for st in ended), default=1.0),
+            'slowed_s_total': float(sum(st.get('slowed_s', 0.0) for st in ended)),
+            'faults': max((st.get('faults', 0) for st in ended), default=0),
+        },
     }
 
 
@@ -261,8 +268,8 @@ def main(argv=None) -> int:
             print(f"{rate:6g} Hz: {result['movements']} movements, delivered "
                   f"{100 * result['delivered']:.2f} %, largest gap "
                   f"{result['largest_gap_ms']:.1f} ms, step ratio max "
-                  f"{result['step_ratio_max']:.2f}, non-finite {result['non_finite']}, "
-                  f"alive {result['alive']}", flush=True)
+                  f"{result['step_ratio_max']:.3f}, non-finite {result['non_finite']}, "
+                  f"alive {result['alive']}; executor: {result['executor']}", flush=True)
             (work / f'executor_{rate:g}.log').replace(
                 Path(args.out).with_name(f'stress_executor_{rate:g}Hz.log'))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
