@@ -43,11 +43,11 @@ import math
 import os
 import time
 
-from dmp_glde_ros.core._rotations_interim import multiply as _multiply
-from dmp_glde_ros.core.dmp import Formulation
+from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.orientation import angle_between, fit_orientation_dmp
 from dmp_glde_ros.core.orientation_stepper import OrientationStepper, PoseStepper
+from dmp_glde_ros.core.rotations import multiply as _multiply
 from dmp_glde_ros.core.stepper import OnlineStepper
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.experiments.twisting_demos import axis_angle, off_geodesic_deg

@@ -55,16 +55,18 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Optional
 
-# Quaternion helpers: replace by core.rotations at merge (see _rotations_interim).
-from dmp_glde_ros.core._rotations_interim import conjugate as _conjugate
-from dmp_glde_ros.core._rotations_interim import continuous as _continuous
-from dmp_glde_ros.core._rotations_interim import exp as _exp
-from dmp_glde_ros.core._rotations_interim import hemisphere as _hemisphere
-from dmp_glde_ros.core._rotations_interim import log as _log
-from dmp_glde_ros.core._rotations_interim import multiply as _multiply
-from dmp_glde_ros.core.dmp import Dmp, DmpState, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp, DmpState
 from dmp_glde_ros.core.forcing import DEFAULT_INTERSECTION, DEFAULT_N_BASIS
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import fit_dmp
+from dmp_glde_ros.core.rotations import angular_from_tangent, tangent_from_angular
+from dmp_glde_ros.core.rotations import conjugate as _conjugate
+from dmp_glde_ros.core.rotations import continuous as _continuous
+from dmp_glde_ros.core.rotations import from_rotation_vector as _exp
+from dmp_glde_ros.core.rotations import hemisphere as _hemisphere
+from dmp_glde_ros.core.rotations import multiply as _multiply
+from dmp_glde_ros.core.rotations import rotation_vector as _log
 from dmp_glde_ros.core.trajectory import check_times, finite_difference, Trajectory
 import numpy as np
 
@@ -74,72 +76,6 @@ __all__ = ['OrientationDmp', 'OrientationRollout', 'OrientationState',
 
 # Below this norm a quaternion has no direction.
 _MIN_NORM = 1e-9
-
-
-def _jacobian_coefficients(y: np.ndarray):
-    """
-    Return a, b, c, a'/theta, b'/theta (each (...,)) of the left Jacobian of SO(3).
-
-    J = I + a [y]x + b [y]x^2,  J^-1 = I - [y]x / 2 + c [y]x^2 (theta = |y|; series near 0).
-    """
-    t2 = np.sum(y * y, axis=-1)
-    t = np.sqrt(t2)
-    small = t < 0.1
-    ts = np.where(small, 1.0, t)
-    s, co = np.sin(ts), np.cos(ts)
-    a = np.where(small, 0.5 - t2 / 24.0 + t2 * t2 / 720.0 - t2 ** 3 / 40320.0,
-                 (1.0 - co) / ts ** 2)
-    b = np.where(small, 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0 - t2 ** 3 / 362880.0,
-                 (ts - s) / ts ** 3)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        c = np.where(small, 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0,
-                     1.0 / ts ** 2 - (1.0 + co) / (2.0 * ts * s))
-    da = np.where(small, -1.0 / 12.0 + t2 / 180.0 - t2 * t2 / 6720.0,
-                  (ts * s - 2.0 * (1.0 - co)) / ts ** 4)
-    db = np.where(small, -1.0 / 60.0 + t2 / 1260.0 - t2 * t2 / 60480.0,
-                  ((1.0 - co) * ts - 3.0 * (ts - s)) / ts ** 5)
-    return a, b, c, da, db
-
-
-def angular_from_tangent(y, yd, ydd=None):
-    """
-    Return the world-frame angular velocity and acceleration of q = exp(y) * g (g fixed).
-
-    Parameters
-    ----------
-    y, yd, ydd
-        (..., 3) tangent coordinates, their rate (1/s) and acceleration (1/s^2); ``ydd``
-        optional
-
-    Returns
-    -------
-    tuple
-        omega (..., 3) rad/s and, when ``ydd`` is given, domega/dt (..., 3) rad/s^2, else None.
-
-    """
-    y, yd = np.asarray(y, dtype=float), np.asarray(yd, dtype=float)
-    a, b, _, da, db = (x[..., None] for x in _jacobian_coefficients(y))
-    cross = np.cross(y, yd)
-    omega = yd + a * cross + b * np.cross(y, cross)
-    if ydd is None:
-        return omega, None
-    ydd = np.asarray(ydd, dtype=float)
-    cross2 = np.cross(y, ydd)
-    rate = np.sum(y * yd, axis=-1)[..., None]
-    domega = (ydd + a * cross2 + b * np.cross(y, cross2)
-              + da * rate * cross + db * rate * np.cross(y, cross) + b * np.cross(yd, cross))
-    return omega, domega
-
-
-def tangent_from_angular(y, omega) -> np.ndarray:
-    """Return yd = J(y)^-1 omega (..., 3): the tangent rate of a world angular velocity."""
-    y, omega = np.asarray(y, dtype=float), np.asarray(omega, dtype=float)
-    c = _jacobian_coefficients(y)[2][..., None]
-    cross = np.cross(y, omega)
-    return omega - 0.5 * cross + c * np.cross(y, cross)
-
-
-# ---------------------------------------------------------------------------------------
 
 
 def check_quaternions(name: str, q, n: Optional[int] = None) -> np.ndarray:

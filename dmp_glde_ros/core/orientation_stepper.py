@@ -44,17 +44,15 @@ from __future__ import annotations
 
 import math
 
-# Quaternion helpers: replace by core.rotations at merge (see _rotations_interim).
-from dmp_glde_ros.core._rotations_interim import conjugate as _conjugate
-from dmp_glde_ros.core._rotations_interim import exp as _exp
-from dmp_glde_ros.core._rotations_interim import hemisphere as _hemisphere
-from dmp_glde_ros.core._rotations_interim import log as _log
-from dmp_glde_ros.core._rotations_interim import multiply as _multiply
-from dmp_glde_ros.core._rotations_interim import slerp as _slerp
-from dmp_glde_ros.core.dmp import Formulation, gating, goal_progress, phase
 from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
-from dmp_glde_ros.core.orientation import angular_from_tangent, check_quaternions
-from dmp_glde_ros.core.orientation import OrientationDmp, tangent_from_angular
+from dmp_glde_ros.core.orientation import check_quaternions, OrientationDmp
+from dmp_glde_ros.core.rotations import angular_from_tangent, tangent_from_angular
+from dmp_glde_ros.core.rotations import conjugate as _conjugate
+from dmp_glde_ros.core.rotations import from_rotation_vector as _exp
+from dmp_glde_ros.core.rotations import hemisphere as _hemisphere
+from dmp_glde_ros.core.rotations import multiply as _multiply
+from dmp_glde_ros.core.rotations import rotation_vector as _log
+from dmp_glde_ros.core.rotations import slerp as _slerp
 from dmp_glde_ros.core.stepper import OnlineStepper
 import numpy as np
 
@@ -98,8 +96,11 @@ class OrientationStepper:
         self._alpha = (-math.expm1(-self.dt / goal_filter_time_constant)
                        if goal_filter_time_constant > 0.0 else 1.0)
         disc = discretize(tau, k, d, self.dt, Integrator.EXACT)
-        ch = (np.exp(-inner.lds.goal_rate * self.dt / tau)
-              if inner.formulation is Formulation.KUL else np.zeros(3))
+        spec = inner.formulation.spec
+        ch = np.broadcast_to(spec.goal_hat_decay(inner.lds, tau, self.dt), (3,)).astype(float)
+        # A delayed goal with dynamics of its own (KUL) is a state; otherwise it is the start
+        # share (1 - p) y0 of the progress table (SCT; IJS has p = 1).
+        self._goal_is_state = bool(np.any(ch > 0.0))
         # x = [y, z, u, g_hat, e] -> [y, z, u, g_hat, ydd]; e = SCT's start share of g_hat.
         eye, zero = np.eye(3), np.zeros((3, 3))
         ghat = np.hstack([zero, zero, zero, np.diag(ch), eye])
@@ -132,14 +133,15 @@ class OrientationStepper:
         f, tau = inner.formulation, inner.tau
         times = np.arange(n_points) * self.dt
         with np.errstate(over='ignore'):
-            s = phase(f, tau, times)
-            v = gating(f, tau, times)
-        p = goal_progress(f, inner.lds, tau, times)
+            s = f.spec.phase(tau, times)
+            v = f.spec.gating(tau, times)
+        p = np.asarray(f.spec.goal_progress(inner.lds, tau, times))
+        p = p[:, 0] if p.ndim == 2 else p
         force = (v[:, None] * inner.forcing.evaluate(s) if inner.forcing is not None
                  else np.zeros((n_points, 3)))
         self._force = force
         self._const_rows = list(np.tile(force, 5) * self._f_rows)
-        share = 1.0 - p if f is Formulation.SCT else np.zeros_like(p)
+        share = np.zeros_like(p) if self._goal_is_state else 1.0 - p
         self._share_rows = list(share)
         self._phase, self._gating, self._progress = s, v, p
         self._n_table = n_points
@@ -165,7 +167,7 @@ class OrientationStepper:
         inner = self.dmp.dmp
         y0 = _log(_multiply(q0, _conjugate(g)))
         z = inner.tau * tangent_from_angular(y0, omega)
-        ghat = self._share_rows[0] * y0 if inner.formulation is not Formulation.KUL else y0
+        ghat = y0 if self._goal_is_state else self._share_rows[0] * y0
         k, d = inner.lds.spring_constant, inner.lds.damping
         u = k * ghat + self._force[0]
         x = self._buffers[0]

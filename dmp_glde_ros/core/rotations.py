@@ -30,6 +30,10 @@ between them.
 
 The logarithm of a unit quaternion q = (sin(theta) n, cos(theta)) is the 3-vector theta n
 (theta in [0, pi], so |log q| is half the rotation angle); ``exp`` is its inverse.
+``rotation_vector`` (2 log q, the rotation angle times the axis) and ``from_rotation_vector``
+are the same maps in the units of angular velocity; ``angular_from_tangent`` and
+``tangent_from_angular`` are the left Jacobian of SO(3) and its inverse in these coordinates
+(what the orientation DMP needs to turn tangent rates into angular velocities).
 """
 from __future__ import annotations
 
@@ -38,8 +42,9 @@ from typing import Tuple
 from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np
 
-__all__ = ['IDENTITY', 'OrientationFollower', 'conjugate', 'continuous', 'exp', 'log',
-           'multiply', 'normalize', 'rotate', 'slerp']
+__all__ = ['IDENTITY', 'OrientationFollower', 'angular_from_tangent', 'conjugate', 'continuous',
+           'exp', 'from_rotation_vector', 'hemisphere', 'log', 'multiply', 'normalize',
+           'rotate', 'rotation_vector', 'slerp', 'tangent_from_angular']
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 IDENTITY.setflags(write=False)
@@ -51,6 +56,8 @@ _MIN_NORM = 1e-9
 _NLERP_DOT = 0.9995
 # Below this half angle exp and log use their series (sin(t)/t = 1 - t^2/6 to 1e-17).
 _SMALL_ANGLE = 1e-8
+# Below this cos(half angle) two orientations count as exactly 180 deg apart (tie-break).
+_TIE = 1e-12
 
 
 def normalize(q) -> np.ndarray:
@@ -144,13 +151,19 @@ def continuous(q) -> np.ndarray:
 
 
 def log(q) -> np.ndarray:
-    """Return the logarithm theta n (..., 3) of unit quaternions (..., 4), theta in [0, pi]."""
+    """
+    Return the logarithm theta n (..., 3) of unit quaternions (..., 4), theta in [0, pi].
+
+    Near q = -1 (a full turn) the axis is kept as far as the vector part still carries it;
+    exactly -1 gives the zero vector (no axis is left).
+    """
     q = np.asarray(q, dtype=float)
     vector = q[..., :3]
     sin_t = np.linalg.norm(vector, axis=-1)
     theta = np.arctan2(sin_t, q[..., 3])
-    small = sin_t < _SMALL_ANGLE
-    scale = np.where(small, 1.0, theta / np.where(small, 1.0, sin_t))
+    small = (sin_t < _SMALL_ANGLE) & (q[..., 3] >= 0.0)
+    safe = np.where(small | (sin_t == 0.0), 1.0, sin_t)
+    scale = np.where(small, 1.0, theta / safe)
     return vector * scale[..., None]
 
 
@@ -162,6 +175,95 @@ def exp(v) -> np.ndarray:
     sinc = np.where(small, 1.0 - theta * theta / 6.0,
                     np.sin(theta) / np.where(small, 1.0, theta))
     return np.concatenate([v * sinc[..., None], np.cos(theta)[..., None]], axis=-1)
+
+
+def rotation_vector(q) -> np.ndarray:
+    """Return the rotation vectors (..., 3), rad (angle times axis), of unit quaternions."""
+    return 2.0 * log(q)
+
+
+def from_rotation_vector(v) -> np.ndarray:
+    """Return the unit quaternions (..., 4) of rotation vectors v (..., 3), rad."""
+    return exp(0.5 * np.asarray(v, dtype=float))
+
+
+def hemisphere(reference, q) -> np.ndarray:
+    """
+    Return q or -q (4,), whichever makes reference * q^-1 the short way (w >= 0).
+
+    Exactly 180 deg apart (|w| <= 1e-12) the sign is the one whose rotation axis has its first
+    non-zero component positive: a fixed, deterministic choice.
+    """
+    q = np.asarray(q, dtype=float)
+    w = float(np.dot(reference, q))
+    if abs(w) <= _TIE:
+        vector = multiply(reference, conjugate(q))[:3]
+        nonzero = vector[np.abs(vector) > _TIE]
+        return -q if nonzero.size and nonzero[0] < 0.0 else q
+    return -q if w < 0.0 else q
+
+
+def _jacobian_coefficients(y: np.ndarray):
+    """
+    Return a, b, c, a'/theta, b'/theta (each (...,)) of the left Jacobian of SO(3) at y.
+
+    J = I + a [y]x + b [y]x^2,  J^-1 = I - [y]x / 2 + c [y]x^2 (theta = |y|; series near 0).
+    """
+    t2 = np.sum(y * y, axis=-1)
+    t = np.sqrt(t2)
+    small = t < 0.1
+    ts = np.where(small, 1.0, t)
+    s, co = np.sin(ts), np.cos(ts)
+    a = np.where(small, 0.5 - t2 / 24.0 + t2 * t2 / 720.0 - t2 ** 3 / 40320.0,
+                 (1.0 - co) / ts ** 2)
+    b = np.where(small, 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0 - t2 ** 3 / 362880.0,
+                 (ts - s) / ts ** 3)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        c = np.where(small, 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0,
+                     1.0 / ts ** 2 - (1.0 + co) / (2.0 * ts * s))
+    da = np.where(small, -1.0 / 12.0 + t2 / 180.0 - t2 * t2 / 6720.0,
+                  (ts * s - 2.0 * (1.0 - co)) / ts ** 4)
+    db = np.where(small, -1.0 / 60.0 + t2 / 1260.0 - t2 * t2 / 60480.0,
+                  ((1.0 - co) * ts - 3.0 * (ts - s)) / ts ** 5)
+    return a, b, c, da, db
+
+
+def angular_from_tangent(y, yd, ydd=None):
+    """
+    Return the world-frame angular velocity and acceleration of q = exp(y / 2) * g, g fixed.
+
+    Parameters
+    ----------
+    y, yd, ydd
+        (..., 3) rotation vectors (rad), their rate (rad/s) and acceleration (rad/s^2);
+        ``ydd`` optional
+
+    Returns
+    -------
+    tuple
+        omega (..., 3) rad/s and, when ``ydd`` is given, domega/dt (..., 3) rad/s^2, else None.
+
+    """
+    y, yd = np.asarray(y, dtype=float), np.asarray(yd, dtype=float)
+    a, b, _, da, db = (x[..., None] for x in _jacobian_coefficients(y))
+    cross = np.cross(y, yd)
+    omega = yd + a * cross + b * np.cross(y, cross)
+    if ydd is None:
+        return omega, None
+    ydd = np.asarray(ydd, dtype=float)
+    cross2 = np.cross(y, ydd)
+    rate = np.sum(y * yd, axis=-1)[..., None]
+    domega = (ydd + a * cross2 + b * np.cross(y, cross2)
+              + da * rate * cross + db * rate * np.cross(y, cross) + b * np.cross(yd, cross))
+    return omega, domega
+
+
+def tangent_from_angular(y, omega) -> np.ndarray:
+    """Return yd = J(y)^-1 omega (..., 3), rad/s: the tangent rate of a world angular velocity."""
+    y, omega = np.asarray(y, dtype=float), np.asarray(omega, dtype=float)
+    c = _jacobian_coefficients(y)[2][..., None]
+    cross = np.cross(y, omega)
+    return omega - 0.5 * cross + c * np.cross(y, cross)
 
 
 def slerp(q0, q1, fraction) -> np.ndarray:

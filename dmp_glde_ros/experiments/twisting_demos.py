@@ -34,8 +34,8 @@ from __future__ import annotations
 
 from typing import Dict, Tuple
 
-from dmp_glde_ros.core._rotations_interim import multiply, slerp
 from dmp_glde_ros.core.orientation import angle_between
+from dmp_glde_ros.core.rotations import from_rotation_vector, multiply, slerp
 import numpy as np
 
 __all__ = ['axis_angle', 'off_geodesic_deg', 'twisting_demos']
@@ -44,9 +44,7 @@ __all__ = ['axis_angle', 'off_geodesic_deg', 'twisting_demos']
 def axis_angle(axis, angle) -> np.ndarray:
     """Return quaternions (N, 4) for rotations of ``angle`` (N,) rad about a fixed axis (3,)."""
     axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    angle = np.asarray(angle, dtype=float)
-    return np.concatenate([np.sin(angle / 2.0)[..., None] * axis,
-                           np.cos(angle / 2.0)[..., None]], axis=-1)
+    return from_rotation_vector(np.asarray(angle, dtype=float)[..., None] * axis)
 
 
 def _min_jerk(s: np.ndarray) -> np.ndarray:

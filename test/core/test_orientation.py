@@ -22,18 +22,19 @@
 """Orientation DMP on unit quaternions (issue 12, phase 1): formulation, fit, step, goals."""
 import math
 
-from dmp_glde_ros.core._rotations_interim import conjugate as _conjugate
-from dmp_glde_ros.core._rotations_interim import exp as _exp
-from dmp_glde_ros.core._rotations_interim import log as _log
-from dmp_glde_ros.core._rotations_interim import multiply as _multiply
-from dmp_glde_ros.core._rotations_interim import slerp as _slerp
-from dmp_glde_ros.core.dmp import Dmp, Formulation, LdsParameters
+from dmp_glde_ros.core.dmp import Dmp
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import fit_dmp
-from dmp_glde_ros.core.orientation import angle_between, angular_from_tangent
-from dmp_glde_ros.core.orientation import fit_orientation_dmp, OrientationDmp
-from dmp_glde_ros.core.orientation import tangent_from_angular
+from dmp_glde_ros.core.orientation import angle_between, fit_orientation_dmp, OrientationDmp
 from dmp_glde_ros.core.orientation import tangent_trajectory
 from dmp_glde_ros.core.orientation_stepper import OrientationStepper, PoseStepper
+from dmp_glde_ros.core.rotations import angular_from_tangent, tangent_from_angular
+from dmp_glde_ros.core.rotations import conjugate as _conjugate
+from dmp_glde_ros.core.rotations import from_rotation_vector as _exp
+from dmp_glde_ros.core.rotations import multiply as _multiply
+from dmp_glde_ros.core.rotations import rotation_vector as _log
+from dmp_glde_ros.core.rotations import slerp as _slerp
 from dmp_glde_ros.core.stepper import OnlineStepper
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.experiments.twisting_demos import axis_angle, off_geodesic_deg
