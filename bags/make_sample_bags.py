@@ -23,7 +23,8 @@
 """
 Generate the sample bags in this directory (deterministic: same seed, same bytes of data).
 
-    python bags/make_sample_bags.py            # rewrites bags/joint_demos, bags/cartesian_demos
+    python bags/make_sample_bags.py            # rewrites bags/joint_demos, bags/cartesian_demos,
+                                               # bags/twisting_demo
 
 Movement model: human-like point-to-point reaches, each a minimum-jerk profile (bell-shaped
 speed), separated by rest; sensor noise on every sample; header stamps with clock jitter and
@@ -76,6 +77,15 @@ CART_RESTS = (1.0, 1.0, 1.2, 1.0)
 # flange -> tool0, published once on /tf_static: 10 cm along z, 45 deg about z.
 TOOL_OFFSET = np.array([0.0, 0.0, 0.10])
 TOOL_ROTATION = np.array([0.0, 0.0, np.sin(np.pi / 8), np.cos(np.pi / 8)])
+
+# One reach whose orientation leaves the start-goal geodesic by ~34 deg: tool yaw 0 -> 0.5 rad
+# (minimum jerk) with a 0.6 rad roll bump 16 s^2 (1 - s)^2 in between (issue 12's case).
+TWIST_WAYPOINTS = np.array([[0.40, 0.00, 0.30], [0.70, 0.10, 0.25]])
+TWIST_DURATIONS = (1.5,)
+TWIST_RESTS = (1.0, 1.0)
+TWIST_YAW = 0.5
+TWIST_ROLL = 0.6
+TWIST_ORIENTATION_NOISE = 1e-4  # rad, per axis
 
 
 def schedule(durations, rests) -> List[Dict[str, float]]:
@@ -218,9 +228,47 @@ def write_cartesian_bag(path, storage: str = 'mcap', seed: int = SEED) -> Path:
     return Path(path)
 
 
+def twisting_path(t: np.ndarray):
+    """Positions (N, 3) m and orientations (N, 4) of the twisting reach at times t (s)."""
+    p = min_jerk(t, TWIST_WAYPOINTS, TWIST_DURATIONS, TWIST_RESTS)
+    s = np.clip((t - TWIST_RESTS[0]) / TWIST_DURATIONS[0], 0.0, 1.0)
+    yaw = TWIST_YAW * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    roll = TWIST_ROLL * 16.0 * s**2 * (1.0 - s)**2
+    yaw_q = np.stack([np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2),
+                      np.cos(yaw / 2)], axis=1)
+    roll_q = np.stack([np.sin(roll / 2), np.zeros_like(roll), np.zeros_like(roll),
+                       np.cos(roll / 2)], axis=1)
+    down = np.array([1.0, 0.0, 0.0, 0.0])  # tool z axis pointing down
+    return p, quaternion_multiply(quaternion_multiply(yaw_q, roll_q), down)
+
+
+def write_twisting_bag(path, storage: str = 'sqlite3', seed: int = SEED) -> Path:
+    """Write the twisting reach as PoseStamped on /demo_pose (200 Hz), tool0 in base_link."""
+    rng = np.random.default_rng(seed + 2)
+    T = jazzy_typestore().types
+    duration = total_time(TWIST_DURATIONS, TWIST_RESTS)
+    with BagRecorder(path, storage) as bag:
+        bag.add_topic('/demo_pose', 'geometry_msgs/msg/PoseStamped')
+        t, stamps, receive = sample_times(rng, POSE_RATE_HZ, duration)
+        p, q = twisting_path(t)
+        p = p + rng.normal(0.0, 2e-4, p.shape)  # motion-capture noise, m
+        noise = rng.normal(0.0, TWIST_ORIENTATION_NOISE / 2.0, (t.size, 3))
+        noise_q = np.concatenate([noise, np.ones((t.size, 1))], axis=1)
+        q = quaternion_multiply(noise_q / np.linalg.norm(noise_q, axis=1, keepdims=True), q)
+        for i in range(t.size):
+            bag.write('/demo_pose', receive[i], T['geometry_msgs/msg/PoseStamped'](
+                header=_header(T, stamps[i], 'base_link'),
+                pose=T['geometry_msgs/msg/Pose'](
+                    position=T['geometry_msgs/msg/Point'](x=p[i, 0], y=p[i, 1], z=p[i, 2]),
+                    orientation=T['geometry_msgs/msg/Quaternion'](
+                        x=q[i, 0], y=q[i, 1], z=q[i, 2], w=q[i, 3]))))
+    return Path(path)
+
+
 def main() -> int:
     for name, writer, storage in (('joint_demos', write_joint_bag, 'sqlite3'),
-                                  ('cartesian_demos', write_cartesian_bag, 'mcap')):
+                                  ('cartesian_demos', write_cartesian_bag, 'mcap'),
+                                  ('twisting_demo', write_twisting_bag, 'sqlite3')):
         target = HERE / name
         if target.exists():
             shutil.rmtree(target)

@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from dmp_glde_ros.cli import orientation_output
 from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.formulations import Formulation
@@ -103,6 +104,7 @@ def run_fit(args: argparse.Namespace) -> int:
                   None if demo.orientations is None else demo.orientations[0],
                   None if demo.orientations is None else demo.orientations[-1],
                   training=training)
+    model = orientation_output.with_learned_orientation(model, demo, args.n_basis)
     model_files.save(model, args.out)
     report = evaluate(dmp, demo)
     extra = ''
@@ -111,7 +113,8 @@ def run_fit(args: argparse.Namespace) -> int:
                  f'{fit.cost_after:.4g}')
     print(f'wrote {args.out}: {formulation.value} {"decoupled" if args.decoupled else "coupled"}'
           f', {demo.n_dims} dims, tau {dmp.tau:.3f} s, position RMSE '
-          f'{report.position_rmse:.5f} {"rad" if model.space is Space.JOINT else "m"}{extra}')
+          f'{report.position_rmse:.5f} {"rad" if model.space is Space.JOINT else "m"}{extra}'
+          f'{orientation_output.fit_summary(model, demo)}')
     return 0
 
 
@@ -130,8 +133,8 @@ def run_rollout(args: argparse.Namespace) -> int:
         raise ValueError(f'--duration-factor must be >= 1, got {args.duration_factor!r}')
     times = dmp.time_grid(args.dt, args.duration_factor)
     traj = dmp.rollout(times, start=start, goal=goal, integrator=Integrator(args.integrator))
-    traj.save_text(args.out)
-    print(f'wrote {args.out}: {traj.n_samples} steps of {args.dt} s')
+    note = orientation_output.save_rollout(args.out, traj, model)
+    print(f'wrote {args.out}: {traj.n_samples} steps of {args.dt} s{note}')
     return 0
 
 
@@ -139,6 +142,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
     model = model_files.load(args.model)
     demo = _one_demo(args.demo, args)
     report = evaluate(model.dmp, demo, Integrator(args.integrator)).as_dict()
+    report.update(orientation_output.orientation_report(model, demo))
     report.update(_training_figures(model))
     if args.json:
         print(json.dumps(report))

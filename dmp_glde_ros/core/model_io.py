@@ -24,14 +24,18 @@ Model files: a trained DMP with its metadata, as versioned, human-readable JSON.
 
 The file is one JSON object::
 
-    {"format": "dmp_glde_ros/model", "version": 1,
+    {"format": "dmp_glde_ros/model", "version": 2,
      "formulation": "sct", "tau": 1.2, "start": [...], "goal": [...],
      "lds": {"spring_constant": [...], "damping": [...], "goal_rate": [...],
              "inflection_ratio": [...], "goal_shape": [...]},
      "forcing": {"centers": [...], "widths": [...], "weights": [[...], ...]} | null,
      "space": "joint" | "cartesian" | "generic", "names": [...], "frame_id": "...",
      "start_orientation": [x, y, z, w] | null, "goal_orientation": [x, y, z, w] | null,
+     "orientation_dmp": {...} | null,
      "parametric": {...} | null, "training": {...}}
+
+Version 2 added ``orientation_dmp``, the learned orientation of a Cartesian model
+(``dmp_glde_ros.core.orientation_model``); version-1 files still load, without it.
 
 Floats are written with ``repr`` precision, so a dumps/loads round trip is exact. Loading
 validates every field and names the first one that is wrong. Reading and writing files
@@ -49,12 +53,14 @@ from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.forcing import ForcingTerm, RbfBasis
 from dmp_glde_ros.core.formulations import Formulation, LDS_FIELDS
 from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.orientation_model import orientation_from_dict, orientation_to_dict
 from dmp_glde_ros.core.rotations import check_unit
 from dmp_glde_ros.core.validation import check_finite_array
 import numpy as np
 
 FORMAT = 'dmp_glde_ros/model'
-VERSION = 1
+VERSION = 2
+READABLE_VERSIONS = (1, 2)
 
 
 class Space(enum.Enum):
@@ -80,6 +86,8 @@ class Model:
     parametric : JSON-able description of a parametric model (task parameter -> weights),
         or None; see ``dmp_glde_ros.core.parametric.parametric_dmp``
     training : JSON-able record of how the model was trained (optimizer, costs, demos)
+    orientation : the learned orientation (an ``OrientationDmp`` from start_orientation to
+        goal_orientation), or None: the orientation is slerped by the progress (version 1)
 
     """
 
@@ -91,6 +99,7 @@ class Model:
     goal_orientation: Optional[np.ndarray] = None
     parametric: Optional[Dict[str, Any]] = None
     training: Dict[str, Any] = field(default_factory=dict)
+    orientation: Optional[Any] = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, 'space', Space(self.space))
@@ -128,6 +137,7 @@ def model_to_dict(model: Model) -> Dict[str, Any]:
         'space': model.space.value, 'names': list(model.names), 'frame_id': model.frame_id,
         'start_orientation': quat(model.start_orientation),
         'goal_orientation': quat(model.goal_orientation),
+        'orientation_dmp': orientation_to_dict(model.orientation),
         'parametric': model.parametric, 'training': model.training,
     }
 
@@ -162,9 +172,9 @@ def model_from_dict(data: Any) -> Model:
     if data.get('format') != FORMAT:
         raise ValueError(f'model field \'format\' must be {FORMAT!r}, got {data.get("format")!r}')
     version = data.get('version')
-    if version != VERSION:
+    if version not in READABLE_VERSIONS or isinstance(version, bool):
         raise ValueError(f'model version {version!r} is not supported (this code reads '
-                         f'version {VERSION})')
+                         f'versions {list(READABLE_VERSIONS)})')
     formulation = Formulation.parse(_field(data, 'formulation'))
     tau = _field(data, 'tau')
     if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not math.isfinite(tau) \
@@ -218,8 +228,11 @@ def model_from_dict(data: Any) -> Model:
         raise ValueError("model field 'training' must be an object")
     try:
         dmp = Dmp(formulation, float(tau), start, goal, lds, forcing)
+        orientation = orientation_from_dict(data.get('orientation_dmp'), formulation, float(tau),
+                                            orientations['start_orientation'],
+                                            orientations['goal_orientation'])
         return Model(dmp, space, tuple(names), frame_id, orientations['start_orientation'],
-                     orientations['goal_orientation'], parametric, training)
+                     orientations['goal_orientation'], parametric, training, orientation)
     except ValueError as exc:
         raise ValueError(f'model: {exc}') from None
 

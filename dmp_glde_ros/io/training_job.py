@@ -51,6 +51,8 @@ from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.orientation_model import has_orientations, orientation_errors_deg
+from dmp_glde_ros.core.orientation_model import train_orientation
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
 from dmp_glde_ros.io.model_files import save
@@ -305,8 +307,31 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
     baseline = Model(base_dmp, space, first.names, first.frame_id, start_q, goal_q, None,
                      dict(training, position_rmse=list(base_rmse), optimization={
                          'optimized': False}))
+    model, baseline = _with_orientation(config, demos, model, baseline)
     return TrainingResult(model, baseline, tuple(demos), rmse, cost_before, cost_after,
                           config.cost)
+
+
+def _with_orientation(config: TrainingConfig, demos: Sequence[Trajectory], model: Model,
+                      baseline: Model) -> Tuple[Model, Model]:
+    """
+    Add the learned orientation to pose models (PoseStamped, TF demonstrations).
+
+    Its one shared LDS set is the formulation's defaults, also when ``optimize_lds`` (measured
+    in the README, "Learned orientation": optimizing it with the trainer's cost made the
+    orientation worse on the sample bag); the training record gets ``orientation`` with the
+    per-demonstration ``orientation_rmse_deg`` / ``orientation_max_deg``.
+    """
+    if not has_orientations(demos):
+        return model, baseline
+    orientation, record = train_orientation(config.formulation, demos, None, config.n_basis)
+    errors = [orientation_errors_deg(orientation, d) for d in demos]
+    record = dict(record, orientation_rmse_deg=[float(np.sqrt(np.mean(e ** 2))) for e in errors],
+                  orientation_max_deg=[float(e.max()) for e in errors])
+    fields_ = {'orientation': orientation, 'start_orientation': orientation.start,
+               'goal_orientation': orientation.goal}
+    return (replace(model, training=dict(model.training, orientation=record), **fields_),
+            replace(baseline, **fields_))
 
 
 def _check_model_folder(config: TrainingConfig) -> None:
