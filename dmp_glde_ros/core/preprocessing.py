@@ -171,10 +171,13 @@ def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.nd
     data = np.hstack(cols)
 
     finite = np.isfinite(times) & np.all(np.isfinite(data), axis=1)
+    if orientations is not None:  # a zero quaternion is no orientation: unusable like NaN
+        finite &= np.linalg.norm(np.nan_to_num(orientations), axis=1) >= 1e-9
     n_non_finite = int(n_input - finite.sum())
     if n_non_finite and options.non_finite == 'reject':
         first = int(np.argmin(finite))
-        raise ValueError(f'{n_non_finite} of {n_input} samples contain NaN or inf '
+        raise ValueError(f'{n_non_finite} of {n_input} samples contain NaN or inf'
+                         f'{" or a zero quaternion" if orientations is not None else ""} '
                          f'(first at sample {first})')
     times, data = times[finite], data[finite]
 

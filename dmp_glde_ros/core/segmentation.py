@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
+from dmp_glde_ros.core.rotations import conjugate, multiply, rotation_vector
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
 import numpy as np
@@ -102,6 +103,30 @@ def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> floa
     return float(options.rest_fraction * speed.max())
 
 
+def _angular_speed(trajectory: Trajectory) -> np.ndarray:
+    """Return |omega| (N,) rad/s of the orientations (zeros without any)."""
+    q = trajectory.orientations
+    if q is None or q.shape[0] < 2:
+        return np.zeros(trajectory.n_samples)
+    rates = np.linalg.norm(rotation_vector(multiply(q[1:], conjugate(q[:-1]))), axis=1)
+    rates = rates / np.diff(trajectory.times)
+    return np.concatenate([rates[:1], 0.5 * (rates[1:] + rates[:-1]), rates[-1:]])
+
+
+def _relative_speed(trajectory: Trajectory, options: SegmentationOptions) -> np.ndarray:
+    """
+    Return the speed over the rest threshold (N,): moving above 1.
+
+    A pose moves when its position or its orientation does: the angular speed counts
+    relative to ``rest_fraction`` of its own peak (a rotation may start before the reach).
+    """
+    speed = np.linalg.norm(trajectory.velocities, axis=1) / rest_threshold(trajectory, options)
+    angular = _angular_speed(trajectory)
+    if angular.max() > 0.0:
+        speed = np.maximum(speed, angular / (options.rest_fraction * angular.max()))
+    return speed
+
+
 def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
                   ) -> List[Segment]:
     """
@@ -115,8 +140,8 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
     """
     t = trajectory.times
     n = t.size
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
-    threshold = rest_threshold(trajectory, options)
+    speed = _relative_speed(trajectory, options)
+    threshold = 1.0
     moving = speed > threshold
     # Hysteresis: once a movement is detected, its ends extend out to where the speed falls
     # to a quarter of the threshold, so trimming keeps the slow start and end of a reach.

@@ -30,8 +30,11 @@ from dmp_glde_ros.core.learning.fitting import fit_dmp
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import model_files
+from dmp_glde_ros.io.bag_writer import BagRecorder
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 from dmp_glde_ros.io.training_job import train_parametric
+from msg_adapters.typestore import jazzy_typestore
+import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = REPO / 'bags' / 'joint_demos'  # 3 reaches to 3 different goals, 7 joints
@@ -72,3 +75,38 @@ def joint_parametric_model(tmp_path: Path) -> str:
     q = par.resolve_task_parameters(demos, rule='goal_0')
     model = train_parametric('sct', demos, q, space=Space.JOINT, names=demos[0].names)
     return write_model(model, tmp_path / 'parametric.json')
+
+
+TWIST_BAG = REPO / 'bags' / 'twisting_demo'  # one reach, orientation 34 deg off the geodesic
+
+
+def write_pose_bag(path: Path, times, positions, quaternions, topic: str = '/demo_pose',
+                   frame_id: str = 'base_link', rest: float = 0.5) -> str:
+    """
+    Write a PoseStamped demonstration (times (N,) s, positions (N, 3), quaternions (N, 4)).
+
+    ``rest`` seconds of the first and last pose are added before and after, so that
+    segmentation finds the movement as it finds a recorded one.
+    """
+    times = np.asarray(times, dtype=float)
+    dt = float(times[1] - times[0])
+    n_rest = int(round(rest / dt))
+    index = np.concatenate([np.zeros(n_rest, int), np.arange(times.size),
+                            np.full(n_rest, times.size - 1)])
+    T = jazzy_typestore().types
+    t0 = 1_765_500_000 * 10**9
+    with BagRecorder(path, 'sqlite3') as bag:
+        bag.add_topic(topic, 'geometry_msgs/msg/PoseStamped')
+        for k, i in enumerate(index):
+            ns = t0 + int(round(k * dt * 1e9))
+            p, q = positions[i], quaternions[i]
+            bag.write(topic, ns, T['geometry_msgs/msg/PoseStamped'](
+                header=T['std_msgs/msg/Header'](
+                    stamp=T['builtin_interfaces/msg/Time'](sec=ns // 10**9,
+                                                           nanosec=ns % 10**9),
+                    frame_id=frame_id),
+                pose=T['geometry_msgs/msg/Pose'](
+                    position=T['geometry_msgs/msg/Point'](x=p[0], y=p[1], z=p[2]),
+                    orientation=T['geometry_msgs/msg/Quaternion'](x=q[0], y=q[1], z=q[2],
+                                                                  w=q[3]))))
+    return str(path)
