@@ -58,8 +58,8 @@ import numpy as np
 
 __all__ = ['fit_orientation_demos', 'has_orientations', 'orientation_errors_deg',
            'model_orientation_errors_deg', 'orientation_from_dict', 'orientation_to_dict',
-           'rollout_orientations', 'shared_lds',
-           'slerp_orientations', 'train_orientation']
+           'rollout_orientations', 'shared_lds', 'slerp_orientations', 'tangent_demonstration',
+           'train_orientation']
 
 # exp(y0) g may differ from q0 by this much (rad) in a valid file: float rounding only.
 _START_TOLERANCE = 1e-6
@@ -86,7 +86,16 @@ def shared_lds(lds: LdsParameters) -> LdsParameters:
     return LdsParameters(**out)
 
 
-def _tangent_demo(index: int, demo: Trajectory) -> Trajectory:
+def tangent_demonstration(index: int, demo: Trajectory) -> Trajectory:
+    """
+    Return demonstration ``index``'s orientations as y = log(q g^-1) from t = 0, (N, 3).
+
+    Raises
+    ------
+    ValueError
+        Naming the demonstration, if it has no orientations or a bad quaternion.
+
+    """
     if demo.orientations is None:
         raise ValueError(f'demonstration {index} has no orientations')
     quaternions = check_quaternions(f'demonstration {index} orientations', demo.orientations,
@@ -126,7 +135,7 @@ def fit_orientation_demos(formulation: Formulation, demos: Sequence[Trajectory],
     formulation = Formulation.parse(formulation)
     if not demos:
         raise ValueError('no demonstrations to fit')
-    tangents = [_tangent_demo(i, d) for i, d in enumerate(demos)]
+    tangents = [tangent_demonstration(i, d) for i, d in enumerate(demos)]
     lds = LdsParameters.defaults(formulation, 3) if lds is None else shared_lds(lds)
     forcing = (fit_forcing_term(formulation, lds, tangents, n_basis, intersection_height)
                if n_basis > 0 else None)
@@ -173,7 +182,7 @@ def train_orientation(formulation: Formulation, demos: Sequence[Trajectory],
     formulation = Formulation.parse(formulation)
     lds, record = None, {'optimized': False, 'coupled': True}
     if settings is not None:
-        tangents = [_tangent_demo(i, d) for i, d in enumerate(demos)]
+        tangents = [tangent_demonstration(i, d) for i, d in enumerate(demos)]
         fit = optimize_lds(formulation, tangents, replace(settings, decoupled=False))
         lds = fit.lds
         record = dict(fit.as_record(), optimized=True, coupled=True)
@@ -194,7 +203,7 @@ def orientation_errors_deg(orientation: OrientationDmp, demo: Trajectory) -> np.
         If the demonstration has no orientations or a bad quaternion.
 
     """
-    tangent = _tangent_demo(0, demo)
+    tangent = tangent_demonstration(0, demo)
     dmp = orientation.dmp.with_tau(demo.duration)
     out = dmp.rollout(tangent.times, start=tangent.positions[0], goal=np.zeros(3))
     goal = continuous(demo.orientations)[-1]

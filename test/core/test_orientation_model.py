@@ -150,3 +150,39 @@ def test_zero_or_nan_quaternion_in_a_recording_is_dropped_or_refused(bad):
     text = str(info.value)
     assert text == ('1 of 301 samples contain NaN or inf or a zero quaternion '
                     '(first at sample 100)')
+
+
+def _yawed_demos(yaws):
+    from dmp_glde_ros.core.rotations import multiply
+    from dmp_glde_ros.experiments.twisting_demos import axis_angle
+    t, p, q = DEMOS['yaw_roll']
+    s = (t / t[-1])[:, None]
+    out = []
+    for yaw in yaws:
+        extra = axis_angle([0, 0, 1], yaw * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)[:, 0])
+        out.append(replace(Trajectory.from_positions(t, p + s * [0.0, yaw * 0.1, 0.0]),
+                           orientations=multiply(extra, q)))
+    return out
+
+
+def test_parametric_model_regresses_the_orientation_too():
+    from dmp_glde_ros.core import parametric as par
+    yaws = [-0.3, 0.0, 0.3]
+    demos = _yawed_demos(yaws)
+    pdmp = par.fit_parametric('sct', demos, yaws, endpoints=par.Endpoints.REGRESSED,
+                              length_scale=0.3)
+    model = loads(dumps(par.to_model(pdmp, space=Space.CARTESIAN)))
+    for yaw, demo in zip(yaws, demos):
+        orientation = par.orientation_for_model(model, [yaw])
+        assert orientation_errors_deg(orientation, demo).max() < 1.0
+        np.testing.assert_allclose(angle_between(orientation.goal, demo.orientations[-1]), 0.0,
+                                   atol=1e-9)
+    # Between two demonstrations the goal lies between theirs (yaw about z).
+    middle = par.orientation_for_model(model, [0.15])
+    low, high = demos[1].orientations[-1], demos[2].orientations[-1]
+    a, b = angle_between(middle.goal, low), angle_between(middle.goal, high)
+    np.testing.assert_allclose(a + b, angle_between(low, high), rtol=1e-3)
+    assert 0.2 < a / (a + b) < 0.8
+    assert par.orientation_for_model(model) is model.orientation
+    with pytest.raises(ValueError, match='outside the demonstrated range'):
+        par.orientation_for_model(model, [0.9])

@@ -25,11 +25,14 @@ from dmp_glde_ros.core.parametric.gaussian_process import (as_task_parameters,
                                                            DEFAULT_MAX_COVARIANCE, GaussianProcess)
 from dmp_glde_ros.core.parametric.parametric_dmp import (central_task_parameter, dmp_for_model,
                                                          Endpoints, fit_parametric, ForcingFit,
-                                                         from_model, KIND, ParametricDmp, to_model)
+                                                         from_model, KIND,
+                                                         orientation_for_model, ParametricDmp,
+                                                         to_model)
 from dmp_glde_ros.core.parametric.task_parameters import (resolve_task_parameters, RULE_HELP,
                                                           task_parameter_from_rule)
 
 __all__ = ['DEFAULT_LENGTH_SCALE', 'DEFAULT_MAX_COVARIANCE', 'Endpoints', 'ForcingFit',
            'GaussianProcess', 'KIND', 'ParametricDmp', 'RULE_HELP',
            'as_task_parameters', 'central_task_parameter', 'dmp_for_model', 'fit_parametric',
-           'from_model', 'resolve_task_parameters', 'task_parameter_from_rule', 'to_model']
+           'from_model', 'orientation_for_model', 'resolve_task_parameters',
+           'task_parameter_from_rule', 'to_model']

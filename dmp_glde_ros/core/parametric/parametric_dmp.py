@@ -47,6 +47,8 @@ from dmp_glde_ros.core.learning.fitting import check_demonstration, default_basi
 from dmp_glde_ros.core.parametric.gaussian_process import as_task_parameters, GaussianProcess
 from dmp_glde_ros.core.parametric.gaussian_process import DEFAULT_LENGTH_SCALE
 from dmp_glde_ros.core.parametric.gaussian_process import DEFAULT_MAX_COVARIANCE
+from dmp_glde_ros.core.parametric.orientation import fit_parametric_orientation
+from dmp_glde_ros.core.parametric.orientation import ParametricOrientation
 from dmp_glde_ros.core.parametric.task_parameters import resolve_task_parameters, RULE_HELP
 from dmp_glde_ros.core.parametric.task_parameters import task_parameter_from_rule
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -55,7 +57,7 @@ import numpy as np
 
 __all__ = ['GaussianProcess', 'as_task_parameters', 'ForcingFit', 'Endpoints', 'ParametricDmp',
            'fit_parametric', 'task_parameter_from_rule', 'resolve_task_parameters', 'RULE_HELP',
-           'to_model', 'from_model', 'dmp_for_model']
+           'to_model', 'from_model', 'dmp_for_model', 'orientation_for_model']
 
 KIND = 'gp_parametric_dmp'
 # Relative slack on the demonstrated range, so a parameter computed from a training
@@ -96,6 +98,8 @@ class ParametricDmp:
     taus : (M,) each demonstration's duration, s
     endpoints : Endpoints, how start/goal/tau of a generated DMP are chosen
     max_covariance, length_scale, noise : GP settings (length in task-parameter units)
+    orientation : ParametricOrientation of pose demonstrations (GP to the orientation DMP's
+        weights, start and goal too), or None
 
     """
 
@@ -111,6 +115,7 @@ class ParametricDmp:
     max_covariance: float = DEFAULT_MAX_COVARIANCE
     length_scale: float = DEFAULT_LENGTH_SCALE
     noise: float = 0.0
+    orientation: Optional[ParametricOrientation] = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, 'formulation', Formulation.parse(self.formulation))
@@ -197,6 +202,23 @@ class ParametricDmp:
         return Dmp(self.formulation, float(tau), start, goal, self.lds,
                    ForcingTerm(self.basis, weights))
 
+    def orientation_for(self, task_parameter, allow_extrapolation: bool = False):
+        """
+        Return the OrientationDmp for ``task_parameter`` (None without orientations).
+
+        Its tau is that of `dmp_for` at the same parameter.
+
+        Raises
+        ------
+        ValueError
+            As `dmp_for`.
+
+        """
+        if self.orientation is None:
+            return None
+        q = self.check_task_parameter(task_parameter, allow_extrapolation)
+        return self.orientation.generate(self, q, self.dmp_for(q, allow_extrapolation).tau)
+
     # -------------------------------------------------------------- serialization
     def to_dict(self) -> Dict[str, Any]:
         """JSON-able dict (what Model.parametric holds); exact float round trip."""
@@ -209,7 +231,8 @@ class ParametricDmp:
                 'goals': self.goals.tolist(), 'taus': self.taus.tolist(),
                 'endpoints': self.endpoints.value,
                 'gp': {'max_covariance': self.max_covariance,
-                       'length_scale': self.length_scale, 'noise': self.noise}}
+                       'length_scale': self.length_scale, 'noise': self.noise},
+                'orientation': None if self.orientation is None else self.orientation.to_dict()}
 
     @classmethod
     def from_dict(cls, data: Any) -> 'ParametricDmp':
@@ -225,7 +248,8 @@ class ParametricDmp:
                        _get(data, 'task_parameters'), _get(data, 'weights'),
                        _get(data, 'starts'), _get(data, 'goals'), _get(data, 'taus'),
                        Endpoints(data.get('endpoints', 'mean')), float(gp['max_covariance']),
-                       float(gp['length_scale']), float(gp.get('noise', 0.0)))
+                       float(gp['length_scale']), float(gp.get('noise', 0.0)),
+                       ParametricOrientation.from_dict(data.get('orientation')))
         except (KeyError, TypeError, AttributeError) as exc:
             raise ValueError(f'parametric model is malformed: missing or bad {exc}') from None
         except ValueError as exc:
@@ -294,10 +318,14 @@ def fit_parametric(formulation: Formulation, demos: Sequence[Trajectory], task_p
             weights.append(fit_weights_on_quotient(basis, s, targets / v[:, None]))
         else:
             weights.append(fit_weights(basis, s, v, targets))
+    orientation = None
+    if all(d.orientations is not None for d in demos):
+        orientation = fit_parametric_orientation(formulation, demos, basis,
+                                                 Endpoints(endpoints) is Endpoints.REGRESSED)
     return ParametricDmp(formulation, lds, basis, q, np.stack(weights),
                          np.stack([d.start for d in demos]), np.stack([d.goal for d in demos]),
                          np.array([d.duration for d in demos]), endpoints, max_covariance,
-                         length_scale, noise)
+                         length_scale, noise, orientation)
 
 
 def central_task_parameter(pdmp: ParametricDmp) -> np.ndarray:
@@ -314,7 +342,13 @@ def to_model(pdmp: ParametricDmp, training: Optional[Dict[str, Any]] = None, **m
     ``pdmp`` (other Model fields, e.g. space and names, as keywords).
     """
     from dmp_glde_ros.core.model_io import Model
-    return Model(pdmp.dmp_for(central_task_parameter(pdmp)), parametric=pdmp.to_dict(),
+    center = central_task_parameter(pdmp)
+    orientation = pdmp.orientation_for(center)
+    if orientation is not None:
+        model_fields = dict(model_fields, orientation=orientation,
+                            start_orientation=orientation.start,
+                            goal_orientation=orientation.goal)
+    return Model(pdmp.dmp_for(center), parametric=pdmp.to_dict(),
                  training=dict(training or {}), **model_fields)
 
 
@@ -345,3 +379,23 @@ def dmp_for_model(model, task_parameter=None, allow_extrapolation: bool = False)
     if model.parametric is None:
         raise ValueError('a task parameter was given but the model is not parametric')
     return from_model(model).dmp_for(task_parameter, allow_extrapolation)
+
+
+def orientation_for_model(model, task_parameter=None, allow_extrapolation: bool = False):
+    """
+    Return the OrientationDmp a robot should play with `dmp_for_model`'s DMP (None: none).
+
+    A parametric model's orientation for a task parameter comes from its GPs; otherwise it is
+    the model's stored one (``model.orientation``; None for version-1 files).
+
+    Raises
+    ------
+    ValueError
+        As `dmp_for_model`.
+
+    """
+    if task_parameter is None or (np.size(task_parameter) == 0 and _is_numeric(task_parameter)):
+        return model.orientation
+    if model.parametric is None:
+        raise ValueError('a task parameter was given but the model is not parametric')
+    return from_model(model).orientation_for(task_parameter, allow_extrapolation)
