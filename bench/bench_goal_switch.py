@@ -27,6 +27,10 @@ t = 0.4 s the goal moves to (-0.5, 1.5) (below the start) or (4, -4) (far past t
 The jump is the largest change of acceleration (m/s^2) over the step at the switch, next to
 the largest change over any step without a switch, at the step dt.
 
+Orientation rows: the orientation DMP (default LDS, no forcing term, tau = 1 s) turns 60 deg
+about (1, 1, 0); at t = 0.4 s its goal moves by 30 deg about y, or to 170 deg from the start.
+Angular acceleration change per step, rad/s^2; final error in deg.
+
     python bench/bench_goal_switch.py [--dt 0.01] [--json bench/results/goal_switch.json]
 """
 from __future__ import annotations
@@ -38,6 +42,8 @@ import os
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.core.lds import LdsParameters
+from dmp_glde_ros.core.orientation import angle_between, OrientationDmp
+from dmp_glde_ros.core.rotations import from_rotation_vector, multiply
 import numpy as np
 
 START = np.array([0.0, 0.5])
@@ -65,6 +71,34 @@ def measure(formulation: Formulation, new_goal: np.ndarray, dt: float, switch_ti
     return jump_at_switch, max(jumps_without), final_error
 
 
+Q_START = np.array([0.0, 0.0, 0.0, 1.0])
+Q_GOAL = from_rotation_vector(np.radians(60.0) * np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0))
+Q_SWITCHES = {'orientation 30 deg': multiply(from_rotation_vector([0.0, np.radians(30.0), 0.0]),
+                                             Q_GOAL),
+              'orientation 170 deg': from_rotation_vector(np.radians(170.0)
+                                                          * np.array([0.0, 0.6, 0.8]))}
+
+
+def measure_orientation(formulation: Formulation, new_goal: np.ndarray, dt: float,
+                        switch_time=0.4):
+    inner = Dmp(formulation, 1.0, np.zeros(3), np.zeros(3), LdsParameters.defaults(formulation, 3))
+    dmp = OrientationDmp(inner, Q_START, Q_GOAL)
+    state = dmp.initial_state()
+    jumps_without, jump_at_switch = [], None
+    for _ in range(int(round(3.0 / dt))):
+        switching = jump_at_switch is None and state.time >= switch_time - 1e-12
+        goal = new_goal if (switching or jump_at_switch is not None) else Q_GOAL
+        before = state.angular_acceleration
+        state = dmp.step(state, dt, goal)
+        change = float(np.abs(state.angular_acceleration - before).max())
+        if switching:
+            jump_at_switch = change
+        else:
+            jumps_without.append(change)
+    final_error = float(np.degrees(angle_between(state.quaternion, new_goal)))
+    return jump_at_switch, max(jumps_without), final_error
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--dt', type=float, default=0.01)
@@ -82,6 +116,15 @@ def main() -> None:
                          'jump_at_switch': jump, 'largest_other_change': other,
                          'final_error': final})
             print(f'{formulation.value:<12}{name:<15}{jump:>12.2f}{other:>15.2f}{final:>13.2e}')
+    print('orientation: angular acceleration change per step, rad/s^2; final error, deg')
+    for formulation in Formulation:
+        for name, new_goal in Q_SWITCHES.items():
+            jump, other, final = measure_orientation(formulation, new_goal, args.dt)
+            rows.append({'formulation': formulation.value, 'switch': name, 'dt': args.dt,
+                         'jump_at_switch': jump, 'largest_other_change': other,
+                         'final_error': final})
+            print(f'{formulation.value:<12}{name:<22}{jump:>8.2f}{other:>12.2f}'
+                  f'{final:>13.2e}')
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, 'w', encoding='utf-8') as f:
         json.dump(rows, f, indent=1)

@@ -38,6 +38,7 @@ reaches of the sample bag ``bags/cartesian_demos`` (pure yaw, sign flips). The d
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 import json
 import math
 import os
@@ -59,16 +60,44 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def _bag_demos():
-    from dmp_glde_ros.io.training_job import load_demonstrations, TrainingConfig
+    """Return the sample bags' pose demonstrations, read and cleaned as the trainer does."""
+    from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 
-    path = os.path.join(HERE, '..', 'bags', 'cartesian_demos')
-    config = TrainingConfig(bag_paths=(path,), model_path='/tmp/unused.json',
-                            topic='/demo_pose')
     out = {}
-    for i, demo in enumerate(load_demonstrations(config).trajectories):
-        out[f'sample_bag_reach{i}'] = (demo.times - demo.times[0], demo.positions,
-                                       demo.orientations)
+    for bag, label in (('twisting_demo', 'twisting_demo_bag'),
+                       ('cartesian_demos', 'sample_bag_reach')):
+        path = os.path.join(HERE, '..', 'bags', bag)
+        demos = load_demonstrations(path, DemoOptions(topic='/demo_pose'))
+        for i, demo in enumerate(demos):
+            name = label if len(demos) == 1 else f'{label}{i}'
+            out[name] = (demo.times - demo.times[0], demo.positions, demo.orientations)
     return out
+
+
+def lds_choice_rows(demos):
+    """
+    Orientation error with the default shared LDS set vs one optimized as the trainer would.
+
+    The optimized set: PI^BB, coupled, on the tangent trajectory, the trainer's default cost
+    (forcing_targets, u = 1e4); the README's "Learned orientation" explains the choice.
+    """
+    from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings
+    from dmp_glde_ros.core.orientation_model import orientation_errors_deg, train_orientation
+
+    settings = OptimizationSettings(cost=Cost.FORCING_TARGETS, goal_weight=1e4)
+    rows = []
+    for name, (times, positions, quats) in demos.items():
+        demo = replace(Trajectory.from_positions(times, positions), orientations=quats)
+        for formulation in Formulation:
+            row = {'name': name, 'formulation': formulation.value}
+            for label, chosen in (('default', None), ('optimized', settings)):
+                model, _ = train_orientation(formulation, [demo], chosen, N_BASIS)
+                errors = orientation_errors_deg(model, demo)
+                row[label] = {'max_deg': float(errors.max()),
+                              'rmse_deg': float(np.sqrt(np.mean(errors ** 2))),
+                              'weights_std': float(np.std(model.dmp.forcing.weights))}
+            rows.append(row)
+    return rows
 
 
 def _errors(reproduced, demonstrated):
@@ -236,6 +265,13 @@ def main() -> None:
         print(f'{r["formulation"]:<12}{r["filter_time_constant"]:>9.2f}'
               f'{r["jump_at_switch"]:>11.2f}{r["largest_change_after_switch"]:>11.2f}'
               f'{r["largest_ordinary_change"]:>10.2f}{r["ratio"]:>7.2f}')
+    print('\norientation LDS: default shared set vs optimized (coupled, forcing_targets, '
+          'u = 1e4): max deg / weight std')
+    result['lds_choice'] = lds_choice_rows(demos)
+    for r in result['lds_choice']:
+        d, o = r['default'], r['optimized']
+        print(f'{r["name"]:<22}{r["formulation"]:<6}{d["max_deg"]:>8.3f} /{d["weights_std"]:>7.1f}'
+              f'{o["max_deg"]:>10.3f} /{o["weights_std"]:>7.1f}')
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, 'w', encoding='utf-8') as f:
         json.dump(result, f, indent=1)
