@@ -309,7 +309,16 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
                          'optimized': False}))
     model, baseline = _with_orientation(config, demos, model, baseline)
     return TrainingResult(model, baseline, tuple(demos), rmse, cost_before, cost_after,
-                          config.cost)
+                          config.cost, notes=_orientation_notes(model))
+
+
+def _orientation_notes(model: Model) -> Tuple[str, ...]:
+    """Return the reply's orientation note: 'orientation error RMSE ... max ... deg' (or none)."""
+    record = model.training.get('orientation')
+    if not record:
+        return ()
+    return (f'orientation error RMSE mean {np.mean(record["orientation_rmse_deg"]):.3g} max '
+            f'{np.max(record["orientation_max_deg"]):.3g} deg',)
 
 
 def _with_orientation(config: TrainingConfig, demos: Sequence[Trajectory], model: Model,
