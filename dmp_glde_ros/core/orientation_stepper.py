@@ -42,7 +42,9 @@ re-expresses the state at the filtered goal (numpy temporaries, freed at once).
 """
 from __future__ import annotations
 
+import copy
 import math
+from typing import Tuple
 
 from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
 from dmp_glde_ros.core.orientation import check_quaternions, OrientationDmp
@@ -56,7 +58,7 @@ from dmp_glde_ros.core.rotations import slerp as _slerp
 from dmp_glde_ros.core.stepper import OnlineStepper
 import numpy as np
 
-__all__ = ['OrientationStepper', 'PoseStepper']
+__all__ = ['LearnedOrientation', 'OrientationStepper', 'PoseStepper']
 
 # Filter transients below this fraction of the goal step are snapped to the goal.
 _FILTER_SNAP = 1e-13
@@ -363,3 +365,71 @@ class PoseStepper:
     def _write(self) -> None:
         self.pose[:3] = self.position.position
         self.pose[3:] = self.orientation.quaternion
+
+
+class LearnedOrientation:
+    """
+    The executor's orientation for a model with a learned orientation (model version 2).
+
+    It answers the calls of ``rotations.OrientationFollower`` (the version-1 slerp), so the
+    executor plays both alike: ``set_goal``, ``step`` once per tick, ``at`` for the
+    setpoint and ``plan`` for the preview. The learned orientation has its own phase, which
+    advances with the ticks, so the position's progress given to ``at`` and ``plan`` only
+    says how many ticks ahead to look.
+
+    Parameters
+    ----------
+    dmp
+        the orientation DMP (already at the executed tau)
+    dt
+        control period, s
+    goal_filter_time_constant
+        of each of the two slerp goal-filter stages, s (0: off)
+    start, goal
+        (4,) quaternions x y z w
+    angular_velocity
+        (3,) rad/s at the start (a restart keeps the current one); None: at rest
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is not 4 finite numbers of non-zero norm, or as `OrientationStepper`.
+
+    """
+
+    def __init__(self, dmp: OrientationDmp, dt: float, goal_filter_time_constant: float,
+                 start, goal, angular_velocity=None) -> None:
+        self.stepper = OrientationStepper(dmp, dt, goal_filter_time_constant)
+        self.stepper.reset(start, goal, angular_velocity)
+
+    @property
+    def goal(self) -> np.ndarray:
+        """Return the goal orientation last set (4,), unfiltered."""
+        return self.stepper.goal
+
+    @property
+    def angular_velocity(self) -> np.ndarray:
+        """Return the current angular velocity (3,), rad/s, world frame."""
+        return self.stepper.angular_velocity
+
+    def set_goal(self, goal) -> None:
+        """Move the goal orientation (4,); ValueError (nothing changed) if it is not one."""
+        self.stepper.set_goal(goal)
+
+    def step(self) -> None:
+        """Advance by one period."""
+        self.stepper.step()
+
+    def at(self, progress: float = 0.0) -> Tuple[float, float, float, float]:
+        """Return the current orientation as four floats (``progress`` is not needed)."""
+        q = self.stepper.quaternion
+        return float(q[0]), float(q[1]), float(q[2]), float(q[3])
+
+    def plan(self, progress) -> np.ndarray:
+        """Return the orientations (N, 4) of the next N = len(progress) ticks (a preview)."""
+        ahead = copy.deepcopy(self.stepper)
+        out = np.empty((len(progress), 4))
+        for row in out:
+            ahead.step()
+            row[:] = ahead.quaternion
+        return out

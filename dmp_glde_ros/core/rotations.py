@@ -336,3 +336,9 @@ class OrientationFollower:
     def at(self, progress: float) -> Tuple[float, float, float, float]:
         """Return the orientation at progress ``progress`` in [0, 1], as four floats."""
         return tuple(slerp(self.start, self._stages[1], min(max(progress, 0.0), 1.0)).tolist())
+
+    def plan(self, progress) -> np.ndarray:
+        """Return the orientations (N, 4) along a preview, at its progress values (N,)."""
+        fraction = np.clip(np.asarray(progress, dtype=float), 0.0, 1.0)
+        return slerp(np.broadcast_to(self.start, fraction.shape + (4,)), self._stages[1],
+                     fraction)

@@ -186,3 +186,25 @@ def test_parametric_model_regresses_the_orientation_too():
     assert par.orientation_for_model(model) is model.orientation
     with pytest.raises(ValueError, match='outside the demonstrated range'):
         par.orientation_for_model(model, [0.9])
+
+
+def test_learned_orientation_answers_the_followers_calls():
+    from dmp_glde_ros.core.orientation_stepper import LearnedOrientation, OrientationStepper
+    from dmp_glde_ros.core.rotations import OrientationFollower
+    model = _model()
+    orientation = model.orientation
+    learned = LearnedOrientation(orientation, 0.01, 0.05, orientation.start, orientation.goal)
+    reference = OrientationStepper(orientation, 0.01, 0.05)
+    reference.reset(orientation.start, orientation.goal)
+    preview = learned.plan(np.zeros(40))
+    for k in range(40):
+        learned.step()
+        reference.step()
+        assert learned.at(0.3) == tuple(reference.quaternion.tolist())
+        np.testing.assert_array_equal(preview[k], reference.quaternion)
+    with pytest.raises(ValueError, match='goal orientation'):
+        learned.set_goal([0.0, 0.0, 0.0, 0.0])
+    follower = OrientationFollower(orientation.start, orientation.goal)
+    progress = np.linspace(0.0, 1.0, 7)
+    np.testing.assert_allclose(follower.plan(progress),
+                               np.array([follower.at(p) for p in progress]), atol=1e-15)
