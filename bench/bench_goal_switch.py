@@ -51,24 +51,27 @@ GOAL = np.array([1.0, -0.3])
 SWITCHES = {'below-start': np.array([-0.5, 1.5]), 'far-past-goal': np.array([4.0, -4.0])}
 
 
-def measure(formulation: Formulation, new_goal: np.ndarray, dt: float, switch_time=0.4):
-    dmp = Dmp(formulation, 1.0, START, GOAL, LdsParameters.defaults(formulation, 2))
+def _switch(dmp, old_goal, new_goal, dt, acceleration, switch_time=0.4):
+    """Step ``dmp`` for 3 s, moving the goal at ``switch_time``; return (jump, other, state)."""
     state = dmp.initial_state()
     jumps_without, jump_at_switch = [], None
-    positions = [state.position]
     for _ in range(int(round(3.0 / dt))):
         switching = jump_at_switch is None and state.time >= switch_time - 1e-12
-        goal = new_goal if (switching or jump_at_switch is not None) else GOAL
-        before = state.acceleration
+        goal = new_goal if (switching or jump_at_switch is not None) else old_goal
+        before = acceleration(state)
         state = dmp.step(state, dt, goal)
-        change = float(np.abs(state.acceleration - before).max())
+        change = float(np.abs(acceleration(state) - before).max())
         if switching:
             jump_at_switch = change
         else:
             jumps_without.append(change)
-        positions.append(state.position)
-    final_error = float(np.abs(positions[-1] - new_goal).max())
-    return jump_at_switch, max(jumps_without), final_error
+    return jump_at_switch, max(jumps_without), state
+
+
+def measure(formulation: Formulation, new_goal: np.ndarray, dt: float):
+    dmp = Dmp(formulation, 1.0, START, GOAL, LdsParameters.defaults(formulation, 2))
+    jump, other, state = _switch(dmp, GOAL, new_goal, dt, lambda x: x.acceleration)
+    return jump, other, float(np.abs(state.position - new_goal).max())
 
 
 Q_START = np.array([0.0, 0.0, 0.0, 1.0])
@@ -79,24 +82,11 @@ Q_SWITCHES = {'orientation 30 deg': multiply(from_rotation_vector([0.0, np.radia
                                                           * np.array([0.0, 0.6, 0.8]))}
 
 
-def measure_orientation(formulation: Formulation, new_goal: np.ndarray, dt: float,
-                        switch_time=0.4):
+def measure_orientation(formulation: Formulation, new_goal: np.ndarray, dt: float):
     inner = Dmp(formulation, 1.0, np.zeros(3), np.zeros(3), LdsParameters.defaults(formulation, 3))
     dmp = OrientationDmp(inner, Q_START, Q_GOAL)
-    state = dmp.initial_state()
-    jumps_without, jump_at_switch = [], None
-    for _ in range(int(round(3.0 / dt))):
-        switching = jump_at_switch is None and state.time >= switch_time - 1e-12
-        goal = new_goal if (switching or jump_at_switch is not None) else Q_GOAL
-        before = state.angular_acceleration
-        state = dmp.step(state, dt, goal)
-        change = float(np.abs(state.angular_acceleration - before).max())
-        if switching:
-            jump_at_switch = change
-        else:
-            jumps_without.append(change)
-    final_error = float(np.degrees(angle_between(state.quaternion, new_goal)))
-    return jump_at_switch, max(jumps_without), final_error
+    jump, other, state = _switch(dmp, Q_GOAL, new_goal, dt, lambda x: x.angular_acceleration)
+    return jump, other, float(np.degrees(angle_between(state.quaternion, new_goal)))
 
 
 def main() -> None:

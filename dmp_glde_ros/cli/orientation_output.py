@@ -24,7 +24,6 @@
 from __future__ import annotations
 
 from dataclasses import replace
-import os
 
 from dmp_glde_ros.core.model_io import Model
 from dmp_glde_ros.core.orientation_model import model_orientation_errors_deg
@@ -75,21 +74,13 @@ def save_rollout(path: str, traj: Trajectory, model: Model) -> str:
     """
     Write the rollout as 1 + 3 D columns, plus qx qy qz qw for a model with orientations.
 
-    Returns a note for the command's output line ('' without orientations). Atomic, like
-    ``Trajectory.save_text``.
+    Returns a note for the command's output line ('' without orientations). Atomic
+    (``Trajectory.save_text``).
     """
     quaternions = rollout_orientations(model, traj.times)
     if quaternions is None:
         traj.save_text(path)
         return ''
-    data = np.column_stack([traj.times, traj.positions, traj.velocities, traj.accelerations,
-                            quaternions])
-    tmp = f'{path}.tmp{os.getpid()}'
-    try:
-        np.savetxt(tmp, data, fmt='%.9g')
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    traj.save_text(path, quaternions)
     kind = 'learned' if model.orientation is not None else 'slerp (version-1 model)'
     return f', with quaternions x y z w in the last 4 columns ({kind})'

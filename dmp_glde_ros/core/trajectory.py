@@ -180,11 +180,16 @@ class Trajectory:
         except ValueError as exc:
             raise ValueError(f'demonstration file {path!r}: {exc}') from None
 
-    def save_text(self, path: str | os.PathLike) -> None:
-        """Write the 1 + 3 D column text format (atomically: temporary file, then rename)."""
+    def save_text(self, path: str | os.PathLike, extra_columns=None) -> None:
+        """
+        Write the 1 + 3 D column text format (atomically: temporary file, then rename).
+
+        ``extra_columns`` (N, K), if given, are appended to each row (e.g. quaternions).
+        """
         path = os.fspath(path)
         data = np.column_stack([self.times, self.positions, self.velocities,
-                                self.accelerations])
+                                self.accelerations]
+                               + ([] if extra_columns is None else [extra_columns]))
         tmp = f'{path}.tmp{os.getpid()}'
         try:
             np.savetxt(tmp, data, fmt='%.9g')

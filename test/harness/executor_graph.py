@@ -187,6 +187,40 @@ class ExecutorGraph:
         return path
 
 
+def pose_msg(position, quaternion, frame: str = 'base_link') -> PoseStamped:
+    """Return a PoseStamped (a goal or a robot state) from a position (3,) and quaternion (4,)."""
+    msg = PoseStamped()
+    msg.header.frame_id = frame
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, position)
+    o = msg.pose.orientation
+    o.x, o.y, o.z, o.w = map(float, quaternion)
+    return msg
+
+
+def pose_arrays(setpoints) -> Tuple[np.ndarray, np.ndarray]:
+    """Return positions (N, 3) and quaternions (N, 4) x y z w of PoseStamped setpoints."""
+    p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in setpoints])
+    q = np.array([[m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z,
+                   m.pose.orientation.w] for m in setpoints])
+    return p, q
+
+
+def grid_indices(values: np.ndarray, reference: np.ndarray, atol: float = 1e-9) -> np.ndarray:
+    """
+    Return, for each setpoint (N, D), the index of the reference sample (M, D) it equals.
+
+    The executor's setpoints are samples of the offline rollout on its tick grid (late ticks
+    skip samples); this finds which, checking that each matches one to ``atol`` and that the
+    indices increase.
+    """
+    distance = np.linalg.norm(values[:, None, :] - reference[None], axis=2)
+    index = np.argmin(distance, axis=1)
+    worst = distance[np.arange(len(values)), index].max()
+    assert worst < atol, f'a setpoint is {worst:.3g} from every sample of the rollout'
+    assert np.all(np.diff(index) > 0), 'setpoints are not in the order of the rollout'
+    return index
+
+
 def bag_joint_states(path: Path, topic: str = '/joint_states') -> List[Tuple[int, JointState]]:
     """(receive time ns, rclpy JointState) of every message on ``topic``, in bag order."""
     from rosbags.rosbag2 import Reader

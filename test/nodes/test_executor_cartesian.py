@@ -27,7 +27,7 @@ import sys
 from dmp_glde_ros.core.rotations import slerp
 from geometry_msgs.msg import PoseStamped
 from harness.data import cartesian_demos, cartesian_model, write_model
-from harness.executor_graph import ExecutorGraph
+from harness.executor_graph import ExecutorGraph, pose_arrays, pose_msg
 from harness.ros import wait_for
 import numpy as np
 import pytest
@@ -40,24 +40,8 @@ def demo():
     return cartesian_demos()[0]
 
 
-def _pose(position, quaternion, frame):
-    msg = PoseStamped()
-    msg.header.frame_id = frame
-    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, position)
-    o = msg.pose.orientation
-    o.x, o.y, o.z, o.w = map(float, quaternion)
-    return msg
-
-
 def _angle(a, b):
     return 2.0 * np.arccos(min(1.0, abs(float(np.dot(a, b)))))
-
-
-def _arrays(setpoints):
-    p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in setpoints])
-    q = np.array([[m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z,
-                   m.pose.orientation.w] for m in setpoints])
-    return p, q
 
 
 def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
@@ -67,16 +51,16 @@ def test_pose_setpoints_follow_position_and_orientation_goals(demo, tmp_path):
         g.wait_subscribers(g.goal_pub)
         q_goal = np.array([0.0, 0.0, np.sin(0.4), np.cos(0.4)])
         goal = demo.goal + np.array([0.05, -0.05, 0.02])
-        g.goal_pub.publish(_pose(goal, q_goal, 'base_link'))
+        g.goal_pub.publish(pose_msg(goal, q_goal, 'base_link'))
         wait_for(lambda: g.node.goal is not None, 5.0, 'goal')
-        g.goal_pub.publish(_pose(goal + 1.0, q_goal, 'world'))       # wrong frame
-        g.goal_pub.publish(_pose([np.nan, 0, 0], q_goal, 'base_link'))  # NaN
-        g.goal_pub.publish(_pose(goal, [0, 0, 0, 0], 'base_link'))      # zero quaternion
+        g.goal_pub.publish(pose_msg(goal + 1.0, q_goal, 'world'))       # wrong frame
+        g.goal_pub.publish(pose_msg([np.nan, 0, 0], q_goal, 'base_link'))  # NaN
+        g.goal_pub.publish(pose_msg(goal, [0, 0, 0, 0], 'base_link'))      # zero quaternion
         wait_for(lambda: g.node.rejected_goals == 3, 5.0, 'three rejected goals')
         assert g.call('execute').success
         status = g.wait_state('finished', timeout=15.0)
         assert status['rejected_goals'] == 3
-        p, q = _arrays(g.setpoints)
+        p, q = pose_arrays(g.setpoints)
         assert all(m.header.frame_id == 'base_link' for m in g.setpoints)
         np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
         np.testing.assert_allclose(p[-1], goal, atol=2e-3)
@@ -173,7 +157,7 @@ def test_generic_3d_model_plays_as_poses(demo, tmp_path):
         status = g.wait_state('finished', timeout=15.0)
         assert status['output_kind'] == 'pose'
         g.wait_setpoints(status['ticks'] - status['early_ticks'])
-        p, q = _arrays(g.setpoints)
+        p, q = pose_arrays(g.setpoints)
         np.testing.assert_allclose(p[-1], demo.goal, atol=2e-3)
         np.testing.assert_allclose(q, np.tile([0.0, 0.0, 0.0, 1.0], (len(q), 1)))
     finally:

@@ -35,7 +35,7 @@ from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
 from geometry_msgs.msg import PoseStamped
 from harness.data import TWIST_BAG, write_pose_bag
-from harness.executor_graph import ExecutorGraph
+from harness.executor_graph import ExecutorGraph, grid_indices, pose_arrays, pose_msg
 from harness.ros import wait_for
 import numpy as np
 import pytest
@@ -49,22 +49,6 @@ def bags(tmp_path_factory):
     t, p, q = twisting_demos()['tilted_pitch_yaw']
     second = write_pose_bag(tmp_path_factory.mktemp('tilted') / 'tilted', t, p, q)
     return {'twisting_demo': str(TWIST_BAG), 'tilted_pitch_yaw': second}
-
-
-def _pose(position, quaternion, frame='base_link'):
-    msg = PoseStamped()
-    msg.header.frame_id = frame
-    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, position)
-    o = msg.pose.orientation
-    o.x, o.y, o.z, o.w = map(float, quaternion)
-    return msg
-
-
-def _arrays(setpoints):
-    p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in setpoints])
-    q = np.array([[m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z,
-                   m.pose.orientation.w] for m in setpoints])
-    return p, q
 
 
 def _train_and_execute(tmp_path, bag):
@@ -89,16 +73,12 @@ def test_trained_pose_model_plays_the_demonstrated_orientation(tmp_path, bags, n
     demo = load_demonstrations(bags[name], DemoOptions())[0]
     model = model_files.load(tmp_path / 'm.json')
     assert model.orientation is not None
-    p, q = _arrays(setpoints)
+    p, q = pose_arrays(setpoints)
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
     # Time-aligned: each setpoint is one sample of the model's rollout on the 100 Hz grid
     # (late ticks skip samples); the demonstration is on the same grid (dt 0.01 s).
     grid = model.dmp.time_grid(0.01, 2.0)
-    ref = model.dmp.rollout(grid).positions
-    distance = np.linalg.norm(p[:, None, :] - ref[None], axis=2)
-    index = np.argmin(distance, axis=1)
-    assert distance[np.arange(len(p)), index].max() < 1e-9
-    assert np.all(np.diff(index) > 0)
+    index = grid_indices(p, model.dmp.rollout(grid).positions)
     inside = index < demo.n_samples
     errors = np.degrees(angle_between(q[inside], demo.orientations[index[inside]]))
     final = np.degrees(angle_between(q[-1], demo.orientations[-1]))
@@ -128,16 +108,16 @@ def test_goal_pose_moves_the_orientation_and_bad_quaternions_are_refused(tmp_pat
         g.wait_subscribers(g.goal_pub)
         assert g.call('execute').success
         g.wait_state('executing')
-        g.goal_pub.publish(_pose(goal_p, [0.0, 0.0, 0.0, 0.0]))          # zero quaternion
-        g.goal_pub.publish(_pose(goal_p, [np.nan, 0.0, 0.0, 1.0]))       # NaN
+        g.goal_pub.publish(pose_msg(goal_p, [0.0, 0.0, 0.0, 0.0]))          # zero quaternion
+        g.goal_pub.publish(pose_msg(goal_p, [np.nan, 0.0, 0.0, 1.0]))       # NaN
         wait_for(lambda: g.node.rejected_goals == 2, 5.0, 'two rejected goals')
         assert g.node.state == 'executing'
-        g.goal_pub.publish(_pose(goal_p, goal_q))
+        g.goal_pub.publish(pose_msg(goal_p, goal_q))
         wait_for(lambda: g.node.goal is not None and np.allclose(g.node.goal, goal_p), 5.0,
                  'the good goal')
         status = g.wait_state('finished', timeout=20.0)
         g.wait_setpoints(status['ticks'] - status['early_ticks'])
-        p, q = _arrays(g.setpoints)
+        p, q = pose_arrays(g.setpoints)
     finally:
         g.close()
     assert status['rejected_goals'] == 2
