@@ -50,6 +50,7 @@ from dmp_glde_ros.core.learning.fitting import fit_forcing_term
 from dmp_glde_ros.core.learning.training import OptimizationSettings, optimize_lds
 from dmp_glde_ros.core.orientation import angle_between, check_quaternions, OrientationDmp
 from dmp_glde_ros.core.orientation import tangent_trajectory
+from dmp_glde_ros.core.plausibility import check_bounds
 from dmp_glde_ros.core.rotations import continuous, from_rotation_vector, hemisphere, multiply
 from dmp_glde_ros.core.rotations import slerp
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -332,6 +333,7 @@ def orientation_from_dict(data: Any, formulation: Formulation, tau: float,
         forcing = ForcingTerm(RbfBasis(centers, widths), weights)
     try:
         dmp = Dmp(formulation, tau, y0, np.zeros(3), LdsParameters(**values), forcing)
+        check_bounds(dmp)
         orientation = OrientationDmp(dmp, start, goal)
     except ValueError as exc:
         raise ValueError(f"{where}': {exc}") from None

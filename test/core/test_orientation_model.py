@@ -25,7 +25,8 @@ from dataclasses import replace
 import json
 
 from dmp_glde_ros.core.learning.fitting import fit_dmp
-from dmp_glde_ros.core.model_io import dumps, loads, Model, model_to_dict, Space
+from dmp_glde_ros.core.model_io import dumps, loads, Model, model_from_dict, model_to_dict
+from dmp_glde_ros.core.model_io import Space
 from dmp_glde_ros.core.orientation import angle_between
 from dmp_glde_ros.core.orientation_model import fit_orientation_demos
 from dmp_glde_ros.core.orientation_model import model_orientation_errors_deg
@@ -94,12 +95,13 @@ def test_version_1_file_loads_and_plays_the_slerp():
     (lambda o: o['lds'].update(spring_constant=[1.0, 2.0]), 'orientation_dmp.lds'),
     (lambda o: o['forcing'].update(weights=[[0.0]]), 'orientation_dmp.forcing.weights'),
     (lambda o: o.pop('forcing'), 'orientation_dmp.forcing'),
+    (lambda o: o['forcing'].update(weights=[[1e12] * 10] * 3), 'orientation_dmp'),
 ])
 def test_bad_orientation_fields_are_named(change, message):
     data = json.loads(dumps(_model()))
     change(data['orientation_dmp'])
     with pytest.raises(ValueError, match=message):
-        loads(json.dumps(data))
+        model_from_dict(data)
 
 
 def test_orientation_dmp_needs_the_end_orientations():
