@@ -44,21 +44,23 @@ from __future__ import annotations
 
 import copy
 import math
-from typing import Tuple
+from typing import Optional, Tuple
 
 from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
+from dmp_glde_ros.core.orientation import angle_between as _angle_between
 from dmp_glde_ros.core.orientation import check_quaternions, OrientationDmp
 from dmp_glde_ros.core.rotations import angular_from_tangent, tangent_from_angular
 from dmp_glde_ros.core.rotations import conjugate as _conjugate
 from dmp_glde_ros.core.rotations import from_rotation_vector as _exp
 from dmp_glde_ros.core.rotations import hemisphere as _hemisphere
+from dmp_glde_ros.core.rotations import IDENTITY, OrientationFollower
 from dmp_glde_ros.core.rotations import multiply as _multiply
 from dmp_glde_ros.core.rotations import rotation_vector as _log
 from dmp_glde_ros.core.rotations import slerp as _slerp
 from dmp_glde_ros.core.stepper import OnlineStepper
 import numpy as np
 
-__all__ = ['LearnedOrientation', 'OrientationStepper', 'PoseStepper']
+__all__ = ['LearnedOrientation', 'OrientationStepper', 'PoseStepper', 'executed_orientation']
 
 # Filter transients below this fraction of the goal step are snapped to the goal.
 _FILTER_SNAP = 1e-13
@@ -416,6 +418,12 @@ class LearnedOrientation:
         """Move the goal orientation (4,); ValueError (nothing changed) if it is not one."""
         self.stepper.set_goal(goal)
 
+    def remaining(self) -> float:
+        """Return the larger of the angle to the goal (rad) and the angular speed (rad/s)."""
+        s = self.stepper
+        angle = float(_angle_between(s.quaternion, s.goal))
+        return max(angle, float(np.linalg.norm(s.angular_velocity)))
+
     def step(self) -> None:
         """Advance by one period."""
         self.stepper.step()
@@ -425,11 +433,59 @@ class LearnedOrientation:
         q = self.stepper.quaternion
         return float(q[0]), float(q[1]), float(q[2]), float(q[3])
 
-    def plan(self, progress) -> np.ndarray:
-        """Return the orientations (N, 4) of the next N = len(progress) ticks (a preview)."""
+    def plan(self, progress, times) -> np.ndarray:
+        """
+        Return the orientations (N, 4) at a preview's ``times`` (N,), s since the start.
+
+        ``times`` are the position plan's (whole periods ahead of the current tick, possibly
+        decimated); ``progress`` is not needed. The stepper itself does not move.
+        """
         ahead = copy.deepcopy(self.stepper)
-        out = np.empty((len(progress), 4))
-        for row in out:
-            ahead.step()
+        out = np.empty((len(times), 4))
+        for row, t in zip(out, times):
+            while ahead.time < t - 0.5 * ahead.dt:
+                ahead.step()
             row[:] = ahead.quaternion
         return out
+
+
+def executed_orientation(learned: Optional[OrientationDmp], tau: float, dt: float,
+                         goal_filter_time_constant: float, filter_gain: float, start, goal,
+                         previous=None):
+    """
+    Return what the executor plays as orientation: the learned one, or the version-1 slerp.
+
+    Parameters
+    ----------
+    learned
+        the model's orientation DMP, or None (a version-1 model: ``OrientationFollower``)
+    tau
+        the executed duration (time scale applied), s
+    dt
+        control period, s
+    goal_filter_time_constant, filter_gain
+        the goal filter: time constant per stage (learned) and per-step gain (slerp), as the
+        position's
+    start, goal
+        (4,) quaternions; None: the learned orientation's own (version 1: identity)
+    previous
+        the orientation played so far (a restart keeps its angular velocity), or None
+
+    Returns
+    -------
+    LearnedOrientation or OrientationFollower
+        Both answer ``set_goal``, ``step``, ``at``, ``plan`` and ``remaining``.
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is not 4 finite numbers of non-zero norm.
+
+    """
+    if learned is None:
+        q0 = IDENTITY if start is None else start
+        return OrientationFollower(q0, q0 if goal is None else goal, filter_gain)
+    omega = getattr(previous, 'angular_velocity', None)
+    return LearnedOrientation(learned.with_tau(tau), dt, goal_filter_time_constant,
+                              learned.start if start is None else start,
+                              learned.goal if goal is None else goal, omega)

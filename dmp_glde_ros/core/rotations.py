@@ -37,6 +37,7 @@ are the same maps in the units of angular velocity; ``angular_from_tangent`` and
 """
 from __future__ import annotations
 
+import math
 from typing import Tuple
 
 from dmp_glde_ros.core.validation import check_finite_array
@@ -337,7 +338,12 @@ class OrientationFollower:
         """Return the orientation at progress ``progress`` in [0, 1], as four floats."""
         return tuple(slerp(self.start, self._stages[1], min(max(progress, 0.0), 1.0)).tolist())
 
-    def plan(self, progress) -> np.ndarray:
+    def remaining(self) -> float:
+        """Return the angle (rad) the goal filter still has to go to the goal."""
+        dot = abs(float(np.dot(self._stages[1], self.goal)))
+        return 2.0 * math.acos(min(dot, 1.0))
+
+    def plan(self, progress, times=None) -> np.ndarray:
         """Return the orientations (N, 4) along a preview, at its progress values (N,)."""
         fraction = np.clip(np.asarray(progress, dtype=float), 0.0, 1.0)
         return slerp(np.broadcast_to(self.start, fraction.shape + (4,)), self._stages[1],

@@ -32,8 +32,8 @@ from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.s
 from dmp_glde_ros.core import model_io, parametric, plausibility
 from dmp_glde_ros.core.execution import Limits, SetpointLimits
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.orientation_stepper import executed_orientation
 from dmp_glde_ros.core.robot_state import StateMonitor
-from dmp_glde_ros.core.rotations import OrientationFollower
 from dmp_glde_ros.core.stepper import MAX_PLAN_POINTS, OnlineStepper
 from dmp_glde_ros.core.tick_schedule import TickSchedule
 from dmp_glde_ros.core.validation import steps_for_duration
@@ -67,6 +67,16 @@ def _file_signature(path: str) -> Tuple[int, int, int]:
     return st.st_ino, st.st_size, st.st_mtime_ns
 
 
+def _orientation_note(model: Model, kind: str) -> str:
+    """Say in the install log how a pose model's orientation is played."""
+    if kind != 'pose':
+        return ''
+    if model.orientation is not None:
+        return ', learned orientation'
+    return (', no learned orientation (a version-1 model file): the orientation is slerped '
+            'from start to goal by the delayed-goal progress')
+
+
 class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
     """
     Plays DMP models; see the module docstring of ``executor.py`` for the interface.
@@ -95,7 +105,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
         self.fault_reason = ''
         self.faults = 0
         self.stepper: Optional[OnlineStepper] = None
-        self.orientation: Optional[OrientationFollower] = None
+        self.orientation = None  # LearnedOrientation or OrientationFollower (pose output)
         self.goal: Optional[np.ndarray] = None
         self.goal_orientation: Optional[np.ndarray] = None
         self._states = StateMonitor(cfg['state_conflict_tolerance'])
@@ -266,7 +276,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
         self.message = f'model from {source}'
         self.get_logger().info(f'model from {source}: {model.dmp.formulation.value}, '
                                f'{model.dmp.n_dims} dimensions, tau {model.dmp.tau:.3g} s, '
-                               f'output {kind}')
+                               f'output {kind}' + _orientation_note(model, kind))
         self._publish_status()
 
     # ---------------------------------------------------------------- services
@@ -369,12 +379,15 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
             elif restart and self.orientation is not None:
                 q0 = np.array(self.orientation.at(self.stepper.mean_progress))
             else:
-                q0 = model.start_orientation
-            q0 = np.array([0.0, 0.0, 0.0, 1.0]) if q0 is None else q0
+                q0 = None if model.orientation is not None else model.start_orientation
+            learned = parametric.orientation_for_model(model, task_parameter,
+                                                       cfg['allow_extrapolation'])
             q1 = self.goal_orientation if self.goal_orientation is not None \
-                else model.goal_orientation
-            orientation = OrientationFollower(q0, q0 if q1 is None else q1,
-                                              stepper.filter_gain)
+                else (None if learned is not None else model.goal_orientation)
+            previous = self.orientation if restart and not use_measured else None
+            orientation = executed_orientation(
+                learned, dmp.tau, self.period, cfg['goal_filter_time_constant'],
+                stepper.filter_gain, q0, q1, previous)
         run = {'end': cfg['max_duration_ratio'] * dmp.tau, 'tau': dmp.tau,
                'tol': cfg['goal_tolerance'], 'mode': cfg['output_mode']}
         n_plan = steps_for_duration(run['end'], self.period)
@@ -488,7 +501,9 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
             # Judge what was sent (limits may hold it back from the DMP's state).
             error = float(np.linalg.norm(self._limits.sent_position - stepper.goal))
             speed = float(np.linalg.norm(self._limits.sent_velocity))
-            if error <= self._run['tol'] and speed <= self._run['tol']:
+            turning = 0.0 if self.orientation is None else self.orientation.remaining()
+            if error <= self._run['tol'] and speed <= self._run['tol'] and \
+                    turning <= self._run['tol']:
                 self._finish('finished', f'finished at t = {t:.3f} s, {error:.3g} from the goal')
                 return
             if t >= self._run['end']:

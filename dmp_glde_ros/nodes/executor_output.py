@@ -90,7 +90,7 @@ class ExecutorOutputs:
         if self._kind == 'pose':
             follower = self.orientation
             times, y, _, _, prog = plan
-            quats = None if follower is None else np.array([follower.at(p) for p in prog])
+            quats = None if follower is None else follower.plan(prog, times)
             self._preview_pub(Path).publish(build_path(y, quats, self.frame_id, times=times))
         else:
             times, y, yd, ydd, _ = plan

@@ -198,7 +198,7 @@ def test_learned_orientation_answers_the_followers_calls():
     learned = LearnedOrientation(orientation, 0.01, 0.05, orientation.start, orientation.goal)
     reference = OrientationStepper(orientation, 0.01, 0.05)
     reference.reset(orientation.start, orientation.goal)
-    preview = learned.plan(np.zeros(40))
+    preview = learned.plan(np.zeros(40), 0.01 * np.arange(1, 41))
     for k in range(40):
         learned.step()
         reference.step()

@@ -87,11 +87,15 @@ def test_trained_pose_model_plays_the_demonstrated_orientation(tmp_path, bags, n
           f'final {final:.3g} deg')
     assert inside.sum() > 100
     assert errors.max() < 1.0
-    assert final < 0.1
+    assert final < 0.1  # the movement ends within goal_tolerance of the goal orientation too
     # The preview carries the learned orientation, one period after the start.
     path = np.array([[s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z,
                       s.pose.orientation.w] for s in preview.poses])
-    rolled = model.orientation.rollout(grid[1:len(path) + 1]).quaternions
+    stamps = np.array([s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec
+                       for s in preview.poses])
+    steps = np.round(stamps / 0.01).astype(int)
+    assert steps[0] == 1 and np.all(np.diff(steps) > 0)
+    rolled = model.orientation.rollout(grid).quaternions[steps]
     assert np.degrees(angle_between(path, rolled)).max() < 1e-6
 
 
