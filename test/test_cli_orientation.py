@@ -27,7 +27,7 @@ from dmp_glde_ros.cli import main
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.experiments.twisting_demos import twisting_demos
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
-from harness.data import TWIST_BAG, write_pose_bag
+from harness.data import CART_BAG, TWIST_BAG, write_pose_bag
 import numpy as np
 import pytest
 
@@ -100,3 +100,15 @@ def test_zero_quaternion_in_a_demonstration_is_one_sentence(tmp_path, capsys):
     assert len(err.splitlines()) == 1
     assert 'contain NaN or inf or a zero quaternion (first at sample' in err
     assert main(['fit', bag, '--out', str(tmp_path / 'm.json')]) == 0  # dropped by default
+
+
+def test_tf_demonstration_learns_the_orientation_too(tmp_path, capsys):
+    model = tmp_path / 'model.json'
+    tf = ['--topic', '/tf', '--parent-frame', 'base_link', '--child-frame', 'tool0',
+          '--segment', '1']
+    assert main(['fit', str(CART_BAG), *tf, '--out', str(model)]) == 0
+    assert json.loads(model.read_text())['orientation_dmp'] is not None
+    capsys.readouterr()
+    assert main(['evaluate', str(model), str(CART_BAG), *tf, '--json']) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report['orientation_max_deg'] < 0.1
