@@ -97,24 +97,22 @@ def main() -> None:
     args = parser.parse_args()
     rows = []
     print(f'dt = {args.dt} s; acceleration change per step, m/s^2')
-    print(f'{"formulation":<12}{"switch":<15}{"at switch":>12}{"largest other":>15}'
+    print(f'{"formulation":<12}{"switch":<22}{"at switch":>8}{"largest other":>14}'
           f'{"final error":>13}')
-    for formulation in Formulation:
-        for name, new_goal in SWITCHES.items():
-            jump, other, final = measure(formulation, new_goal, args.dt)
-            rows.append({'formulation': formulation.value, 'switch': name, 'dt': args.dt,
-                         'jump_at_switch': jump, 'largest_other_change': other,
-                         'final_error': final})
-            print(f'{formulation.value:<12}{name:<15}{jump:>12.2f}{other:>15.2f}{final:>13.2e}')
-    print('orientation: angular acceleration change per step, rad/s^2; final error, deg')
-    for formulation in Formulation:
-        for name, new_goal in Q_SWITCHES.items():
-            jump, other, final = measure_orientation(formulation, new_goal, args.dt)
-            rows.append({'formulation': formulation.value, 'switch': name, 'dt': args.dt,
-                         'jump_at_switch': jump, 'largest_other_change': other,
-                         'final_error': final})
-            print(f'{formulation.value:<12}{name:<22}{jump:>8.2f}{other:>12.2f}'
-                  f'{final:>13.2e}')
+    for title, switches, run in (
+            (None, SWITCHES, measure),
+            ('orientation: angular acceleration change per step, rad/s^2; final error, deg',
+             Q_SWITCHES, measure_orientation)):
+        if title:
+            print(title)
+        for formulation in Formulation:
+            for name, new_goal in switches.items():
+                jump, other, final = run(formulation, new_goal, args.dt)
+                rows.append({'formulation': formulation.value, 'switch': name, 'dt': args.dt,
+                             'jump_at_switch': jump, 'largest_other_change': other,
+                             'final_error': final})
+                print(f'{formulation.value:<12}{name:<22}{jump:>8.2f}{other:>12.2f}'
+                      f'{final:>13.2e}')
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, 'w', encoding='utf-8') as f:
         json.dump(rows, f, indent=1)
