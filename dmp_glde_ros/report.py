@@ -28,7 +28,7 @@ without it; a missing matplotlib raises ImportError there.
 from __future__ import annotations
 
 import os
-from typing import Sequence
+from typing import Optional, Sequence, Tuple
 
 from dmp_glde_ros.core.learning.fitting import demo_grid
 from dmp_glde_ros.core.model_io import Model
@@ -134,9 +134,10 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
 
 
 def demo_plot(path: str | os.PathLike, times: np.ndarray, setpoints: np.ndarray, model: Model,
-              new_goal: np.ndarray, switch_time: float, bag_name: str) -> str:
+              new_goal: np.ndarray, switch_time: float, bag_name: str,
+              robot: Optional[Tuple[np.ndarray, np.ndarray]] = None) -> str:
     """
-    Write the demo's PNG: setpoints against the model played towards the trained goal.
+    Write the demo's PNG: setpoints, the robot's measured positions, the model's own path.
 
     Parameters
     ----------
@@ -154,6 +155,9 @@ def demo_plot(path: str | os.PathLike, times: np.ndarray, setpoints: np.ndarray,
         when the goal moved, s.
     bag_name
         named in the title.
+    robot
+        (stamps (K,) s on the axis of ``times``, measured positions (K, D) rad) of the robot
+        the setpoints were played on; None: no robot.
 
     Returns
     -------
@@ -174,13 +178,19 @@ def demo_plot(path: str | os.PathLike, times: np.ndarray, setpoints: np.ndarray,
         line, = ax.plot(times, setpoints[:, j], lw=1.8,
                         label=model.names[j] if model.names else None)
         ax.plot(ref.times, ref.positions[:, j], ls=':', color=line.get_color(), lw=1)
+        if robot is not None:
+            ax.plot(robot[0], robot[1][:, j], ls='--', color=line.get_color(), lw=1.2)
         ax.axhline(new_goal[j], color=line.get_color(), lw=0.5, alpha=0.5)
     ax.axvline(switch_time, color='k', ls='--', lw=1)
     ax.text(switch_time, ax.get_ylim()[1], ' goal moves', va='top')
     ax.set_xlabel('time since ~/execute (s)')
-    ax.set_ylabel('setpoint (rad)')
-    ax.set_title('executor setpoints (solid) vs model towards the trained goal (dotted); '
-                 f'{bag_name}', fontsize=9)
+    ax.set_ylabel('position (rad)')
+    what = ('executor setpoints (solid), mock_robot measured (dashed), ' if robot is not None
+            else 'executor setpoints (solid) vs ')
+    ax.set_title(f'{what}model from its start to the trained goal (dotted); {bag_name}',
+                 fontsize=9)
+    if robot is not None and robot[0].size:
+        ax.set_xlim(min(0.0, float(robot[0][0])), max(float(times[-1]), float(robot[0][-1])))
     ax.legend(fontsize=7, ncol=4)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -22,10 +22,12 @@
 """
 ``python -m dmp_glde_ros.cli.demo``: the whole pipeline on the bundled sample bags.
 
-    python -m dmp_glde_ros.cli.demo [--out demo_output] [--rate 100] [--no-plot]
+    python -m dmp_glde_ros.cli.demo [--out demo_output] [--rate 100] [--start-offset 0.05]
+                                    [--phase-stop-gain 0] [--no-plot]
 
-Trains through ``/trainer/train``, executes through ``/executor/execute`` with a goal change
-half way, records the setpoints and prints a summary (`dmp_glde_ros.nodes.demo` runs the
+Trains through ``/trainer/train``, starts a ``mock_robot`` away from the model's start,
+executes through ``/executor/execute`` from the robot's state with a goal change half way,
+records the setpoints and the robot's states and prints a summary (`dmp_glde_ros.nodes.demo` runs the
 graph). ROS traffic stays on this machine: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a
 domain id of its own; run as root where ``unshare`` works, the demo re-executes itself in a
 private network namespace with only loopback up.
@@ -57,6 +59,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument('--rate', type=float, default=_DEFAULTS.rate_hz, help='executor rate, Hz')
     p.add_argument('--goal-shift', type=float, default=_DEFAULTS.goal_shift, help='how far '
                    'the goal moves half way, rad (default: %(default)s)')
+    p.add_argument('--start-offset', type=float, default=_DEFAULTS.start_offset,
+                   help="how far from the model's start the mock robot stands at first, rad, "
+                   'alternating in sign over the joints (default: %(default)s)')
+    p.add_argument('--phase-stop-gain', type=float, default=_DEFAULTS.phase_stop_gain,
+                   help="the executor's phase_stop_gain, 1/rad^2 (default: %(default)s, off)")
     p.add_argument('--no-plot', action='store_true', help='skip the plot')
     return p
 
@@ -81,7 +88,13 @@ def settings_from_args(args: argparse.Namespace) -> DemoSettings:
 
     """
     return DemoSettings(bag=args.bag, out=args.out, segments=_segments(args.segments),
-                        rate_hz=args.rate, goal_shift=args.goal_shift, plot=not args.no_plot)
+                        rate_hz=args.rate, goal_shift=args.goal_shift,
+                        start_offset=args.start_offset, phase_stop_gain=args.phase_stop_gain,
+                        plot=not args.no_plot)
+
+
+def _distance(a, b) -> float:
+    return sum((x - y) ** 2 for x, y in zip(a, b)) ** 0.5
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -104,8 +117,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     print('\n== summary ==')
     print(f'fit error (position RMSE over the demonstrations): mean {sum(rmse) / len(rmse):.4g} '
           f'rad, max {max(rmse):.4g} rad')
-    print(f'final error to the moved goal: {summary["final_error"]:.3g} rad '
-          f'(state {summary["state"]}); largest setpoint step {summary["max_step"]:.3g} rad')
+    print(f'robot: started {summary["first_setpoint_to_robot_start"]:.3g} rad from the first '
+          "setpoint and "
+          f'{_distance(summary["robot_start"], summary["model_start"]):.3g} rad from the '
+          f"model's start; {summary['robot_states']} states")
+    print(f'final error to the moved goal: setpoints {summary["final_error"]:.3g} rad '
+          f'(state {summary["state"]}), robot {summary["robot_final_error"]:.3g} rad; largest '
+          f'setpoint step {summary["max_step"]:.3g} rad')
+    if summary['tracking_error_max'] is not None:
+        print(f'tracking error (robot vs the setpoint due at its stamp): median '
+              f'{summary["tracking_error_median"]:.3g} rad, max '
+              f'{summary["tracking_error_max"]:.3g} rad')
     print(f'rate: {summary["setpoints"]} setpoints, achieved {summary["achieved_rate_hz"]:.1f} '
           f'Hz of {summary["rate_hz"]:g} Hz, {summary["late_ticks"]} late ticks, tick error '
           f'p50 {summary["tick_error_p50_us"]:.0f} us p99 {summary["tick_error_p99_us"]:.0f} us')
