@@ -47,6 +47,7 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 KINDS = {spec.name: spec.kind.value for spec in SCHEMA}
@@ -167,6 +168,14 @@ class RobotGraph:
     def wait_stamp(self, stamp: float, timeout: float = 10.0) -> None:
         """Wait for a robot state stamped at or after ``stamp`` (ROS time, s)."""
         wait_for(lambda: self.latest()[0] >= stamp, timeout, f'a state stamped {stamp:.3f}')
+
+    def client_trigger(self, service: str, timeout: float = 10.0) -> Any:
+        """Call the ``std_srvs/Trigger`` service ``service``; return its reply."""
+        client = self.client.create_client(Trigger, service)
+        assert client.wait_for_service(timeout_sec=10.0), f'{service} not available'
+        future = client.call_async(Trigger.Request())
+        wait_for(future.done, timeout, f'the {service} reply')
+        return future.result()
 
     def set_held(self, names) -> Any:
         client = AsyncParameterClient(self.client, 'mock_robot')

@@ -1,0 +1,227 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+Phase stopping and the tracking watchdog, played on mock_robot with real rclpy.
+
+One dimension of the robot is held still for 0.5 s in the middle of the movement (the mock's
+``held_joints``, set through its parameter service). Without phase stopping the setpoints run
+on: the tracking error grows and the robot jumps towards them on release. With it the DMP's
+time slows with the error: the error stays small, nothing jumps, the movement completes at the
+goal, and its path (time aside: both paths are compared by arc length) is the unobstructed
+one. The same for a Cartesian model on the Cartesian mock (held ``x``). The watchdog test holds
+a joint until the error passes ``max_tracking_error``.
+
+Every wait is on a condition (a DMP time reached, a robot state stamped after an instant), and
+every figure is computed from the robot's own stamps, so a loaded machine changes timing but
+not what is judged. Run with ``-s`` to see the figures the README quotes.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from harness.data import cartesian_demos, cartesian_model, joint_demos, joint_model
+from harness.data import JOINTS, write_model
+from harness.robot_graph import RobotGraph
+from harness.ros import wait_for
+import numpy as np
+import pytest
+
+LAG = 0.02           # the mock's first-order lag, s; the executor's tracking_delay
+RATE = 100.0         # executor, Hz
+GAIN = 3e4           # phase_stop_gain, 1/rad^2 (1/m^2)
+HOLD = 0.5           # s
+HOLD_AT = 0.4        # fraction of tau (DMP time) at which the hold starts
+ROBOT = {'rate_hz': 200.0, 'lag_time_constant': LAG, 'acceleration_max': [40.0]}
+
+
+@dataclass
+class Run:
+    """What one movement on the mock robot gave (times: ROS s since the graph started)."""
+
+    stamps: np.ndarray        # robot state stamps (K,)
+    robot: np.ndarray         # robot positions (K, D)
+    sent_at: np.ndarray       # command arrival times (N,)
+    sent: np.ndarray          # commanded positions (N, D)
+    held: tuple               # (hold applied, released) or ()
+    executor: dict            # the executor's status at the end
+    tracking: np.ndarray      # |robot - command due at its stamp|, (M,)
+    jump: float               # |latest command - robot| when released (0 without hold)
+
+
+def tracking_errors(stamps, robot, sent_at, sent, delay=LAG, period=1.0 / RATE):
+    """|robot(t) - command due at t - delay|; a command is due one period after arrival."""
+    due = sent_at + period
+    t = stamps - delay
+    inside = (t >= due[0]) & (t <= due[-1])
+    expected = np.stack([np.interp(t[inside], due, sent[:, j]) for j in range(sent.shape[1])],
+                        axis=1)
+    return np.linalg.norm(robot[inside] - expected, axis=1)
+
+
+def by_arc_length(path: np.ndarray, n: int = 400) -> np.ndarray:
+    """Resample ``path`` (K, D) at ``n`` points evenly spaced in arc length (time aside)."""
+    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    keep = np.concatenate([[True], steps > 1e-12])  # a pause adds no length
+    path = path[keep]
+    s = np.concatenate([[0.0], np.cumsum(steps[steps > 1e-12])])
+    grid = np.linspace(0.0, s[-1], n)
+    return np.stack([np.interp(grid, s, path[:, j]) for j in range(path.shape[1])], axis=1)
+
+
+def path_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest distance between two paths after arc-length reparametrization, same units."""
+    return float(np.linalg.norm(by_arc_length(a) - by_arc_length(b), axis=1).max())
+
+
+def play(model_path: str, start, robot_params: dict, held: str = '', gain: float = 0.0,
+         max_error: float = 0.0, expect: str = 'finished') -> Run:
+    """Execute the model on a fresh mock robot; hold ``held`` for HOLD s at HOLD_AT tau."""
+    executor = {'model_path': model_path, 'rate_hz': RATE, 'phase_stop_gain': gain,
+                'tracking_delay': LAG, 'max_tracking_error': max_error}
+    g = RobotGraph(executor_params=executor, initial_positions=list(start),
+                   **dict(ROBOT, **robot_params))
+    try:
+        ex = g.executor_node
+        wait_for(lambda: ex.measured is not None, 10.0, "the executor's robot state")
+        reply = g.client_trigger('/executor/execute')
+        assert reply.success and 'measured state' in reply.message, reply.message
+        window = ()
+        if held:
+            tau = ex.stepper.dmp.tau
+            wait_for(lambda: ex.state != 'executing' or ex.stepper.time >= HOLD_AT * tau, 20.0,
+                     'the middle of the movement')
+            assert g.set_held([held]).successful
+            applied = (g.robot.held_changed_ns - g.base_ns) * 1e-9
+            g.wait_stamp(applied + HOLD)
+            assert g.set_held([]).successful
+            window = (applied, (g.robot.held_changed_ns - g.base_ns) * 1e-9)
+        wait_for(lambda: ex.state not in ('executing', 'idle'), 30.0, 'the end of the movement')
+        assert ex.state == expect, ex.message
+        end = g.now()
+        g.wait_stamp(end + 0.5)  # the robot settles behind its last setpoint
+        status = ex.status()
+        stamps, robot, _ = g.recorded()
+        sent_at, sent = g.sent()
+    finally:
+        g.close()
+    jump = 0.0
+    if window:
+        before = stamps <= window[1]
+        last = np.searchsorted(sent_at, window[1], side='right') - 1
+        jump = float(np.linalg.norm(sent[last] - robot[before][-1]))
+    return Run(stamps, robot, sent_at, sent, window, status,
+               tracking_errors(stamps, robot, sent_at, sent), jump)
+
+
+def moving(run: Run) -> np.ndarray:
+    """The robot's path from the first command's arrival on, (K', D)."""
+    return run.robot[run.stamps >= run.sent_at[0]]
+
+
+def judge(name: str, free: Run, blind: Run, stopping: Run, goal: np.ndarray, unit: str):
+    """Print the figures, then check what the issue asks of phase stopping."""
+    paths = {'without': path_distance(moving(blind), moving(free)),
+             'with': path_distance(moving(stopping), moving(free))}
+    commanded = path_distance(stopping.sent, free.sent)
+    print(f'\n[{name}] unobstructed (phase stopping on): tracking error max '
+          f'{free.tracking.max():.4f} {unit}, median {np.median(free.tracking):.4f}, '
+          f'{free.sent_at[-1] - free.sent_at[0]:.2f} s of commands')
+    for label, run in (('without', blind), ('with', stopping)):
+        print(f'[{name}] held {HOLD} s, {label} phase stopping: tracking error max '
+              f'{run.tracking.max():.4f} {unit}, jump on release {run.jump:.4f} {unit}, '
+              f'path distance to the unobstructed (arc length) {paths[label]:.4f} {unit}, '
+              f'final error {run.executor["final_error"]:.2e}, robot to goal '
+              f'{np.linalg.norm(run.robot[-1] - goal):.2e}, '
+              f'{run.sent_at[-1] - run.sent_at[0]:.2f} s of commands, lowest time_scaling '
+              f'{run.executor.get("time_scaling_min", 1.0):.3f}')
+    print(f'[{name}] commanded path with phase stopping vs unobstructed: {commanded:.2e} {unit}')
+    # Without phase stopping the hold is a real disturbance, or the comparison says nothing.
+    assert blind.tracking.max() > 0.05 and blind.jump > 0.05
+    assert stopping.tracking.max() <= blind.tracking.max() / 5
+    assert stopping.jump <= blind.jump / 5
+    assert stopping.executor['state'] == 'finished'
+    assert stopping.executor['final_error'] < 2e-3
+    assert np.linalg.norm(stopping.robot[-1] - goal) < 5e-3
+    assert paths['with'] <= paths['without'] / 5
+    # The commanded movement is the unobstructed one, stretched: the same path.
+    assert commanded < 2e-3
+    # It waited: the movement took about the hold longer.
+    assert (stopping.sent_at[-1] - stopping.sent_at[0]) > (free.sent_at[-1] - free.sent_at[0]
+                                                           + 0.5 * HOLD)
+
+
+@pytest.fixture(scope='module')
+def joint_case(tmp_path_factory):
+    demo = joint_demos()[0]
+    path = write_model(joint_model(demo), tmp_path_factory.mktemp('ps') / 'joint.json')
+    return path, demo
+
+
+@pytest.fixture(scope='module')
+def cartesian_case(tmp_path_factory):
+    demo = cartesian_demos()[0]
+    path = write_model(cartesian_model(demo), tmp_path_factory.mktemp('ps') / 'cart.json')
+    return path, demo
+
+
+def test_held_joint_phase_stopping_waits_and_keeps_the_path(joint_case):
+    path, demo = joint_case
+    start = demo.start + 0.03
+    robot = {'joint_names': JOINTS, 'velocity_max': [3.0]}
+    free = play(path, start, robot, gain=GAIN)
+    blind = play(path, start, robot, held='joint3')
+    stopping = play(path, start, robot, held='joint3', gain=GAIN)
+    judge('joint, joint3 held', free, blind, stopping, demo.goal, 'rad')
+
+
+def test_held_cartesian_axis_phase_stopping_waits_and_keeps_the_path(cartesian_case):
+    path, demo = cartesian_case
+    start = demo.start + np.array([0.02, -0.02, 0.01])
+    robot = {'space': 'cartesian', 'velocity_max': [1.0], 'angular_velocity_max': 3.0,
+             'initial_orientation': [float(v) for v in demo.orientations[0]]}
+    free = play(path, start, robot, gain=GAIN)
+    blind = play(path, start, robot, held='x')
+    stopping = play(path, start, robot, held='x', gain=GAIN)
+    judge('cartesian, x held', free, blind, stopping, demo.goal, 'm')
+
+
+def test_watchdog_holds_the_last_setpoint_within_one_tick(joint_case):
+    path, demo = joint_case
+    limit = 0.05
+    robot = {'joint_names': JOINTS, 'velocity_max': [3.0]}
+    run = play(path, demo.start, robot, held='joint3', max_error=limit, expect='tracking_error')
+    status = run.executor
+    assert status['state'] == 'tracking_error'
+    assert 'max_tracking_error' in status['message'] and 'joint3' in status['message']
+    fault = status['tracking_fault']
+    assert fault['error'] > limit and fault['limit'] == limit
+    # Detected in a state callback, acted on by the next tick: at most one tick later.
+    assert fault['held_tick'] - fault['detected_tick'] <= 1
+    # Every setpoint from the hold on is the hold: the last one sent before it (reliable
+    # delivery keeps the order, so a late one arriving after the instant is that one too).
+    after = run.sent[run.sent_at >= fault['held_ros_time']]
+    assert after.shape[0] >= 1
+    np.testing.assert_array_equal(after, np.broadcast_to(after[0], after.shape))
+    np.testing.assert_allclose(after[0], fault['held_position'], atol=1e-12)
+    print(f'\n[watchdog] tracking error {fault["error"]:.4f} rad > {limit} (on '
+          f'{fault["dimension"]}): held within {fault["held_tick"] - fault["detected_tick"]} '
+          f'tick(s); {after.shape[0]} hold message(s), all equal')
