@@ -133,7 +133,7 @@ def play(model_path: str, start, robot_params: dict, held: str = '', gain: float
 
 
 def moving(run: Run) -> np.ndarray:
-    """The robot's path from the first command's arrival on, (K', D)."""
+    """Return the robot's path from the first command's arrival on, (K', D)."""
     return run.robot[run.stamps >= run.sent_at[0]]
 
 
