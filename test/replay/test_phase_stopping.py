@@ -119,6 +119,9 @@ def play(model_path: str, start, robot_params: dict, held: str = '', gain: float
         end = g.now()
         g.wait_stamp(end + 0.5)  # the robot settles behind its last setpoint
         status = ex.status()
+        if status.get('tracking_fault'):
+            fault = status['tracking_fault']
+            fault['held_ros_time'] = (fault['held_ros_time_ns'] - g.base_ns) * 1e-9
         stamps, robot, _ = g.recorded()
         sent_at, sent = g.sent()
     finally:
