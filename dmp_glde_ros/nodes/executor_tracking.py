@@ -58,6 +58,7 @@ class ExecutorTracking:
 
     def _tracking_init(self) -> None:
         self._history: Optional[SetpointHistory] = None
+        self._tracking = {'gain': 0.0, 'limit': 0.0, 'delay_ns': 0}
         self.tracking_error = math.nan      # latest |e|, rad or m
         self._tracking_vector: Optional[np.ndarray] = None
         self._tracking_max = 0.0

@@ -47,7 +47,8 @@ import pytest
 
 LAG = 0.02           # the mock's first-order lag, s; the executor's tracking_delay
 RATE = 100.0         # executor, Hz
-GAIN = 3e4           # phase_stop_gain, 1/rad^2 (1/m^2)
+GAIN = 5e4           # phase_stop_gain of the joint model, 1/rad^2
+CARTESIAN_GAIN = 2e5  # of the Cartesian model, 1/m^2
 HOLD = 0.5           # s
 HOLD_AT = 0.4        # fraction of tau (DMP time) at which the hold starts
 ROBOT = {'rate_hz': 200.0, 'lag_time_constant': LAG, 'acceleration_max': [40.0]}
@@ -197,14 +198,15 @@ def test_held_joint_phase_stopping_waits_and_keeps_the_path(joint_case):
 
 
 def test_held_cartesian_axis_phase_stopping_waits_and_keeps_the_path(cartesian_case):
+    """Hold y, the axis this reach moves most along (0.25 m; x moves 0.1 m)."""
     path, demo = cartesian_case
     start = demo.start + np.array([0.02, -0.02, 0.01])
     robot = {'space': 'cartesian', 'velocity_max': [1.0], 'angular_velocity_max': 3.0,
              'initial_orientation': [float(v) for v in demo.orientations[0]]}
-    free = play(path, start, robot, gain=GAIN)
-    blind = play(path, start, robot, held='x')
-    stopping = play(path, start, robot, held='x', gain=GAIN)
-    judge('cartesian, x held', free, blind, stopping, demo.goal, 'm')
+    free = play(path, start, robot, gain=CARTESIAN_GAIN)
+    blind = play(path, start, robot, held='y')
+    stopping = play(path, start, robot, held='y', gain=CARTESIAN_GAIN)
+    judge('cartesian, y held', free, blind, stopping, demo.goal, 'm')
 
 
 def test_watchdog_holds_the_last_setpoint_within_one_tick(joint_case):
