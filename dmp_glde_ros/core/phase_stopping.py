@@ -258,6 +258,17 @@ class PhaseStoppingStepper:
         second = second + a * (first - second)
         return first, second
 
+    def _filter_ticks(self, stages, m: int):
+        """Return the stages after ``m`` ticks at kappa = 1 (closed form of the cascade)."""
+        if not self._filtered:
+            return stages
+        # Distances to the goal: e1 <- (1 - a) e1, e2 <- (1 - a)(e2 + a e1) per tick, so
+        # after m ticks e1 (1 - a)^m and (1 - a)^m (e2 + m a e1).
+        a = self.filter_gain
+        decay = (1.0 - a) ** m
+        e1, e2 = stages[0] - self._goal, stages[1] - self._goal
+        return self._goal + decay * e1, self._goal + decay * (e2 + m * a * e1)
+
     def _update_outputs(self, previous_kappa: float, kappa: float) -> None:
         state = self._state
         ydot = state.scaled_velocity / self.dmp.tau
@@ -346,32 +357,45 @@ class PhaseStoppingStepper:
         return -math.expm1(-self.dt / self._time_constant) if self._filtered else 1.0
 
     # ---------------------------------------------------------------- planning
-    def plan(self, n_steps: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                          np.ndarray]:
+    def plan(self, n_steps: int, every: int = 1
+             ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """
         Return the next ``n_steps`` states if time ran at the wall clock's pace from now on.
 
-        Stepped with ``Dmp.step`` at ``dt`` from a copy (this stepper does not change).
+        Stepped with ``Dmp.step`` from a copy (this stepper does not change). ``every=k``
+        keeps steps k, 2k, ... and the last one (``n_steps``), each reached by one exact step
+        of k dt (the input linear over it), as ``OnlineStepper.plan`` does.
 
         Returns
         -------
-        times (n,) DMP time, s; positions, velocities, accelerations (n, D); the
-        orientation-driving progress (n,)
+        times (m,) DMP time, s; positions, velocities, accelerations (m, D); the
+        orientation-driving progress (m,); m = ceil(n_steps / every)
+
+        Raises
+        ------
+        ValueError
+            If ``n_steps`` < 0, ``every`` < 1, or before ``reset``.
 
         """
-        n_steps = int(n_steps)
+        n_steps, every = int(n_steps), int(every)
         if n_steps < 0:
             raise ValueError(f'n_steps must be >= 0, got {n_steps}')
+        if every < 1:
+            raise ValueError(f'every must be >= 1, got {every}')
         if self._state is None:
             raise ValueError('reset() must be called before plan()')
-        n = self.n_dims
-        times = np.empty(n_steps)
-        y, yd, ydd = np.empty((n_steps, n)), np.empty((n_steps, n)), np.empty((n_steps, n))
-        prog = np.empty(n_steps)
-        state, stages = self._state, self._stages
-        for i in range(n_steps):
-            stages = self._filter(stages, self.dt)
-            state = self.dmp.step(state, self.dt, stages[1])
+        kept = list(range(every, n_steps + 1, every))
+        if n_steps and (not kept or kept[-1] != n_steps):
+            kept.append(n_steps)
+        m, n = len(kept), self.n_dims
+        times = np.empty(m)
+        y, yd, ydd = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
+        prog = np.empty(m)
+        state, stages, done = self._state, self._stages, 0
+        for i, step in enumerate(kept):
+            stages = self._filter_ticks(stages, step - done)
+            state = self.dmp.step(state, (step - done) * self.dt, stages[1])
+            done = step
             times[i] = state.time
             y[i] = state.position
             yd[i] = state.scaled_velocity / self.dmp.tau

@@ -152,12 +152,15 @@ def test_wall_time_velocity_and_acceleration_are_the_derivatives_of_what_is_sent
     assert np.abs(central_a - a[1:-1]).max() < 1e-2 * np.abs(a).max()
 
 
-def test_plan_is_the_future_at_kappa_one_and_changes_nothing(dmps):
-    dmp = dmps[Formulation.KUL]
-    stepper = PhaseStoppingStepper(dmp, DT)
+@pytest.mark.parametrize('formulation', [Formulation.KUL, Formulation.SCT])
+def test_plan_is_the_future_at_kappa_one_and_changes_nothing(dmps, formulation):
+    dmp = dmps[formulation]
+    stepper = PhaseStoppingStepper(dmp, DT, 0.05)
     stepper.reset(dmp.start, dmp.goal)
     for _ in range(30):
         stepper.step(0.3)
+    stepper.set_goal(dmp.goal + 0.1)  # the plan carries the goal filter's transient
+    stepper.step(0.5)
     before = stepper.position.copy(), stepper.time
     times, y, yd, ydd, prog = stepper.plan(50)
     np.testing.assert_array_equal(stepper.position, before[0])
@@ -208,3 +211,23 @@ def test_setpoint_history_gives_the_setpoint_due_at_a_time():
     assert len(history) == 1 and history.at(4) is None
     with pytest.raises(ValueError, match='capacity'):
         SetpointHistory(2, capacity=1)
+
+
+def test_decimated_plan_keeps_every_kth_step_and_the_last(dmps):
+    dmp = dmps[Formulation.SCT]
+    stepper = PhaseStoppingStepper(dmp, DT, 0.05)
+    stepper.reset(dmp.start, dmp.goal)
+    full = stepper.plan(245)
+    times, y, _, _, _ = stepper.plan(245, 10)
+    kept = list(range(9, 245, 10)) + [244]
+    np.testing.assert_allclose(times, full[0][kept], atol=1e-12)
+    # The input is taken linear over 10 dt (0.1 s): close to, not on, the full plan, and as
+    # close as the fast stepper's decimated plan.
+    fast = OnlineStepper(dmp, DT, 0.05)
+    fast.reset(dmp.start, dmp.goal)
+    fast_error = np.abs(fast.plan(245, 10)[1] - fast.plan(245)[1][kept]).max()
+    assert np.abs(y - full[1][kept]).max() <= 1.01 * fast_error + 1e-9
+    assert fast_error < 5e-3 * np.ptp(full[1], axis=0).max()
+    assert stepper.plan(0)[1].shape == (0, dmp.n_dims)
+    with pytest.raises(ValueError, match='every'):
+        stepper.plan(5, 0)
