@@ -117,6 +117,8 @@ class ExecutorInputs:
             self.get_logger().warning('ignoring robot states stamped older than the newest '
                                       f'one ({self._states.out_of_order} so far)',
                                       throttle_duration_sec=1.0)
+        else:
+            self._tracking_on_state(values, stamp)  # tracking error, watchdog
         self._measured_ns = self.get_clock().now().nanoseconds
 
     def _goal_problem(self, goal: np.ndarray) -> str:

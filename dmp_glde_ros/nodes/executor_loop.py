@@ -44,6 +44,7 @@ from dmp_glde_ros.nodes.executor_inputs import STATE_FUTURE_TOLERANCE
 from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
 from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
                                                 POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
+from dmp_glde_ros.nodes.executor_tracking import ExecutorTracking
 from geometry_msgs.msg import PoseStamped
 from msg_adapters.joint_state import JointStateSelector
 from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder,
@@ -67,7 +68,7 @@ def _file_signature(path: str) -> Tuple[int, int, int]:
     return st.st_ino, st.st_size, st.st_mtime_ns
 
 
-class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
+class ExecutorNode(ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
     """
     Plays DMP models; see the module docstring of ``executor.py`` for the interface.
 
@@ -120,6 +121,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
         self._model_path_error = ''  # why model_path cannot be used ('' if it can)
         self._model_error = ''  # why the last model offered was refused ('' if it was not)
         self._run: Dict[str, Any] = {}
+        self._tracking_init()
         self.task_parameter: Optional[list] = None
         self.rejected_task_parameters = 0
         if cfg['task_parameter_topic']:
@@ -360,7 +362,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
                                  'position_min/position_max')
         dmp = source.with_tau(source.tau * cfg['time_scale'])
         plausibility.check_execution(dmp, self.period)
-        stepper = OnlineStepper(dmp, self.period, cfg['goal_filter_time_constant'])
+        stepper = self._make_stepper(dmp, cfg)  # phase stopping's, or the fast one
         stepper.reset(start, goal, velocity)
         orientation = None
         if self._kind == 'pose':
@@ -396,6 +398,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
         self._limits = new_limits
         self._limits.reset(stepper.position, stepper.velocity)
         self.stepper, self.orientation, self._run = stepper, orientation, run
+        self._tracking_start(n, cfg)
         # A plan is played by the controller on its own clock: in trajectory mode the DMP
         # must keep wall-clock time for replans to join it, so late ticks catch up there.
         policy = 'catch_up' if run['mode'] == 'trajectory' else cfg['late_tick_policy']
@@ -415,6 +418,7 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
         self.schedule.start(time.monotonic_ns())
         if cfg['output_mode'] == 'trajectory':
             self._publish_plan(plan, self._ros_time_of_step(0))
+            self._tracking_planned()
         self._timer.reset()
         self.get_logger().info(self.message)
         self._publish_status()
@@ -449,12 +453,21 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
                 f'({schedule.stalls} stalls this movement); '
                 + ('the movement slowed down' if schedule.policy.value == 'slow_down'
                    else 'catching up'))
+        if self._tracking_watchdog():  # beyond max_tracking_error: held, tracking_error
+            return
         stepper = self.stepper
         orientation = self.orientation
-        for _ in range(steps):
-            stepper.step()
-            if orientation is not None:
-                orientation.step()
+        if self._tracking['gain'] > 0.0:  # phase stopping: the DMP's time runs at kappa
+            kappa = self._tracking_kappa()
+            for _ in range(steps):
+                stepper.step(kappa)
+                if orientation is not None:
+                    orientation.step()
+        else:
+            for _ in range(steps):
+                stepper.step()
+                if orientation is not None:
+                    orientation.step()
         if not (np.isfinite(stepper.position).all() and np.isfinite(stepper.velocity).all()
                 and np.isfinite(stepper.acceleration).all()):
             # Checked before the limits record it as sent: the hold repeats the last finite.
@@ -478,11 +491,17 @@ class ExecutorNode(ExecutorInputs, ExecutorOutputs, Node):
                 self.get_logger().warning(f'setpoint clamped: {problem}')
         if self._run['mode'] == 'stream':
             self._publish_setpoint(position, velocity, acceleration, steps)
-        elif self._replan:
-            self._replan = False
-            remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
-            self._publish_plan(stepper.plan(max(remaining, 1)),
-                               self._ros_time_of_step(stepper.step_index))
+            # Due at the robot after its time_from_start (steps periods).
+            self._tracking_record(position, self.get_clock().now().nanoseconds
+                                  + steps * schedule.period_ns)
+        else:
+            due_ns = self._ros_time_of_step(stepper.step_index)
+            if self._replan or self._tracking_replan_due():
+                self._replan = False
+                remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
+                self._publish_plan(stepper.plan(max(remaining, 1)), due_ns)
+                self._tracking_planned()
+            self._tracking_record(position, due_ns)
         t = stepper.time
         if t >= self._run['tau']:
             # Judge what was sent (limits may hold it back from the DMP's state).

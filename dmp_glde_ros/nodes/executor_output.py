@@ -138,6 +138,7 @@ class ExecutorOutputs:
                         'goal': st.goal.tolist(),
                         'final_error': self.final_error})
             out.update(self.schedule.stats())
+            out.update(self._tracking_status())
         return out
 
     def _publish_status(self) -> None:

@@ -90,6 +90,16 @@ SCHEMA = (
               'the critically damped goal filter (SCT, IJS), s; 0: off', 0.0, 10.0),
     ParamSpec('max_duration_ratio', Kind.DOUBLE, 2.0, 'a movement ends at the latest after '
               'this many (scaled) tau', 1.0, 100.0),
+    ParamSpec('phase_stop_gain', Kind.DOUBLE, 0.0, 'phase stopping: per tick the DMP time '
+              'advances by kappa periods, kappa = 1 / (1 + gain |e|^2) with e the tracking '
+              'error (1/rad^2 or 1/m^2); read at ~/execute; 0: off', 0.0, 1e12),
+    ParamSpec('max_tracking_error', Kind.DOUBLE, 0.0, 'tracking watchdog: beyond this '
+              'tracking error (rad or m, Euclidean over the dimensions) the last setpoint is '
+              'held at zero velocity and the movement ends in state tracking_error; 0: off',
+              0.0, 1e6),
+    ParamSpec('tracking_delay', Kind.DOUBLE, 0.0, "the robot's known lag behind the "
+              'setpoints (e.g. its drive time constant), s: a state stamped t is compared with '
+              'the setpoint due at t - tracking_delay', 0.0, 10.0),
     ParamSpec('goal_tolerance', Kind.DOUBLE, 1e-3, 'after tau, the movement is finished once '
               'within this distance of the goal and slower than this per second', 0.0, 1.0),
     ParamSpec('status_rate_hz', Kind.DOUBLE, 10.0, 'how often ~/status is published while '

@@ -139,8 +139,7 @@ class ExecutorTracking:
                    'last setpoint')
         self.tracking_fault = fault
         self._hold()
-        self._finish(TRACKING_ERROR_STATE, message)
-        self.get_logger().error(message)
+        self._finish(TRACKING_ERROR_STATE, message)  # logs the message (warning)
         return True
 
     def _tracking_record(self, position: np.ndarray, due_ns: int) -> None:
