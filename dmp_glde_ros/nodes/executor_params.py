@@ -91,8 +91,8 @@ SCHEMA = (
     ParamSpec('max_duration_ratio', Kind.DOUBLE, 2.0, 'a movement ends at the latest after '
               'this many (scaled) tau', 1.0, 100.0),
     ParamSpec('phase_stop_gain', Kind.DOUBLE, 0.0, 'phase stopping: per tick the DMP time '
-              'advances by kappa periods, kappa = 1 / (1 + gain |e|^2) with e the tracking '
-              'error (1/rad^2 or 1/m^2); read at ~/execute; 0: off', 0.0, 1e12),
+              'advances by kappa periods, kappa = 1 / (1 + gain e^2) with e the tracking '
+              'error norm (1/rad^2 or 1/m^2); read at ~/execute; 0: off', 0.0, 1e12),
     ParamSpec('max_tracking_error', Kind.DOUBLE, 0.0, 'tracking watchdog: beyond this '
               'tracking error (rad or m, Euclidean over the dimensions) the last setpoint is '
               'held at zero velocity and the movement ends in state tracking_error; 0: off',
