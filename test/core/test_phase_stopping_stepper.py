@@ -152,7 +152,7 @@ def test_wall_time_velocity_and_acceleration_are_the_derivatives_of_what_is_sent
     assert np.abs(central_a - a[1:-1]).max() < 1e-2 * np.abs(a).max()
 
 
-@pytest.mark.parametrize('formulation', [Formulation.KUL, Formulation.SCT])
+@pytest.mark.parametrize('formulation', FORMULATIONS)
 def test_plan_is_the_future_at_kappa_one_and_changes_nothing(dmps, formulation):
     dmp = dmps[formulation]
     stepper = PhaseStoppingStepper(dmp, DT, 0.05)
@@ -168,8 +168,11 @@ def test_plan_is_the_future_at_kappa_one_and_changes_nothing(dmps, formulation):
     for i in range(50):
         stepper.step(1.0)
         assert times[i] == pytest.approx(stepper.time, abs=1e-12)
-        np.testing.assert_allclose(y[i], stepper.position, atol=1e-12)
-        np.testing.assert_allclose(yd[i], stepper.velocity, atol=1e-12)
+        # Closed forms of time against the stepper's exact flow maps: equal to rounding.
+        np.testing.assert_allclose(y[i], stepper.position, atol=1e-11)
+        np.testing.assert_allclose(yd[i], stepper.velocity, atol=1e-10)
+        if i:  # the first step changes kappa (0.5 -> 1): its wall-time dkappa/dt term
+            np.testing.assert_allclose(ydd[i], stepper.acceleration, atol=1e-8)
     assert prog.shape == (50,)
 
 

@@ -94,10 +94,10 @@ def path_distance(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def play(model_path: str, start, robot_params: dict, held: str = '', gain: float = 0.0,
-         max_error: float = 0.0, expect: str = 'finished') -> Run:
+         max_error: float = 0.0, expect: str = 'finished', mode: str = 'stream') -> Run:
     """Execute the model on a fresh mock robot; hold ``held`` for HOLD s at HOLD_AT tau."""
     executor = {'model_path': model_path, 'rate_hz': RATE, 'phase_stop_gain': gain,
-                'tracking_delay': LAG, 'max_tracking_error': max_error}
+                'tracking_delay': LAG, 'max_tracking_error': max_error, 'output_mode': mode}
     g = RobotGraph(executor_params=executor, initial_positions=list(start),
                    **dict(ROBOT, **robot_params))
     try:
@@ -230,3 +230,20 @@ def test_watchdog_holds_the_last_setpoint_within_one_tick(joint_case):
     print(f'\n[watchdog] tracking error {fault["error"]:.4f} rad > {limit} (on '
           f'{fault["dimension"]}): held within {fault["held_tick"] - fault["detected_tick"]} '
           f'tick(s); {after.shape[0]} hold message(s), all equal')
+
+
+def test_trajectory_mode_re_sends_the_plan_while_time_stretches(joint_case):
+    """A controller playing whole plans gets a new one whenever the DMP falls behind it."""
+    path, demo = joint_case
+    robot = {'joint_names': JOINTS, 'velocity_max': [3.0]}
+    plain = play(path, demo.start, robot, held='joint3', mode='trajectory')
+    run = play(path, demo.start, robot, held='joint3', gain=GAIN, mode='trajectory')
+    status = run.executor
+    print(f'\n[trajectory mode, joint3 held] {len(plain.sent)} plan(s) without phase stopping, '
+          f'jump on release {plain.jump:.4f} rad; with: {len(run.sent)} plans, executor '
+          f'tracking error max {status["tracking_error_max"]:.4f} rad, jump on release '
+          f'{run.jump:.4f} rad, final error {status["final_error"]:.2e}')
+    assert len(plain.sent) == 1 and len(run.sent) > 5
+    assert status['state'] == 'finished' and status['final_error'] < 2e-3
+    assert np.linalg.norm(run.robot[-1] - demo.goal) < 5e-3
+    assert status['tracking_error_max'] <= plain.executor['tracking_error_max'] / 5
