@@ -120,6 +120,25 @@ class SetpointHistory:
         self._next = (i + 1) % self.capacity
         self._count = min(self._count + 1, self.capacity)
 
+    def load(self, due_ns: np.ndarray, positions: np.ndarray) -> None:
+        """
+        Replace the history by a whole plan: positions (N, D) due at ROS times (N,) ns.
+
+        A controller that receives a plan replaces what it followed before, so does this.
+        The capacity grows to hold the plan (allocation: once per larger plan).
+        """
+        due_ns = np.asarray(due_ns, dtype=np.int64).ravel()
+        positions = np.asarray(positions, dtype=float).reshape(due_ns.size, self.n_dims)
+        if due_ns.size > self.capacity:
+            self.capacity = int(due_ns.size)
+            self._times = np.zeros(self.capacity, dtype=np.int64)
+            self._values = np.zeros((self.capacity, self.n_dims))
+        n = due_ns.size
+        self._times[:n] = due_ns
+        self._values[:n] = positions
+        self._count = n
+        self._next = n % self.capacity
+
     def at(self, t_ns: int) -> Optional[np.ndarray]:
         """
         Return the setpoint due at ROS time ``t_ns`` (D,), interpolated; None if not known.

@@ -417,8 +417,9 @@ class ExecutorNode(ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
                            f' for task parameter {list(task_parameter)}'))
         self.schedule.start(time.monotonic_ns())
         if cfg['output_mode'] == 'trajectory':
-            self._publish_plan(plan, self._ros_time_of_step(0))
-            self._tracking_planned()
+            stamp_ns = self._ros_time_of_step(0)
+            self._publish_plan(plan, stamp_ns)
+            self._tracking_planned(plan, stamp_ns)
         self._timer.reset()
         self.get_logger().info(self.message)
         self._publish_status()
@@ -494,14 +495,13 @@ class ExecutorNode(ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
             # Due at the robot after its time_from_start (steps periods).
             self._tracking_record(position, self.get_clock().now().nanoseconds
                                   + steps * schedule.period_ns)
-        else:
-            due_ns = self._ros_time_of_step(stepper.step_index)
-            if self._replan or self._tracking_replan_due():
-                self._replan = False
-                remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
-                self._publish_plan(stepper.plan(max(remaining, 1)), due_ns)
-                self._tracking_planned()
-            self._tracking_record(position, due_ns)
+        elif self._replan or self._tracking_replan_due():  # a goal moved, or time stretched
+            self._replan = False
+            remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
+            plan = stepper.plan(max(remaining, 1))
+            stamp_ns = self._ros_time_of_step(stepper.step_index)
+            self._publish_plan(plan, stamp_ns)
+            self._tracking_planned(plan, stamp_ns)
         t = stepper.time
         if t >= self._run['tau']:
             # Judge what was sent (limits may hold it back from the DMP's state).

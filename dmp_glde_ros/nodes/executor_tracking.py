@@ -26,7 +26,8 @@ A mixin of `ExecutorNode` (which owns the attributes used here; the math is
 `dmp_glde_ros.core.phase_stopping`):
 
 - every setpoint sent is recorded with the ROS time it is due at the robot (a streamed point
-  one period after it is sent, its ``time_from_start``; a planned point at its stamp);
+  after its ``time_from_start``; a plan's points at its stamp plus theirs, replacing what
+  was recorded, as the controller replaces its trajectory);
 - every robot state is compared with the setpoint due at its ``header.stamp`` minus
   ``tracking_delay`` (the robot's known lag): the tracking error e (Euclidean over the
   dimensions; Cartesian: the position, in m);
@@ -48,9 +49,11 @@ import numpy as np
 #: The state a movement ends in when the watchdog stops it.
 TRACKING_ERROR_STATE = 'tracking_error'
 # Re-send a trajectory-mode plan once the DMP lags it by this many periods, at most every
-# _REPLAN_EVERY ticks (a plan costs ~20 ms at 100 Hz for 2 s: bench/bench_phase_stopping.py).
-_REPLAN_LAG = 1.0
-_REPLAN_EVERY = 5
+# _REPLAN_INTERVAL s (a plan of 2 s at 100 Hz costs ~2 ms: bench/bench_phase_stopping.py). The
+# robot follows the old plan until the new one arrives: the DMP falls behind it meanwhile, and
+# that lag reads as tracking error, so replans must come often.
+_REPLAN_LAG = 0.5
+_REPLAN_INTERVAL = 0.01
 
 
 class ExecutorTracking:
@@ -154,13 +157,24 @@ class ExecutorTracking:
             return False
         index, t_plan = self._plan_origin
         expected = t_plan + (stepper.step_index - index) * self.period
+        every = max(1, int(round(_REPLAN_INTERVAL / self.period)))
         return (expected - stepper.time > _REPLAN_LAG * self.period
-                and stepper.step_index - self._last_replan >= _REPLAN_EVERY)
+                and stepper.step_index - self._last_replan >= every)
 
-    def _tracking_planned(self) -> None:
-        """Note that a plan was sent from the stepper's current state."""
+    def _tracking_planned(self, plan, stamp_ns: int) -> None:
+        """
+        Note that ``plan`` (from the stepper's current state) was sent stamped ``stamp_ns``.
+
+        The robot now follows this plan: its points, by their ROS times, are the setpoints
+        the robot's states are compared with.
+        """
+        times, positions = plan[0], plan[1]
         self._plan_origin = (self.stepper.step_index, self.stepper.time)
         self._last_replan = self.stepper.step_index
+        if self._history is not None and len(times):
+            due = stamp_ns + np.rint((times - self.stepper.time) * 1e9).astype(np.int64)
+            self._history.load(np.concatenate(([stamp_ns], due)),
+                               np.vstack((self.stepper.position, positions)))
 
     # ---------------------------------------------------------------- status
     def _tracking_status(self) -> Dict[str, Any]:

@@ -239,10 +239,10 @@ def test_trajectory_mode_re_sends_the_plan_while_time_stretches(joint_case):
     plain = play(path, demo.start, robot, held='joint3', mode='trajectory')
     run = play(path, demo.start, robot, held='joint3', gain=GAIN, mode='trajectory')
     status = run.executor
-    print(f'\n[trajectory mode, joint3 held] {len(plain.sent)} plan(s) without phase stopping, '
-          f'jump on release {plain.jump:.4f} rad; with: {len(run.sent)} plans, executor '
-          f'tracking error max {status["tracking_error_max"]:.4f} rad, jump on release '
-          f'{run.jump:.4f} rad, final error {status["final_error"]:.2e}')
+    print(f'\n[trajectory mode, joint3 held] without phase stopping: {len(plain.sent)} plan, '
+          f'executor tracking error max {plain.executor["tracking_error_max"]:.4f} rad; with: '
+          f'{len(run.sent)} plans, tracking error max {status["tracking_error_max"]:.4f} rad, '
+          f'final error {status["final_error"]:.2e}')
     assert len(plain.sent) == 1 and len(run.sent) > 5
     assert status['state'] == 'finished' and status['final_error'] < 2e-3
     assert np.linalg.norm(run.robot[-1] - demo.goal) < 5e-3
