@@ -277,17 +277,6 @@ class PhaseStoppingStepper:
         second = second + a * (first - second)
         return first, second
 
-    def _filter_ticks(self, stages, m: int):
-        """Return the stages after ``m`` ticks at kappa = 1 (closed form of the cascade)."""
-        if not self._filtered:
-            return stages
-        # Distances to the goal: e1 <- (1 - a) e1, e2 <- (1 - a)(e2 + a e1) per tick, so
-        # after m ticks e1 (1 - a)^m and (1 - a)^m (e2 + m a e1).
-        a = self.filter_gain
-        decay = (1.0 - a) ** m
-        e1, e2 = stages[0] - self._goal, stages[1] - self._goal
-        return self._goal + decay * e1, self._goal + decay * (e2 + m * a * e1)
-
     def _update_outputs(self, previous_kappa: float, kappa: float) -> None:
         state = self._state
         ydot = state.scaled_velocity / self.dmp.tau
@@ -376,10 +365,15 @@ class PhaseStoppingStepper:
         return -math.expm1(-self.dt / self._time_constant) if self._filtered else 1.0
 
     # ---------------------------------------------------------------- planning
-    def plan(self, n_steps: int, every: int = 1
+    def plan(self, n_steps: int, every: int = 1, kappa: float = 1.0
              ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """
-        Return the next ``n_steps`` states if time ran at the wall clock's pace from now on.
+        Return the next ``n_steps`` ticks' states if time ran at ``kappa`` from now on.
+
+        With ``kappa`` < 1 (the current time scaling, for a controller that plays the plan on
+        its own clock) tick i is at DMP time ``time + i kappa dt``; velocities are kappa
+        ``dy/dt`` and accelerations kappa^2 ``d2y/dt2`` (wall time), and ``times`` counts wall
+        time from the current DMP time: ``time + i dt``.
 
         This stepper does not change. Phase, gating, delayed goal and the goal filter are
         evaluated in closed form at all planned times at once; the spring-damper runs its
@@ -396,10 +390,12 @@ class PhaseStoppingStepper:
         Raises
         ------
         ValueError
-            If ``n_steps`` < 0, ``every`` < 1, or before ``reset``.
+            If ``n_steps`` < 0, ``every`` < 1, ``kappa`` not in (0, 1], or before ``reset``.
 
         """
         n_steps, every = int(n_steps), int(every)
+        if not (0.0 < kappa <= 1.0):
+            raise ValueError(f'kappa must be in (0, 1], got {kappa!r}')
         if n_steps < 0:
             raise ValueError(f'n_steps must be >= 0, got {n_steps}')
         if every < 1:
@@ -416,14 +412,15 @@ class PhaseStoppingStepper:
             return np.empty(0), empty, empty.copy(), empty.copy(), np.empty(0)
         # Everything but the spring-damper is a closed form of time (and of the goal filter's
         # cascade, also closed form): the spring-damper input at every kept step at once.
-        times = state.time + kept * self.dt
+        h = kappa * self.dt  # DMP time per tick
+        times = state.time + kept * h
         with np.errstate(over='ignore'):  # KUL's logistic gating saturates far past tau
             phase = spec.phase(dmp.tau, times)
             gating = spec.gating(dmp.tau, times)
         progress = spec.goal_progress(dmp.lds, dmp.tau, times)
         if spec.goal_hat_from_progress:
             if self._filtered:
-                a = self.filter_gain
+                a = -math.expm1(-h / self._time_constant)  # the filter runs in DMP time
                 decay = (1.0 - a) ** kept[:, None]
                 e1, e2 = self._stages[0] - self._goal, self._stages[1] - self._goal
                 goal = self._goal + decay * (e2 + kept[:, None] * a * e1)
@@ -432,7 +429,7 @@ class PhaseStoppingStepper:
             goal_hat = state.start + progress * (goal - state.start)
         else:  # KUL: g_hat follows the goal exponentially from where it is
             g = self._stages[1]
-            decay = np.exp(-dmp.lds.goal_rate * (kept[:, None] * self.dt) / dmp.tau)
+            decay = np.exp(-dmp.lds.goal_rate * (kept[:, None] * h) / dmp.tau)
             goal_hat = g + (state.goal_hat - g) * decay
         k, d, tau = dmp.lds.spring_constant, dmp.lds.damping, dmp.tau
         force = (gating[:, None] * dmp.forcing.evaluate(phase) if dmp.forcing is not None
@@ -443,9 +440,10 @@ class PhaseStoppingStepper:
         ys, zs = np.empty((m, n)), np.empty((m, n))
         steps = np.diff(kept, prepend=0)
         for i in range(m):
-            y, z = dmp.discretization(steps[i] * self.dt).step(y, z, u_now, u[i])
+            y, z = dmp.discretization(steps[i] * h).step(y, z, u_now, u[i])
             ys[i], zs[i] = y, z
             u_now = u[i]
-        acc = (u - k * ys - d * zs) / (tau * tau)
+        acc = (u - k * ys - d * zs) * (kappa * kappa / (tau * tau))
         prog = spec.orientation_progress(phase, progress)
-        return times, ys, zs / tau, acc, np.asarray(prog, dtype=float)
+        wall = state.time + kept * self.dt
+        return wall, ys, zs * (kappa / tau), acc, np.asarray(prog, dtype=float)

@@ -498,7 +498,7 @@ class ExecutorNode(ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
         elif self._replan or self._tracking_replan_due():  # a goal moved, or time stretched
             self._replan = False
             remaining = steps_for_duration(self._run['end'] - stepper.time, self.period)
-            plan = stepper.plan(max(remaining, 1))
+            plan = self._tracking_plan(max(remaining, 1))  # at the current time scaling
             stamp_ns = self._ros_time_of_step(stepper.step_index)
             self._publish_plan(plan, stamp_ns)
             self._tracking_planned(plan, stamp_ns)

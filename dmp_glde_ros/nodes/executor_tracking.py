@@ -68,7 +68,7 @@ class ExecutorTracking:
         self._kappa_min = 1.0
         self._exceeded: Optional[Dict[str, Any]] = None
         self.tracking_fault: Optional[Dict[str, Any]] = None
-        self._plan_origin = (0, 0.0)  # (step index, DMP time) of the last plan sent
+        self._plan_origin = (0, 0.0, 1.0, 0)  # step index, DMP time, kappa, ticks of the plan
         self._last_replan = 0
 
     def _make_stepper(self, dmp, cfg: Dict[str, Any]):
@@ -92,7 +92,7 @@ class ExecutorTracking:
         self._kappa_min = 1.0
         self._exceeded = None
         self.tracking_fault = None
-        self._plan_origin = (0, 0.0)
+        self._plan_origin = (0, 0.0, 1.0, 0)
         self._last_replan = 0
 
     # ---------------------------------------------------------------- inputs
@@ -155,11 +155,23 @@ class ExecutorTracking:
         stepper = self.stepper
         if not isinstance(stepper, PhaseStoppingStepper):
             return False
-        index, t_plan = self._plan_origin
-        expected = t_plan + (stepper.step_index - index) * self.period
+        index, t_plan, kappa, length = self._plan_origin
+        ticks = stepper.step_index - index
         every = max(1, int(round(_REPLAN_INTERVAL / self.period)))
-        return (expected - stepper.time > _REPLAN_LAG * self.period
-                and stepper.step_index - self._last_replan >= every)
+        if ticks < every:
+            return False
+        # The plan on the robot assumed the time scaling at its start; replan when the DMP has
+        # drifted from it by half a period, or when the plan is about to end.
+        expected = t_plan + ticks * kappa * self.period
+        return (abs(expected - stepper.time) > _REPLAN_LAG * self.period
+                or ticks >= length - every)
+
+    def _tracking_plan(self, n_steps: int):
+        """Return the plan of the next ``n_steps`` ticks at the current time scaling."""
+        stepper = self.stepper
+        if isinstance(stepper, PhaseStoppingStepper):
+            return stepper.plan(n_steps, kappa=stepper.time_scaling)
+        return stepper.plan(n_steps)
 
     def _tracking_planned(self, plan, stamp_ns: int) -> None:
         """
@@ -169,12 +181,14 @@ class ExecutorTracking:
         the robot's states are compared with.
         """
         times, positions = plan[0], plan[1]
-        self._plan_origin = (self.stepper.step_index, self.stepper.time)
-        self._last_replan = self.stepper.step_index
+        stepper = self.stepper
+        kappa = stepper.time_scaling if isinstance(stepper, PhaseStoppingStepper) else 1.0
+        self._plan_origin = (stepper.step_index, stepper.time, kappa, len(times))
+        self._last_replan = stepper.step_index
         if self._history is not None and len(times):
-            due = stamp_ns + np.rint((times - self.stepper.time) * 1e9).astype(np.int64)
+            due = stamp_ns + np.rint((times - stepper.time) * 1e9).astype(np.int64)
             self._history.load(np.concatenate(([stamp_ns], due)),
-                               np.vstack((self.stepper.position, positions)))
+                               np.vstack((stepper.position, positions)))
 
     # ---------------------------------------------------------------- status
     def _tracking_status(self) -> Dict[str, Any]:

@@ -234,3 +234,24 @@ def test_decimated_plan_keeps_every_kth_step_and_the_last(dmps):
     assert stepper.plan(0)[1].shape == (0, dmp.n_dims)
     with pytest.raises(ValueError, match='every'):
         stepper.plan(5, 0)
+
+
+def test_plan_at_a_time_scaling_is_the_future_at_that_scaling(dmps):
+    dmp = dmps[Formulation.SCT]
+    stepper = PhaseStoppingStepper(dmp, DT, 0.05)
+    stepper.reset(dmp.start, dmp.goal)
+    for _ in range(20):
+        stepper.step(1.0)
+    stepper.set_goal(dmp.goal - 0.1)
+    t0 = stepper.time
+    times, y, yd, ydd, _ = stepper.plan(40, kappa=0.25)
+    np.testing.assert_allclose(times, t0 + DT * np.arange(1, 41), atol=1e-12)  # wall time
+    for i in range(40):
+        stepper.step(0.25)
+        np.testing.assert_allclose(y[i], stepper.position, atol=1e-11)
+        np.testing.assert_allclose(yd[i], stepper.velocity, atol=1e-10)
+        if i:
+            np.testing.assert_allclose(ydd[i], stepper.acceleration, atol=1e-8)
+    assert stepper.time == pytest.approx(t0 + 40 * 0.25 * DT, abs=1e-12)
+    with pytest.raises(ValueError, match='kappa'):
+        stepper.plan(5, kappa=0.0)
