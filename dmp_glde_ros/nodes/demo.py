@@ -136,9 +136,10 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
         trainer_values['segments'] = segments
     trainer = TrainerNode(context=ctx, parameter_overrides=typed(
         trainer_params.SCHEMA, trainer_values))
-    executor_values = {'rate_hz': float(settings.rate_hz)}
-    if settings.phase_stop_gain:
-        executor_values['phase_stop_gain'] = float(settings.phase_stop_gain)
+    # The executor knows the robot's lag: its tracking error (phase stopping) discounts it.
+    executor_values = {'rate_hz': float(settings.rate_hz),
+                       'phase_stop_gain': float(settings.phase_stop_gain),
+                       'tracking_delay': float(settings.robot_lag)}
     executor = ExecutorNode(context=ctx, parameter_overrides=typed(
         executor_params.SCHEMA, executor_values))
     client = rclpy.create_node('demo_client', context=ctx)
