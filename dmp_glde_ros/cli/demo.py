@@ -27,10 +27,11 @@
 
 Trains through ``/trainer/train``, starts a ``mock_robot`` away from the model's start,
 executes through ``/executor/execute`` from the robot's state with a goal change half way,
-records the setpoints and the robot's states and prints a summary (`dmp_glde_ros.nodes.demo` runs the
-graph). ROS traffic stays on this machine: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a
-domain id of its own; run as root where ``unshare`` works, the demo re-executes itself in a
-private network namespace with only loopback up.
+records the setpoints and the robot's states and prints a summary
+(`dmp_glde_ros.nodes.demo` runs the graph). ROS traffic stays on this machine:
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a domain id of its own; run as root where
+``unshare`` works, the demo re-executes itself in a private network namespace with only
+loopback up.
 """
 from __future__ import annotations
 
@@ -118,7 +119,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     print(f'fit error (position RMSE over the demonstrations): mean {sum(rmse) / len(rmse):.4g} '
           f'rad, max {max(rmse):.4g} rad')
     print(f'robot: started {summary["first_setpoint_to_robot_start"]:.3g} rad from the first '
-          "setpoint and "
+          'setpoint and '
           f'{_distance(summary["robot_start"], summary["model_start"]):.3g} rad from the '
           f"model's start; {summary['robot_states']} states")
     print(f'final error to the moved goal: setpoints {summary["final_error"]:.3g} rad '

@@ -76,8 +76,8 @@ def test_at_kappa_one_it_is_the_fast_stepper(dmps, formulation):
 def test_a_constant_kappa_stretches_time_and_only_time(dmps, formulation):
     """Kappa = 1/2 at dt is the movement stepped at dt/2 in DMP time, velocities halved."""
     dmp = dmps[formulation]
-    slow, reference = PhaseStoppingStepper(dmp, DT, 0.05), PhaseStoppingStepper(dmp, DT / 2,
-                                                                                 0.05)
+    slow = PhaseStoppingStepper(dmp, DT, 0.05)
+    reference = PhaseStoppingStepper(dmp, DT / 2, 0.05)
     for stepper in (slow, reference):
         stepper.reset(dmp.start, dmp.goal)
     for i in range(300):
