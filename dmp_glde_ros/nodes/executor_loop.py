@@ -19,66 +19,43 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""`ExecutorNode`: parameters, model handling, services, the tick. See ``executor.py``."""
+"""`ExecutorNode`: parameters, services, the tick. See ``executor.py``."""
 from __future__ import annotations
 
-# Every message type a callback may touch is imported here, with the node, never in a callback:
-# a first import inside the tick, a goal or a state callback stalls the control loop.
-import os
+# Every message type a callback may touch is imported with the node (here and in the
+# mixins), never in a callback: a first import inside the tick, a goal or a state callback
+# stalls the control loop.
 import time
 from typing import Any, Dict, Optional, Tuple
 
 from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.stamps)
-from dmp_glde_ros.core import model_io, parametric, plausibility
+from dmp_glde_ros.core import parametric, plausibility
 from dmp_glde_ros.core.execution import Limits, SetpointLimits
-from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.model_io import Model
 from dmp_glde_ros.core.orientation_stepper import executed_orientation
 from dmp_glde_ros.core.robot_state import StateMonitor
 from dmp_glde_ros.core.stepper import MAX_PLAN_POINTS, OnlineStepper
 from dmp_glde_ros.core.tick_schedule import TickSchedule
 from dmp_glde_ros.core.validation import steps_for_duration
-from dmp_glde_ros.io import model_files
 from dmp_glde_ros.nodes import params, qos
 from dmp_glde_ros.nodes.executor_inputs import ExecutorInputs, guarded
 from dmp_glde_ros.nodes.executor_inputs import STATE_FUTURE_TOLERANCE
+from dmp_glde_ros.nodes.executor_models import ExecutorModels
 from dmp_glde_ros.nodes.executor_output import ExecutorOutputs
-from dmp_glde_ros.nodes.executor_params import (JOINT_OUTPUT_TOPIC, JOINT_STATE_TOPIC,
-                                                POSE_OUTPUT_TOPIC, POSE_STATE_TOPIC, SCHEMA)
+from dmp_glde_ros.nodes.executor_params import SCHEMA
 from dmp_glde_ros.nodes.executor_tracking import ExecutorTracking
-from geometry_msgs.msg import PoseStamped
-from msg_adapters.joint_state import JointStateSelector
-from msg_adapters.setpoints import (JointSetpointBuilder, PoseSetpointBuilder,
-                                    TrajectorySerializer)
-from nav_msgs.msg import Path
+from msg_adapters.setpoints import TrajectorySerializer
 import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
-from trajectory_msgs.msg import JointTrajectory
 
 # Previews (and limit checks of long movements) keep at most this many points.
 PREVIEW_POINTS = 20_000
 
 
-def _file_signature(path: str) -> Tuple[int, int, int]:
-    """(inode, size, mtime ns) of ``path``: a model rewritten in place changes it."""
-    st = os.stat(path)
-    return st.st_ino, st.st_size, st.st_mtime_ns
-
-
-def _orientation_note(model: Model, kind: str) -> str:
-    """Say in the install log how a pose model's orientation is played."""
-    if kind != 'pose':
-        return ''
-    if model.orientation is not None:
-        return ', learned orientation'
-    return (', no learned orientation (a version-1 model file): the orientation is slerped '
-            'from start to goal by the delayed-goal progress')
-
-
-class ExecutorNode(ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
+class ExecutorNode(ExecutorModels, ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
     """
     Plays DMP models; see the module docstring of ``executor.py`` for the interface.
 
@@ -157,128 +134,6 @@ class ExecutorNode(ExecutorTracking, ExecutorInputs, ExecutorOutputs, Node):
                 'no model yet: set model_path or publish one on '
                 f'{cfg["model_topic"] or "a model topic"}'
                 + (f' (model_path: {self._model_path_error})' if self._model_path_error else ''))
-        self._publish_status()
-
-    # ---------------------------------------------------------------- models
-    def _load_path(self, path: str) -> bool:
-        """Load ``model_path`` if it is new or its file changed; False (and why) if refused."""
-        try:
-            signature = _file_signature(path)
-        except OSError as exc:
-            signature = None
-            error = f'cannot read {path}: {exc.strerror or exc}'
-        else:
-            if (path, signature) == self._model_file and not self._model_path_error:
-                return True
-            try:
-                model = model_files.load(path)
-                self._check_model(model)
-                error = ''
-            except ValueError as exc:
-                error = str(exc)
-        self._model_file = (path, signature)
-        if error:
-            self._model_path_error = f'cannot use model_path {path}: {error}'
-            self.get_logger().error(f'{self._model_path_error}; keeping '
-                                    f'{self.model_source or "no model"}')
-            self.message = self._model_path_error
-            return False
-        self._model_path_error = ''
-        self._install(model, f'file {path}')
-        return True
-
-    @guarded('model topic callback')
-    def _on_model_msg(self, msg: String) -> None:
-        try:
-            model = model_io.loads(msg.data)
-            self._check_model(model)
-        except ValueError as exc:
-            self.get_logger().warning(f'ignoring model from {self.config["model_topic"]}: '
-                                      f'{exc}; keeping {self.model_source or "no model"}')
-            self._model_error = f'ignored the model from {self.config["model_topic"]}: {exc}'
-            self._counters_changed()
-            return
-        if self.state == 'executing':
-            self.pending_model = model
-            self.get_logger().info('new model received; it replaces the current one when '
-                                   'this movement ends')
-            return
-        self._install(model, f'topic {self.config["model_topic"]}')
-
-    def _output_kind(self, model: Model) -> str:
-        kind = self.config['output_kind']
-        if kind == 'auto':
-            # A generic 3-D model without joint names (fit on dataset files) is a position
-            # x, y, z: it is played as poses.
-            generic_xyz = (model.space is Space.GENERIC and not model.names
-                           and model.dmp.n_dims == 3)
-            kind = ('pose' if model.space is Space.CARTESIAN or generic_xyz
-                    else 'joint_trajectory')
-        return kind
-
-    def _check_model(self, model: Model) -> None:
-        """Raise ValueError if ``model`` cannot be played here (kind) or is implausible."""
-        # Bounds are checked when the model is parsed; the movement it makes here.
-        plausibility.check_rollout(model.dmp, model.training.get(plausibility.PEAKS_KEY))
-        kind = self._output_kind(model)
-        if kind == 'pose' and model.dmp.n_dims != 3:
-            raise ValueError(f'pose output needs a 3-D Cartesian model, this one has '
-                             f'{model.dmp.n_dims} dimensions')
-        if kind == 'joint_trajectory' and not model.names:
-            raise ValueError(f'joint_trajectory output needs joint names; the model '
-                             f'({model.space.value}, {model.dmp.n_dims} dimensions) has none'
-                             + ('' if model.dmp.n_dims != 3 else
-                                ' (output_kind pose plays it as x, y, z)'))
-
-    def _install(self, model: Model, source: str) -> None:
-        """Make ``model`` current and (re)create the topics its kind needs."""
-        self._check_model(model)
-        kind = self._output_kind(model)
-        cfg = self.config
-        if kind != self._kind:
-            for handle in (self._output_pub, self._goal_sub, self._state_sub):
-                if handle is not None:
-                    (self.destroy_publisher if handle is self._output_pub
-                     else self.destroy_subscription)(handle)
-            # One ~/preview topic, one type at a time: the other kind's publisher goes first.
-            for preview in self._preview_pubs.values():
-                self.destroy_publisher(preview)
-            self._preview_pubs.clear()
-            OutType, StateType = ((PoseStamped, PoseStamped) if kind == 'pose'
-                                  else (JointTrajectory, JointState))
-            out_topic = cfg['output_topic'] or (POSE_OUTPUT_TOPIC if kind == 'pose'
-                                                else JOINT_OUTPUT_TOPIC)
-            state_topic = cfg['state_topic'] or (POSE_STATE_TOPIC if kind == 'pose'
-                                                 else JOINT_STATE_TOPIC)
-            self._output_pub = self.create_publisher(OutType, out_topic, qos.RELIABLE)
-            self._goal_sub = self.create_subscription(StateType, cfg['goal_topic'],
-                                                      self._on_goal, qos.RELIABLE)
-            self._state_sub = self.create_subscription(StateType, state_topic, self._on_state,
-                                                       qos.SENSOR)
-            self._kind = kind
-        # The preview publisher now: creating it loads its type support (a first import).
-        self._preview_pub(Path if kind == 'pose' else JointTrajectory)
-        same_robot = (self.model is not None and model.names == self.model.names
-                      and kind == self._kind_of_model)
-        self.model = model
-        self.model_source = source
-        self._model_error = ''
-        self._kind_of_model = kind
-        self.frame_id = cfg['frame_id'] or model.frame_id
-        self._builder = (PoseSetpointBuilder(self.frame_id) if kind == 'pose'
-                         else JointSetpointBuilder(model.names, self.period))
-        self._selector = JointStateSelector(model.names) if kind == 'joint_trajectory' else None
-        self._plan_writer = (TrajectorySerializer(model.names) if kind == 'joint_trajectory'
-                             else None)
-        # A new model brings its own goal; the robot's state stays valid for the same joints.
-        self.goal = None
-        self.goal_orientation = None
-        if not same_robot:
-            self._states.clear()
-        self.message = f'model from {source}'
-        self.get_logger().info(f'model from {source}: {model.dmp.formulation.value}, '
-                               f'{model.dmp.n_dims} dimensions, tau {model.dmp.tau:.3g} s, '
-                               f'output {kind}' + _orientation_note(model, kind))
         self._publish_status()
 
     # ---------------------------------------------------------------- services
