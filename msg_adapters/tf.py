@@ -25,12 +25,15 @@
 tf2_ros is not available from PyPI, and a bag reader needs only the part of it that keeps the
 latest transform of every edge and composes a chain; that is `TransformTree`.
 `TfChainSampler` turns a stream of ``/tf`` and ``/tf_static`` messages into samples of one
-frame pair, emitting one sample whenever a dynamic edge on the chain changes.
+frame pair, emitting one sample whenever a dynamic edge on the chain changes (a live
+stream); `TfSeries` reads a whole recording first and evaluates the chain at the stamps of
+its moving transform, interpolating the others (what the bag reader uses).
 """
 from __future__ import annotations
 
 from typing import Any, Dict, List, Optional, Set, Tuple
 
+from dmp_glde_ros.core import rotations
 from msg_adapters.pose import compose, invert, pose_to_arrays
 from msg_adapters.stamps import stamp_to_ns
 import numpy as np
@@ -178,3 +181,103 @@ class TfChainSampler:
         stamps = [s for s, is_static in map(self.tree.edge_info, edges) if not is_static]
         p, q = self.tree._lookup_edges(self._chain)
         return max(stamps), p, q
+
+
+class TfSeries:
+    """
+    Every transform of every TF edge in a recording, then the pose of one frame pair.
+
+    Feed all ``/tf`` (``static=False``) and ``/tf_static`` (``static=True``) messages with
+    `add`, in any order; `sample` then evaluates the chain ``parent -> child`` at the stamps
+    of its fastest dynamic edge (the moving transform). The other dynamic edges are
+    interpolated at those stamps, positions linearly and rotations by slerp, and held at
+    their first or last transform outside their own time range; static edges apply at all
+    times, wherever ``/tf_static`` was written in the bag.
+    """
+
+    def __init__(self, parent: str, child: str) -> None:
+        if not str(parent).strip() or not str(child).strip():
+            raise ValueError(f'parent and child frame must be non-empty, got {parent!r}, '
+                             f'{child!r}')
+        self.parent = _strip(parent)
+        self.child = _strip(child)
+        self.tree = TransformTree()
+        # child -> [stamps ns], [positions (3,)], [quaternions (4,)], [receive ns], static
+        self._series: Dict[str, List[Any]] = {}
+
+    def add(self, msg: Any, static: bool = False, receive_ns: int = 0) -> None:
+        """Store the transforms of a TFMessage-like ``msg`` received at ``receive_ns``."""
+        self.tree.update(msg, static)
+        for tr in msg.transforms:
+            child = _strip(tr.child_frame_id)
+            p, q = pose_to_arrays(tr.transform)
+            series = self._series.setdefault(child, [[], [], [], [], True])
+            series[0].append(stamp_to_ns(tr.header.stamp))
+            series[1].append(p)
+            series[2].append(q)
+            series[3].append(int(receive_ns))
+            series[4] = series[4] and bool(static)
+
+    def _edge_at(self, child: str, stamps: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """Pose of the edge ending in ``child`` at ``stamps`` (ns, int64): (M, 3), (M, 4)."""
+        ns, ps, qs, _, static = self._series[child]
+        if static:
+            p, q = ps[-1], rotations.normalize(qs[-1])
+            m = stamps.size
+            return np.broadcast_to(p, (m, 3)), np.broadcast_to(q, (m, 4))
+        ns = np.asarray(ns, dtype=np.int64)
+        order = np.argsort(ns, kind='stable')
+        ns, keep = np.unique(ns[order], return_index=True)
+        ps = np.asarray(ps)[order][keep]
+        qs = rotations.continuous(rotations.normalize(np.asarray(qs)[order][keep]))
+        if ns.size == 1:
+            return np.broadcast_to(ps[0], (stamps.size, 3)), np.broadcast_to(qs[0],
+                                                                              (stamps.size, 4))
+        # Relative to the first stamp: absolute ns do not fit a float64 exactly.
+        t = (ns - ns[0]).astype(float)
+        at = np.clip((stamps - ns[0]).astype(float), t[0], t[-1])
+        i = np.clip(np.searchsorted(t, at, side='right') - 1, 0, t.size - 2)
+        w = (at - t[i]) / (t[i + 1] - t[i])
+        p = ps[i] * (1.0 - w)[:, None] + ps[i + 1] * w[:, None]
+        return p, rotations.slerp(qs[i], qs[i + 1], w)
+
+    def _pose_from(self, edges: List[str], stamps: np.ndarray
+                   ) -> Tuple[np.ndarray, np.ndarray]:
+        p = np.zeros((stamps.size, 3))
+        q = np.broadcast_to(np.array([0.0, 0.0, 0.0, 1.0]), (stamps.size, 4))
+        for child in reversed(edges):
+            pe, qe = self._edge_at(child, stamps)
+            p, q = compose(p, q, pe, qe)
+        return p, q
+
+    def sample(self) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+        """
+        Return the pose of ``child`` in ``parent`` at the moving transform's stamps.
+
+        Returns
+        -------
+        ``(stamps ns (N,), receive ns (N,), positions (N, 3) m, quaternions (N, 4) x y z w)``,
+        or None when the frames are not connected or the chain has no dynamic edge (see
+        ``tree``).
+
+        Raises
+        ------
+        ValueError
+            If TF has a cycle.
+
+        """
+        chain = self.tree.chain(self.parent, self.child)
+        if chain is None:
+            return None
+        edges = chain[0] + chain[1]
+        dynamic = [e for e in edges if not self._series[e][4]]
+        if not dynamic:
+            return None
+        moving = max(dynamic, key=lambda e: len(set(self._series[e][0])))
+        ns = np.asarray(self._series[moving][0], dtype=np.int64)
+        receive = np.asarray(self._series[moving][3], dtype=np.int64)
+        p_c, q_c = self._pose_from(chain[0], ns)
+        p_p, q_p = self._pose_from(chain[1], ns)
+        p_inv, q_inv = invert(p_p, q_p)
+        p, q = compose(p_inv, q_inv, p_c, q_c)
+        return ns, receive, np.asarray(p), np.asarray(q)

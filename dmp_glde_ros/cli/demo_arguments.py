@@ -59,27 +59,31 @@ def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
                    'sensor_msgs/JointState, geometry_msgs/PoseStamped, tf2_msgs/TFMessage '
                    '(/tf) or trajectory_msgs/JointTrajectory (default: the only such topic)')
     g.add_argument('--joint-names', type=_names, default=_DEFAULTS.joint_names,
-                   metavar='A,B,C', help='joints to use, in this order (default: all, in the '
+                   metavar='A,B,C', help='joints to use, in this order (default: every joint, in the '
                    'order of the first message)')
     g.add_argument('--parent-frame', metavar='P', default=_DEFAULTS.parent_frame,
                    help='TF: frame the pose is expressed in')
     g.add_argument('--child-frame', metavar='C', default=_DEFAULTS.child_frame,
                    help='TF: frame whose pose is demonstrated')
-    g.add_argument('--segment', type=int, metavar='N', help='use only demonstration N '
-                   '(0-based, in the order `dmp-glde segments` lists them; default: all)')
+    g.add_argument('--segment', type=int, metavar='N', help='use demonstration N (0-based, '
+                   'in the order `dmp-glde segments` lists them); required when the bag holds '
+                   'several')
     g.add_argument('--time-base', choices=TIME_BASES, default=_DEFAULTS.time_base,
                    help='header stamps (receive time where they are zero) or bag receive '
                    'time (default: %(default)s)')
     g.add_argument('--dt', type=float, default=_DEFAULTS.dt,
-                   help='resampling step, s (default: %(default)s)')
+                   help="resampling step, s (default: 0, the topic's median sample period)")
     g.add_argument('--cutoff-hz', type=float, default=_DEFAULTS.cutoff_hz,
-                   help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz; 0 turns '
-                   'filtering off (default: %(default)s)')
+                   help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz (default: 0, '
+                   'no filtering: the samples as recorded)')
+    g.add_argument('--max-gap', type=float, default=_DEFAULTS.max_gap,
+                   help='a step between stamps longer than this splits the recording, s '
+                   '(default: 0, max(5 median periods, 50 ms))')
     g.add_argument('--non-finite', choices=NON_FINITE, default=_DEFAULTS.non_finite,
                    help='drop NaN/inf samples (and report them) or refuse the bag')
     g.add_argument('--rest-speed', type=float, default=_DEFAULTS.rest_speed,
                    help='speed below which the demonstrator is at rest, rad/s or m/s '
-                   '(default: 5%% of the peak speed)')
+                   '(default: 5%% of the peak speed, at least 3 times the noise at rest)')
     g.add_argument('--min-rest', type=float, default=_DEFAULTS.min_rest,
                    help='shortest rest that separates two demonstrations, s (default: '
                    '%(default)s)')
@@ -106,6 +110,6 @@ def demo_options(args: argparse.Namespace) -> DemoOptions:
     return DemoOptions(topic=args.topic, joint_names=args.joint_names,
                        parent_frame=args.parent_frame, child_frame=args.child_frame,
                        time_base=args.time_base, dt=args.dt, cutoff_hz=args.cutoff_hz,
-                       non_finite=args.non_finite, rest_speed=args.rest_speed,
+                       max_gap=args.max_gap, non_finite=args.non_finite, rest_speed=args.rest_speed,
                        min_rest=args.min_rest, min_duration=args.min_duration,
                        windows=args.windows, trim=args.trim, segments=segments)

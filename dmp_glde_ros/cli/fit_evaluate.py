@@ -33,7 +33,7 @@ from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, trai
 from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import model_files
-from dmp_glde_ros.io.demos import load_demonstrations
+from dmp_glde_ros.io.demos import load_one_demonstration
 import numpy as np
 
 
@@ -49,11 +49,7 @@ def parse_vector(text: str, name: str) -> np.ndarray:
 
 
 def _one_demo(path: str, args: argparse.Namespace) -> Trajectory:
-    demos = load_demonstrations(path, demo_options(args))
-    if len(demos) != 1:
-        raise ValueError(f'{path!r} holds {len(demos)} demonstrations; choose one with '
-                         '--segment N')
-    return demos[0]
+    return load_one_demonstration(path, demo_options(args))
 
 
 def _space_of(demo: Trajectory) -> Space:
@@ -76,11 +72,7 @@ def _optimization_settings(args: argparse.Namespace) -> OptimizationSettings:
 
 
 def run_fit(args: argparse.Namespace) -> int:
-    demos = load_demonstrations(args.demo, demo_options(args))
-    if len(demos) != 1:
-        raise ValueError(f'{args.demo!r} holds {len(demos)} demonstrations; choose one with '
-                         '--segment N')
-    demo = demos[0]
+    demo = _one_demo(args.demo, args)
     formulation = Formulation.parse(args.formulation)
     if args.n_basis < 0:
         raise ValueError(f'--n-basis must be >= 0, got {args.n_basis}')
@@ -94,7 +86,8 @@ def run_fit(args: argparse.Namespace) -> int:
                              '--optimize')
         dmp = fit_dmp(formulation, demo, n_basis=args.n_basis)
     training = {'demonstrations': [{'source': args.demo, 'duration': demo.duration,
-                                    'n_samples': demo.n_samples}],
+                                    'n_samples': demo.n_samples,
+                                    'dt': float(demo.times[1] - demo.times[0])}],
                 'n_basis': args.n_basis, 'decoupled': bool(args.decoupled),
                 'optimized': fit is not None}
     if fit is not None:

@@ -24,9 +24,11 @@ Cleaning, segmenting and aligning recorded demonstrations (no ROS imports).
 
 Pipeline for one recorded stream (arrays in arrival order, as read from a bag):
 
-1. `clean`: reject large backward time jumps, drop or reject non-finite samples, sort, drop
-   duplicate stamps, resample to an even step, low-pass filter (Butterworth, zero-phase),
-   differentiate. Returns the `Trajectory` and a `CleaningReport` saying what was dropped.
+1. `clean_pieces`: drop or reject non-finite samples, split at backward time jumps, sort,
+   drop duplicate stamps, split at gaps, resample every piece at the native rate (or a
+   given step), low-pass filter only when asked (Butterworth, zero-phase), differentiate.
+   Returns the pieces and a `CleaningReport` (what was dropped, gaps, time jumps); `clean`
+   is the same for a stream that must be one piece.
 2. ``core.segmentation``: split at rest periods (speed below a threshold for a minimum
    time) or by explicit time windows, trimming the rest at both ends.
 3. `align` (optional): dynamic time warping of several demonstrations onto one time base.
@@ -46,36 +48,45 @@ from scipy.signal import butter, sosfiltfilt
 @dataclass(frozen=True)
 class CleaningOptions:
     """
-    How `clean` treats a raw stream.
+    How `clean_pieces` treats a raw stream (see the README, "Demonstrations from rosbag2 bags").
 
     Attributes
     ----------
-    dt : output time step, s.
-    cutoff_hz : low-pass cutoff, Hz; None disables filtering. Must be below 1/(2 dt).
+    dt : output time step, s; None: the stream's own median sample period (native rate).
+    cutoff_hz : low-pass cutoff, Hz; None (the default) leaves the samples unfiltered, so
+        the movement keeps its recorded shape and timing. Must be below 1/(2 dt).
     filter_order : Butterworth order (applied forward and backward, so the effective order
         doubles and the phase lag cancels).
     non_finite : ``'drop'`` NaN/inf samples (counted in the report) or ``'reject'`` them
         with a ValueError.
-    max_backward_s : a time step backwards larger than this is an error (a clock jump or a
-        concatenated recording); smaller ones (out-of-order delivery) are sorted, s.
-    min_samples : fewest samples acceptable after dropping.
+    max_backward_s : a time step backwards larger than this is a time jump (a clock reset,
+        a bag replayed in a loop): the stream is split there. Smaller ones (out-of-order
+        delivery) are sorted, s.
+    max_gap : a step between consecutive stamps longer than this ends a piece; nothing is
+        interpolated across it, s. None: max(5 median periods, 50 ms).
+    min_samples : fewest samples acceptable in a piece after dropping; shorter pieces are
+        dropped (and counted in the report).
 
     """
 
-    dt: float = 0.01
-    cutoff_hz: Optional[float] = 10.0
+    dt: Optional[float] = None
+    cutoff_hz: Optional[float] = None
     filter_order: int = 3
     non_finite: str = 'drop'
     max_backward_s: float = 0.1
+    max_gap: Optional[float] = None
     min_samples: int = 20
 
     def __post_init__(self) -> None:
-        check_positive('dt', self.dt)
+        if self.dt is not None:
+            check_positive('dt', self.dt)
         if self.cutoff_hz is not None:
             check_positive('cutoff_hz', self.cutoff_hz)
-            if self.cutoff_hz >= 0.5 / self.dt:
+            if self.dt is not None and self.cutoff_hz >= 0.5 / self.dt:
                 raise ValueError(f'cutoff_hz={self.cutoff_hz!r} must be below the Nyquist '
                                  f'frequency 1/(2 dt) = {0.5 / self.dt:g} Hz')
+        if self.max_gap is not None:
+            check_positive('max_gap', self.max_gap)
         if int(self.filter_order) != self.filter_order or not 1 <= self.filter_order <= 8:
             raise ValueError(f'filter_order must be an integer 1..8, got {self.filter_order!r}')
         if self.non_finite not in ('drop', 'reject'):
@@ -86,9 +97,50 @@ class CleaningOptions:
             raise ValueError(f'min_samples must be an integer >= 3, got {self.min_samples!r}')
 
 
+def default_max_gap(period: float) -> float:
+    """Return the default gap threshold for a median sample period ``period``, s."""
+    return max(5.0 * period, 0.05)
+
+
+@dataclass(frozen=True)
+class Gap:
+    """A stretch without samples longer than ``max_gap``: last stamp before, first after, s."""
+
+    start_time: float
+    end_time: float
+
+    @property
+    def duration(self) -> float:
+        return self.end_time - self.start_time
+
+    def as_dict(self) -> dict:
+        """Return start_time, end_time, duration (s, rounded to 1 µs)."""
+        return {'start_time': round(self.start_time, 6), 'end_time': round(self.end_time, 6),
+                'duration': round(self.duration, 6)}
+
+
+@dataclass(frozen=True)
+class TimeJump:
+    """Stamps going back by more than ``max_backward_s``; ``sample_index`` in input order."""
+
+    sample_index: int
+    before: float
+    after: float
+
+    def as_dict(self) -> dict:
+        """Return sample_index, before, after (s) and jump = after - before (s)."""
+        return {'sample_index': self.sample_index, 'before': round(self.before, 6),
+                'after': round(self.after, 6), 'jump': round(self.after - self.before, 6)}
+
+    def describe(self) -> str:
+        """One phrase naming the jump."""
+        return (f'time goes back by {self.before - self.after:.6g} s at sample '
+                f'{self.sample_index} (t={self.after:.6g} s after t={self.before:.6g} s)')
+
+
 @dataclass(frozen=True)
 class CleaningReport:
-    """What `clean` did to a stream (counts are of input samples)."""
+    """What `clean_pieces` did to a stream (counts are of input samples)."""
 
     n_input: int
     n_non_finite: int
@@ -98,14 +150,25 @@ class CleaningReport:
     max_gap_s: float
     dt: float
     cutoff_hz: Optional[float]
+    native_dt: bool = False
+    max_gap: float = float('inf')
+    gaps: Tuple[Gap, ...] = ()
+    time_jumps: Tuple[TimeJump, ...] = ()
+    n_pieces: int = 1
+    n_dropped_pieces: int = 0
 
     def summary(self) -> str:
         """One line for logs and service replies."""
         cutoff = 'off' if self.cutoff_hz is None else f'{self.cutoff_hz:g} Hz'
-        return (f'{self.n_input} samples in, {self.n_non_finite} non-finite and '
+        rate = ' (median sample period)' if self.native_dt else ''
+        text = (f'{self.n_input} samples in, {self.n_non_finite} non-finite and '
                 f'{self.n_duplicates} duplicate stamps dropped, {self.n_out_of_order} '
-                f'reordered, largest gap {self.max_gap_s:.3g} s; {self.n_output} out at '
-                f'dt={self.dt:g} s, low-pass {cutoff}')
+                f'reordered, largest step {self.max_gap_s:.3g} s; {len(self.gaps)} gap(s) '
+                f'> {self.max_gap:.3g} s, {len(self.time_jumps)} time jump(s), '
+                f'{self.n_pieces} piece(s)')
+        if self.n_dropped_pieces:
+            text += f' ({self.n_dropped_pieces} too short, dropped)'
+        return text + (f'; {self.n_output} out at dt={self.dt:.6g} s{rate}, low-pass {cutoff}')
 
 
 def _interp_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
@@ -116,8 +179,9 @@ def _interp_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.
 
 
 def _even_grid(t0: float, t1: float, dt: float) -> np.ndarray:
-    # Integer steps times dt, not float arange (which may overshoot t1 by rounding).
-    n = int(np.floor((t1 - t0) / dt + 1e-9)) + 1
+    # Integer steps times dt, not float arange (which may overshoot t1 by rounding); the
+    # tolerance keeps the last stamp when dt is the median period with rounding noise.
+    n = int(np.floor((t1 - t0) / dt + 1e-6)) + 1
     return t0 + dt * np.arange(n)
 
 
@@ -127,33 +191,33 @@ def _lowpass(values: np.ndarray, dt: float, cutoff_hz: float, order: int) -> np.
     return sosfiltfilt(sos, values, axis=0, padlen=padlen)
 
 
-def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.ndarray] = None,
-          names: Sequence[str] = (), frame_id: str = '',
-          options: CleaningOptions = CleaningOptions()) -> Tuple[Trajectory, CleaningReport]:
-    """
-    Turn a raw recorded stream into an evenly sampled, filtered `Trajectory`.
+def _split_at_jumps(times: np.ndarray, index: np.ndarray, max_back: float
+                    ) -> Tuple[List[slice], List[TimeJump]]:
+    """Runs of arrival order between backward jumps larger than ``max_back``."""
+    runs, jumps, start = [], [], 0
+    while start < times.size:
+        behind = np.maximum.accumulate(times[start:]) - times[start:]
+        over = np.flatnonzero(behind > max_back)
+        if over.size == 0:
+            runs.append(slice(start, times.size))
+            break
+        k = start + int(over[0])
+        jumps.append(TimeJump(int(index[k]), float(times[start:k].max()), float(times[k])))
+        runs.append(slice(start, k))
+        start = k
+    return runs, jumps
 
-    Parameters
-    ----------
-    times
-        (N,) s, in arrival order (may be unsorted, with duplicates).
-    positions
-        (N, D) m or rad.
-    orientations
-        (N, 4) quaternions x y z w, or None; resampled and filtered per
-        component after making them sign-continuous, then renormalized.
-    names, frame_id
-        passed to the `Trajectory`.
-    options
-        see `CleaningOptions`.
 
-    Raises
-    ------
-    ValueError
-        On mismatched shapes, non-finite samples with ``non_finite='reject'``, a backward
-        time jump beyond ``max_backward_s``, or fewer than ``min_samples`` usable samples.
+def _sort_dedupe(times: np.ndarray, data: np.ndarray) -> Tuple[np.ndarray, np.ndarray, int,
+                                                                int]:
+    n_out_of_order = int(np.sum(np.diff(times) < 0.0))
+    order = np.argsort(times, kind='stable')
+    times, data = times[order], data[order]
+    keep = np.concatenate([[True], np.diff(times) > 0.0])
+    return times[keep], data[keep], n_out_of_order, int(times.size - keep.sum())
 
-    """
+
+def _finite_input(times, positions, orientations) -> Tuple[np.ndarray, np.ndarray, int]:
     times = np.asarray(times, dtype=float).ravel()
     positions = np.asarray(positions, dtype=float)
     if positions.ndim == 1:
@@ -168,65 +232,152 @@ def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.nd
             raise ValueError(f'orientations must have shape ({n_input}, 4), '
                              f'got {orientations.shape}')
         cols.append(orientations)
-    data = np.hstack(cols)
+    return times, np.hstack(cols), positions.shape[1]
 
+
+def clean_pieces(times: np.ndarray, positions: np.ndarray,
+                 orientations: Optional[np.ndarray] = None, names: Sequence[str] = (),
+                 frame_id: str = '', options: CleaningOptions = CleaningOptions()
+                 ) -> Tuple[List[Trajectory], CleaningReport]:
+    """
+    Turn a raw recorded stream into evenly sampled pieces, split at time jumps and gaps.
+
+    Order of work: drop (or reject) non-finite samples; split the arrival order where the
+    stamps go back by more than ``max_backward_s`` (never sorted across such a jump); sort
+    each run and drop duplicate stamps; split where consecutive stamps are more than
+    ``max_gap`` apart; resample every piece on its own even grid (step ``dt``, or the
+    median sample period of the stream) by linear interpolation inside the piece; low-pass
+    filter only if ``cutoff_hz`` is given; differentiate.
+
+    Parameters
+    ----------
+    times
+        (N,) s, in arrival order (may be unsorted, with duplicates).
+    positions
+        (N, D) m or rad.
+    orientations
+        (N, 4) quaternions x y z w, or None; made sign-continuous, resampled (and
+        filtered) per component, then renormalized.
+    names, frame_id
+        passed to every `Trajectory`.
+    options
+        see `CleaningOptions`.
+
+    Returns
+    -------
+    The pieces in recording order (each on the stream's time axis) and the report (gaps,
+    time jumps, pieces dropped as too short).
+
+    Raises
+    ------
+    ValueError
+        On mismatched shapes, non-finite samples with ``non_finite='reject'``, a cutoff at
+        or above the data's Nyquist frequency, or when no piece has ``min_samples``.
+
+    """
+    times, data, d = _finite_input(times, positions, orientations)
+    n_input = times.size
     finite = np.isfinite(times) & np.all(np.isfinite(data), axis=1)
     n_non_finite = int(n_input - finite.sum())
     if n_non_finite and options.non_finite == 'reject':
         first = int(np.argmin(finite))
         raise ValueError(f'{n_non_finite} of {n_input} samples contain NaN or inf '
                          f'(first at sample {first})')
+    index = np.flatnonzero(finite)
     times, data = times[finite], data[finite]
-
-    if times.size >= 2:
-        behind = np.maximum.accumulate(times) - times
-        worst = int(np.argmax(behind))
-        if behind[worst] > options.max_backward_s:
-            raise ValueError(
-                f'time goes backwards by {behind[worst]:.6g} s at sample {worst} '
-                f'(t={times[worst]:.9g} s after t={times[worst] + behind[worst]:.9g} s); '
-                f'more than max_backward_s={options.max_backward_s:g} s')
-        n_out_of_order = int(np.sum(np.diff(times) < 0.0))
-    else:
-        n_out_of_order = 0
-    order = np.argsort(times, kind='stable')
-    times, data = times[order], data[order]
-    keep = np.concatenate([[True], np.diff(times) > 0.0])
-    n_duplicates = int(times.size - keep.sum())
-    times, data = times[keep], data[keep]
     if times.size < options.min_samples:
         raise ValueError(f'too few samples: {times.size} usable of {n_input} '
                          f'(need at least {options.min_samples})')
+    runs, jumps = _split_at_jumps(times, index, options.max_backward_s)
+    sorted_runs, n_out_of_order, n_duplicates = [], 0, 0
+    for run in runs:
+        t, v, n_ooo, n_dup = _sort_dedupe(times[run], data[run])
+        sorted_runs.append((t, v))
+        n_out_of_order += n_ooo
+        n_duplicates += n_dup
+    steps = np.concatenate([np.diff(t) for t, _ in sorted_runs])
+    if steps.size == 0:
+        raise ValueError(f'too few samples: {times.size} usable of {n_input} '
+                         f'(need at least {options.min_samples})')
+    period = float(np.median(steps))
+    dt = period if options.dt is None else float(options.dt)
+    max_gap = default_max_gap(period) if options.max_gap is None else float(options.max_gap)
+    if options.cutoff_hz is not None and options.cutoff_hz >= 0.5 / min(dt, period):
+        raise ValueError(f'cutoff_hz={options.cutoff_hz:g} must be below the Nyquist '
+                         f'frequency of the data, {0.5 / min(dt, period):g} Hz')
+    gaps, pieces = [], []
+    for t, v in sorted_runs:
+        cuts = np.flatnonzero(np.diff(t) > max_gap)
+        gaps.extend(Gap(float(t[c]), float(t[c + 1])) for c in cuts)
+        bounds = [0] + list(cuts + 1) + [t.size]
+        pieces.extend((t[a:b], v[a:b]) for a, b in zip(bounds[:-1], bounds[1:]))
+    out, dropped = [], 0
+    for t, v in pieces:
+        traj = _resample(t, v, d, orientations is not None, dt, period, options, names,
+                         frame_id)
+        if traj is None:
+            dropped += 1
+        else:
+            out.append(traj)
+    if not out:
+        raise ValueError(f'too few samples: no piece between gaps and time jumps has '
+                         f'{options.min_samples} samples at dt={dt:.6g} s ({len(pieces)} '
+                         f'piece(s) of {times.size} usable samples)')
+    report = CleaningReport(n_input, n_non_finite, n_out_of_order, n_duplicates,
+                            sum(p.n_samples for p in out), float(steps.max()), dt,
+                            options.cutoff_hz, options.dt is None, max_gap, tuple(gaps),
+                            tuple(jumps), len(out), dropped)
+    return out, report
 
-    d = positions.shape[1]
-    if orientations is not None:
-        data[:, d:] = rotations.continuous(data[:, d:]
-                                           / np.linalg.norm(data[:, d:], axis=1)[:, None])
-    steps = np.diff(times)
+
+def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
+              ) -> Optional[Trajectory]:
+    if t.size < 2 or t.size < min(options.min_samples, 3):
+        return None
+    v = v.copy()
+    if has_quats:
+        v[:, d:] = rotations.continuous(v[:, d:] / np.linalg.norm(v[:, d:], axis=1)[:, None])
     # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
     # after the low-pass and does not alias sensor noise into the band we keep.
-    fine_dt = min(options.dt, float(np.median(steps)))
-    grid = _even_grid(times[0], times[-1], fine_dt)
-    values = _interp_rows(times, data, grid)
-    if options.cutoff_hz is not None:
-        if options.cutoff_hz >= 0.5 / fine_dt:
-            raise ValueError(f'cutoff_hz={options.cutoff_hz:g} must be below the Nyquist '
-                             f'frequency of the data, {0.5 / fine_dt:g} Hz')
+    fine_dt = min(dt, period)
+    grid = _even_grid(t[0], t[-1], fine_dt)
+    if grid.size < 2:
+        return None
+    values = _interp_rows(t, v, grid)
+    if options.cutoff_hz is not None and grid.size > 1:
         values = _lowpass(values, fine_dt, options.cutoff_hz, options.filter_order)
-    if not np.isclose(fine_dt, options.dt, rtol=1e-9, atol=0.0):
-        out_grid = _even_grid(times[0], times[-1], options.dt)
+    if not np.isclose(fine_dt, dt, rtol=1e-9, atol=0.0):
+        out_grid = _even_grid(t[0], t[-1], dt)
         values = _interp_rows(grid, values, out_grid)
         grid = out_grid
     if grid.size < options.min_samples:
-        raise ValueError(f'too few samples: the recording lasts {times[-1] - times[0]:.3g} s, '
-                         f'{grid.size} samples at dt={options.dt:g} s '
-                         f'(need at least {options.min_samples})')
-    quats = values[:, d:] if orientations is not None else None
-    trajectory = Trajectory.from_positions(grid, values[:, :d], quats, names, frame_id)
-    report = CleaningReport(n_input, n_non_finite, n_out_of_order, n_duplicates,
-                            trajectory.n_samples, float(steps.max()), options.dt,
-                            options.cutoff_hz)
-    return trajectory, report
+        return None
+    quats = values[:, d:] if has_quats else None
+    return Trajectory.from_positions(grid, values[:, :d], quats, names, frame_id)
+
+
+def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.ndarray] = None,
+          names: Sequence[str] = (), frame_id: str = '',
+          options: CleaningOptions = CleaningOptions()) -> Tuple[Trajectory, CleaningReport]:
+    """
+    `clean_pieces` for a stream that must be one piece: an evenly sampled `Trajectory`.
+
+    Raises
+    ------
+    ValueError
+        As `clean_pieces`, and when the stream has a time jump or a gap (one sentence
+        naming the first).
+
+    """
+    pieces, report = clean_pieces(times, positions, orientations, names, frame_id, options)
+    if report.time_jumps:
+        raise ValueError(f'{report.time_jumps[0].describe()}; more than '
+                         f'max_backward_s={options.max_backward_s:g} s')
+    if report.gaps or len(pieces) != 1:
+        g = report.gaps[0]
+        raise ValueError(f'the stream has a gap of {g.duration:.6g} s from t={g.start_time:.6g} '
+                         f's to t={g.end_time:.6g} s (more than max_gap={report.max_gap:.3g} s)')
+    return pieces[0], report
 
 
 # ------------------------------------------------------------------------------ segmenting

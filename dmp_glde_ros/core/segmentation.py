@@ -30,7 +30,8 @@ from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
 import numpy as np
 
-__all__ = ['Segment', 'SegmentationOptions', 'find_segments', 'rest_threshold', 'split']
+__all__ = ['Segment', 'SegmentationOptions', 'find_segments', 'moving_mask', 'rest_threshold',
+           'split']
 
 
 @dataclass(frozen=True)
@@ -94,18 +95,59 @@ def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
     return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1))
 
 
+def _rest_floor(speed: np.ndarray, threshold: float) -> float:
+    """Speed of the noise at rest: twice the median speed of the samples below threshold."""
+    rest = speed[speed <= threshold]
+    floor = 2.0 * float(np.median(rest)) if rest.size else 0.0
+    return max(floor, 1e-9 * float(speed.max(initial=0.0)))
+
+
 def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
-    """Return the speed below which `find_segments` considers ``trajectory`` at rest, units/s."""
+    """
+    Return the speed above which `find_segments` detects a movement, units/s.
+
+    ``rest_speed`` when given; otherwise ``rest_fraction`` of the peak speed, raised to
+    3 times the noise floor (`_rest_floor`) so that sensor noise at rest is not a movement.
+    """
     if options.rest_speed is not None:
         return float(options.rest_speed)
     speed = np.linalg.norm(trajectory.velocities, axis=1)
-    return float(options.rest_fraction * speed.max())
+    threshold = float(options.rest_fraction * speed.max())
+    return max(threshold, 3.0 * _rest_floor(speed, threshold))
+
+
+def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
+                ) -> np.ndarray:
+    """
+    Return (N,) bool: where the demonstrator moves.
+
+    A movement is detected where the speed exceeds `rest_threshold`; its ends are then
+    walked outward, sample by sample, while the speed stays above the noise floor at rest,
+    so a boundary lies where the movement starts or stops (on noise-free data the last
+    sample still at the start, the first already at the goal), not where the speed crosses
+    the detection threshold.
+    """
+    speed = np.linalg.norm(trajectory.velocities, axis=1)
+    n = speed.size
+    threshold = rest_threshold(trajectory, options)
+    floor = min(_rest_floor(speed, threshold), threshold)
+    moving = speed > threshold
+    above = speed > floor
+    for i in np.flatnonzero(moving[1:] & ~moving[:-1]) + 1:
+        while i > 0 and above[i - 1] and not moving[i - 1]:
+            i -= 1
+            moving[i] = True
+    for i in np.flatnonzero(moving[:-1] & ~moving[1:]):
+        while i < n - 1 and above[i + 1] and not moving[i + 1]:
+            i += 1
+            moving[i] = True
+    return moving
 
 
 def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
                   ) -> List[Segment]:
     """
-    Demonstrations found in ``trajectory`` (see `SegmentationOptions`).
+    Demonstrations found in ``trajectory`` (see `SegmentationOptions` and `moving_mask`).
 
     Raises
     ------
@@ -115,22 +157,7 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
     """
     t = trajectory.times
     n = t.size
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
-    threshold = rest_threshold(trajectory, options)
-    moving = speed > threshold
-    # Hysteresis: once a movement is detected, its ends extend out to where the speed falls
-    # to a quarter of the threshold, so trimming keeps the slow start and end of a reach.
-    slow = speed < 0.25 * threshold
-    grow_left = np.flatnonzero(moving[1:] & ~moving[:-1]) + 1
-    grow_right = np.flatnonzero(moving[:-1] & ~moving[1:])
-    for i in grow_left:
-        while i > 0 and not slow[i - 1]:
-            i -= 1
-            moving[i] = True
-    for i in grow_right:
-        while i < n - 1 and not slow[i + 1]:
-            i += 1
-            moving[i] = True
+    moving = moving_mask(trajectory, options)
     spans: List[Tuple[int, int]] = []
     if options.windows:
         for i, (a, b) in enumerate(options.windows):
@@ -141,7 +168,7 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
             lo, hi = int(inside[0]), int(inside[-1])
             active = np.flatnonzero(moving[lo:hi + 1])
             if options.trim and active.size:
-                lo, hi = max(lo, lo + int(active[0]) - 1), min(hi, lo + int(active[-1]) + 1)
+                lo, hi = lo + int(active[0]), lo + int(active[-1])
             spans.append((lo, hi))
     else:
         # A short pause inside a movement does not split it.
@@ -149,9 +176,9 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
                  if t[b] - t[a] >= options.min_rest or a == 0 or b == n - 1]
         bounds = [(-1, -1)] + rests + [(n, n)]
         for (_, prev_end), (next_start, _) in zip(bounds[:-1], bounds[1:]):
-            if next_start - prev_end < 2:
+            lo, hi = prev_end + 1, next_start - 1
+            if hi <= lo:
                 continue
-            lo, hi = max(prev_end, 0), min(next_start, n - 1)
             spans.append((lo, hi))
         spans = [(a, b) for a, b in spans if t[b] - t[a] >= options.min_duration]
         if not options.trim and spans:

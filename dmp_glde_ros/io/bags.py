@@ -42,7 +42,7 @@ from msg_adapters.joint_state import JointStateCdrDecoder
 from msg_adapters.joint_trajectory import joint_trajectory_to_arrays
 from msg_adapters.pose import pose_stamped_to_arrays
 from msg_adapters.stamps import stamp_to_ns
-from msg_adapters.tf import TfChainSampler
+from msg_adapters.tf import TfSeries
 from msg_adapters.typestore import jazzy_typestore
 import numpy as np
 
@@ -156,7 +156,11 @@ def _messages(reader, connections, path) -> Iterator[tuple]:
 
 def _choose_times(header_ns: np.ndarray, receive_ns: np.ndarray, time_base: str) -> tuple:
     # Publishers that never fill header.stamp leave it zero; receive time is then all we have.
-    if time_base == 'header' and np.all(header_ns > 0):
+    # A sim clock starts at exactly 0, so zero stamps at the start are genuine; a zero after
+    # a non-zero stamp is an unset one (a publisher that fills the stamp only sometimes).
+    nonzero = np.flatnonzero(header_ns != 0)
+    unset = nonzero.size == 0 or np.any(header_ns[nonzero[0]:] == 0)
+    if time_base == 'header' and not unset:
         chosen, base = header_ns, 'header'
     else:
         chosen, base = receive_ns, 'receive'
@@ -182,10 +186,12 @@ def read_streams(path: str | os.PathLike, topic: str, *,
         joints to keep, in this order (JointState, JointTrajectory); default all,
         in the order of the first message.
     parent_frame, child_frame
-        the frame pair to extract from TF (required for TF).
+        the frame pair to extract from TF (required for TF): sampled at the stamps of
+        the chain's fastest dynamic edge, the other edges interpolated (`TfSeries`).
     time_base
-        ``'header'`` stamps (falls back to receive time when a stamp is zero) or
-        ``'receive'`` (bag time).
+        ``'header'`` stamps (falls back to receive time when all stamps are zero, or a
+        zero stamp follows a non-zero one; a sim clock may start at 0) or ``'receive'``
+        (bag time).
 
     Returns
     -------
@@ -312,30 +318,26 @@ def _read_poses(reader, conns, count, path, topic, time_base) -> RecordedStream:
 def _read_tf(reader, conns, static_conns, path, topic, parent, child, time_base
              ) -> RecordedStream:
     deserialize = jazzy_typestore().deserialize_cdr
-    sampler = TfChainSampler(parent, child)
-    header_ns, receive_ns, positions, quats = [], [], [], []
+    series = TfSeries(parent, child)
     for conn, stamp_ns, raw in _messages(reader, list(conns) + list(static_conns), path):
-        msg = deserialize(raw, TF_MESSAGE)
-        try:
-            sample = sampler.feed(msg, static=conn.topic == '/tf_static')
-        except ValueError as exc:
-            raise ValueError(f'{topic}: {exc}') from None
-        if sample is not None:
-            header_ns.append(sample[0])
-            receive_ns.append(stamp_ns)
-            positions.append(sample[1])
-            quats.append(sample[2])
-    if not positions:
-        tree = sampler.tree
+        series.add(deserialize(raw, TF_MESSAGE), static=conn.topic == '/tf_static',
+                   receive_ns=stamp_ns)
+    try:
+        sample = series.sample()
+    except ValueError as exc:
+        raise ValueError(f'{topic}: {exc}') from None
+    if sample is None:
+        tree = series.tree
         if not tree.frames:
             raise _empty(path, topic)
         if tree.chain(parent, child) is None:
             raise ValueError(f'{topic}: {tree.describe_missing(parent, child)}')
         raise ValueError(f'{topic}: {parent!r} -> {child!r} is connected only by static '
                          'transforms, so it never moves')
-    times, base, origin = _choose_times(np.array(header_ns), np.array(receive_ns), time_base)
-    return RecordedStream(topic, TF_MESSAGE, times, np.array(positions), np.array(quats),
-                          ('x', 'y', 'z'), sampler.parent, base, origin)
+    header_ns, receive_ns, positions, quats = sample
+    times, base, origin = _choose_times(header_ns, receive_ns, time_base)
+    return RecordedStream(topic, TF_MESSAGE, times, positions, quats, ('x', 'y', 'z'),
+                          series.parent, base, origin)
 
 
 def _read_trajectories(reader, conns, path, topic, joint_names, time_base

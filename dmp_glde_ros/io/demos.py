@@ -36,8 +36,10 @@ import os
 from typing import Any, Dict, List, Mapping, Sequence, Tuple
 
 from dmp_glde_ros.core.model_io import Space
-from dmp_glde_ros.core.preprocessing import clean, CleaningOptions, CleaningReport
-from dmp_glde_ros.core.segmentation import find_segments, Segment, SegmentationOptions, split
+from dmp_glde_ros.core.preprocessing import (clean_pieces, CleaningOptions, CleaningReport,
+                                             Gap, TimeJump)
+from dmp_glde_ros.core.segmentation import (find_segments, moving_mask, Segment,
+                                            SegmentationOptions, split)
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.bags import (is_bag_path, JOINT_STATE, JOINT_TRAJECTORY, list_topics,
                                   read_streams, SUPPORTED_TYPES, TIME_BASES)
@@ -45,6 +47,8 @@ from dmp_glde_ros.io.bags import (is_bag_path, JOINT_STATE, JOINT_TRAJECTORY, li
 _CLEANING = CleaningOptions()
 _SEGMENTATION = SegmentationOptions()
 NON_FINITE = ('drop', 'reject')
+# Resampling step of planned trajectories (JointTrajectory) when dt is not given, s.
+PLANNED_DT = 0.01
 
 
 @dataclass(frozen=True)
@@ -61,8 +65,10 @@ class DemoOptions:
     joint_names : joints to keep, in this order; empty: all, in the order of the first message.
     parent_frame, child_frame : TF: the frame pair of the demonstrated pose (both or none).
     time_base : ``'header'`` stamps (receive time where they are zero) or ``'receive'``.
-    dt : resampling step, s.
-    cutoff_hz : low-pass cutoff, Hz; 0 turns filtering off.
+    dt : resampling step, s; 0: the topic's median sample period (native rate).
+    cutoff_hz : low-pass cutoff, Hz; 0 (default): no filtering, the samples as recorded.
+    max_gap : a step between stamps longer than this splits the recording, nothing is
+        interpolated across it, s; 0: max(5 median periods, 50 ms).
     non_finite : ``'drop'`` NaN/inf samples or ``'reject'`` the bag.
     rest_speed : speed below which the demonstrator is at rest, rad/s or m/s; 0: a fraction of
         the peak speed.
@@ -87,8 +93,9 @@ class DemoOptions:
     parent_frame: str = ''
     child_frame: str = ''
     time_base: str = TIME_BASES[0]
-    dt: float = _CLEANING.dt
-    cutoff_hz: float = _CLEANING.cutoff_hz
+    dt: float = 0.0
+    cutoff_hz: float = 0.0
+    max_gap: float = 0.0
     non_finite: str = _CLEANING.non_finite
     rest_speed: float = 0.0
     min_rest: float = _SEGMENTATION.min_rest
@@ -110,6 +117,10 @@ class DemoOptions:
         if self.non_finite not in NON_FINITE:
             raise ValueError(f'non_finite must be one of {list(NON_FINITE)}, '
                              f'got {self.non_finite!r}')
+        for name in ('dt', 'cutoff_hz', 'max_gap'):
+            value = getattr(self, name)
+            if not (float(value) >= 0.0):
+                raise ValueError(f'{name} must be >= 0 (0: the default), got {value!r}')
         if any(i < 0 for i in self.segments):
             raise ValueError(f'segments must be indices >= 0, got {list(self.segments)}')
         if (self.parent_frame == '') != (self.child_frame == ''):
@@ -137,8 +148,8 @@ class DemoOptions:
 
     def cleaning(self) -> CleaningOptions:
         """Return the core's cleaning options."""
-        return CleaningOptions(dt=self.dt, cutoff_hz=self.cutoff_hz or None,
-                               non_finite=self.non_finite)
+        return CleaningOptions(dt=self.dt or None, cutoff_hz=self.cutoff_hz or None,
+                               max_gap=self.max_gap or None, non_finite=self.non_finite)
 
     def segmentation(self) -> SegmentationOptions:
         """Return the core's segmentation options."""
@@ -152,8 +163,11 @@ class BagDemonstrations:
     """
     What a bag yields: the cleaned recording(s), the segments found and the reports.
 
-    ``recordings[k]`` is on the time axis of the topic's first sample (t = 0); each segment
-    indexes into the recording of the same position in ``owners``.
+    ``recordings`` are the pieces between gaps and time jumps, each on the time axis of the
+    topic's first sample (t = 0; after a time jump the stamps start again where the clock
+    does); each segment indexes into the recording of the same position in ``owners``.
+    ``reports`` has one entry per stream read (one per message for JointTrajectory);
+    ``gaps`` and ``time_jumps`` are those of all streams, ``notes`` says what was dropped.
     """
 
     topic: str
@@ -163,6 +177,9 @@ class BagDemonstrations:
     segments: Tuple[Segment, ...]
     owners: Tuple[int, ...]
     time_base: str
+    gaps: Tuple[Gap, ...] = ()
+    time_jumps: Tuple[TimeJump, ...] = ()
+    notes: Tuple[str, ...] = ()
 
     def trajectories(self) -> List[Trajectory]:
         """Return the segmented demonstrations, each with times starting at 0."""
@@ -205,28 +222,60 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
                            child_frame=options.child_frame or None,
                            time_base=options.time_base)
     if streams[0].msgtype == JOINT_TRAJECTORY:
-        # A planned trajectory has few points; resampling gives the filter enough samples.
-        cleaning = replace(cleaning, min_samples=3)
+        # A planned trajectory has few, uneven points: its "native rate" means nothing, so it
+        # is resampled at 10 ms unless dt is given, and never split at its point spacing.
+        cleaning = replace(cleaning, min_samples=3, dt=cleaning.dt or PLANNED_DT,
+                           max_gap=cleaning.max_gap or float('inf'))
     origin = streams[0].origin_ns
-    recordings, reports, segments, owners = [], [], [], []
-    for k, s in enumerate(streams):
+    recordings, reports, segments, owners, notes = [], [], [], [], []
+    gaps, jumps = [], []
+    for s in streams:
         shift = (s.origin_ns - origin) * 1e-9
         try:
-            traj, report = clean(s.times + shift, s.positions, s.orientations, s.names,
-                                 s.frame_id, cleaning)
+            pieces, report = clean_pieces(s.times + shift, s.positions, s.orientations,
+                                          s.names, s.frame_id, cleaning)
         except ValueError as exc:
             raise ValueError(f'{topic} in bag {path!r}: {exc}') from None
-        found = find_segments(traj, segmentation)
-        recordings.append(traj)
         reports.append(report)
-        segments.extend(found)
-        owners.extend([k] * len(found))
+        gaps.extend(report.gaps)
+        jumps.extend(report.time_jumps)
+        if report.n_dropped_pieces:
+            notes.append(f'{report.n_dropped_pieces} piece(s) between gaps or time jumps '
+                         f'too short to use ({cleaning.min_samples} samples), dropped')
+        for k, traj in enumerate(pieces):
+            found = find_segments(traj, segmentation)
+            if not segmentation.windows and len(pieces) > 1:
+                found = _complete(traj, found, segmentation, k, len(pieces), notes)
+            segments.extend(found)
+            owners.extend([len(recordings)] * len(found))
+            recordings.append(traj)
     if not segments:
         raise ValueError(f'no demonstration found on {topic} in bag {path!r}: no movement '
                          f'longer than {segmentation.min_duration:g} s above the rest speed '
-                         '(see --rest-speed, --min-duration, --windows)')
+                         '(see --rest-speed, --min-duration, --windows)'
+                         + ''.join(f'; {n}' for n in notes))
     return BagDemonstrations(topic, streams[0].msgtype, tuple(recordings), tuple(reports),
-                             tuple(segments), tuple(owners), streams[0].time_base)
+                             tuple(segments), tuple(owners), streams[0].time_base,
+                             tuple(gaps), tuple(jumps), tuple(notes))
+
+
+def _complete(traj: Trajectory, found: Sequence[Segment], options: SegmentationOptions,
+              piece: int, n_pieces: int, notes: List[str]) -> List[Segment]:
+    """Drop the movements a gap or time jump cuts (moving at a piece's inner boundary)."""
+    moving = moving_mask(traj, options)
+    last = traj.n_samples - 1
+    kept = []
+    for seg in found:
+        cut_start = piece > 0 and seg.start_index == 0 and moving[0]
+        cut_end = piece < n_pieces - 1 and seg.end_index == last and moving[last]
+        if cut_start or cut_end:
+            where = 'starts' if cut_start else 'ends'
+            notes.append(f'movement {seg.start_time:.3f}-{seg.end_time:.3f} s dropped: it '
+                         f'{where} at a gap or time jump, so it is not a complete '
+                         'demonstration')
+        else:
+            kept.append(seg)
+    return kept
 
 
 def load_demonstrations(path: str, options: DemoOptions = DemoOptions()) -> List[Trajectory]:
@@ -242,29 +291,71 @@ def load_demonstrations(path: str, options: DemoOptions = DemoOptions()) -> List
         With one sentence naming the problem.
 
     """
+    return _load(path, options)[0]
+
+
+def load_one_demonstration(path: str, options: DemoOptions = DemoOptions()) -> Trajectory:
+    """
+    The one demonstration ``path`` holds, or the one ``options.segments`` selects.
+
+    Raises
+    ------
+    ValueError
+        As `load_demonstrations`, and when a bag holds several demonstrations and none (or
+        more than one) is selected: the sentence lists them with their times.
+
+    """
+    demos, bag = _load(path, options)
+    if len(demos) == 1:
+        return demos[0]
+    listing = ', '.join(f'{i}: {s.start_time:.3f}-{s.end_time:.3f} s'
+                        for i, s in enumerate(bag.segments)) if bag else ''
+    raise ValueError(f'{path!r} holds {len(demos)} demonstrations ({listing}); choose one '
+                     'with --segment N')
+
+
+def _load(path: str, options: DemoOptions):
     if not os.path.exists(path):
         raise ValueError(f'{path!r} does not exist')
     if not is_bag_path(path):
         if os.path.isdir(path):
             raise ValueError(f'{path!r} is a directory but not a bag: it has no '
                              'metadata.yaml and no .db3/.mcap file')
-        return [Trajectory.load_text(path)]
-    demos = read_bag_demonstrations(path, options).trajectories()
+        return [Trajectory.load_text(path)], None
+    bag = read_bag_demonstrations(path, options)
+    demos = bag.trajectories()
     for index in options.segments:
         if index >= len(demos):
             raise ValueError(f'segment {index} is out of range: bag {path!r} has '
                              f'{len(demos)} demonstrations (0..{len(demos) - 1})')
-    return [demos[i] for i in options.segments] if options.segments else demos
+    return ([demos[i] for i in options.segments] if options.segments else demos), bag
 
 
 @dataclass(frozen=True)
 class Demonstrations:
-    """The demonstrations selected for training and where each came from."""
+    """
+    The demonstrations selected for training and where each came from.
+
+    ``notes`` are one phrase per bag with gaps or time jumps, and per movement dropped.
+    """
 
     trajectories: Tuple[Trajectory, ...]
     sources: Tuple[Dict[str, Any], ...]
     space: Space
     n_found: int
+    notes: Tuple[str, ...] = ()
+
+
+def describe_breaks(bag: BagDemonstrations, path: str) -> List[str]:
+    """Phrases for the gaps, time jumps and dropped movements of ``bag`` (empty: none)."""
+    out = []
+    if bag.gaps:
+        spans = ', '.join(f'{g.start_time:.3f}-{g.end_time:.3f} s' for g in bag.gaps)
+        out.append(f'{path}: {len(bag.gaps)} gap(s) split the recording ({spans})')
+    for jump in bag.time_jumps:
+        out.append(f'{path}: split where {jump.describe()}')
+    out.extend(f'{path}: {n}' for n in bag.notes)
+    return out
 
 
 def _space(msgtype: str) -> Space:
@@ -290,6 +381,7 @@ def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
         raise ValueError(f'bag_paths entry {empty[0]} is an empty string')
     found: List[Trajectory] = []
     sources: List[Dict[str, Any]] = []
+    notes: List[str] = []
     spaces = set()
     for path in bag_paths:
         bag = read_bag_demonstrations(path, options)
@@ -298,8 +390,10 @@ def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
             sources.append({'bag': path, 'topic': bag.topic, 'msgtype': bag.msgtype,
                             'segment': i, 'start_time': seg.start_time,
                             'end_time': seg.end_time, 'duration': traj.duration,
-                            'n_samples': traj.n_samples})
+                            'n_samples': traj.n_samples,
+                            'dt': float(traj.times[1] - traj.times[0])})
             found.append(traj)
+        notes.extend(describe_breaks(bag, path))
     if len(spaces) > 1:
         raise ValueError('bags mix joint-space and Cartesian demonstrations; one model needs '
                          'one kind')
@@ -317,4 +411,4 @@ def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
     for i in chosen:
         sources[i] = dict(sources[i], index=i)
     return Demonstrations(tuple(found[i] for i in chosen), tuple(sources[i] for i in chosen),
-                          spaces.pop(), len(found))
+                          spaces.pop(), len(found), tuple(notes))

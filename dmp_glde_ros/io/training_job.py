@@ -51,12 +51,14 @@ from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.preprocessing import align
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
 from dmp_glde_ros.io.model_files import save
 import numpy as np
 
 COSTS = tuple(c.value for c in Cost)
+ALIGNMENTS = ('none', 'dtw')
 # Below this fraction of a dimension's range, start and goal count as equal (a movement
 # there and back); beyond this factor a dimension hardly moved in one of the two (noise).
 # Scaling by the ratio of amplitudes would then amplify noise: only translate.
@@ -117,6 +119,7 @@ class TrainingConfig:
     goal_cost_weight: float = 1e4
     seed: int = 0
     forcing_scaling: bool = True
+    align: str = ALIGNMENTS[0]
     report: bool = True
     parametric: Optional[ParametricOptions] = None
 
@@ -127,6 +130,8 @@ class TrainingConfig:
         object.__setattr__(self, 'model_path', os.path.expanduser(self.model_path))
         if not self.model_path:
             raise ValueError('model_path is empty; set it to the file the model is written to')
+        if self.align not in ALIGNMENTS:
+            raise ValueError(f'align must be one of {list(ALIGNMENTS)}, got {self.align!r}')
         if self.cost not in COSTS:
             raise ValueError(f'cost must be one of {list(COSTS)}, got {self.cost!r}')
         if self.n_basis < 1 or self.n_updates < 1 or self.n_samples < 2:
@@ -239,6 +244,12 @@ class TrainingResult:
         return text + ''.join(f'; {n}' for n in self.notes)
 
 
+def median_duration_index(demos: Sequence[Trajectory]) -> int:
+    """Index of the demonstration of median duration (the shorter one of an even count)."""
+    order = np.argsort([d.duration for d in demos], kind='stable')
+    return int(order[(len(demos) - 1) // 2])
+
+
 def _fit(formulation: Formulation, lds: LdsParameters, demos: Sequence[Trajectory],
          fit_demos: Sequence[Trajectory], n_basis: int) -> Dmp:
     forcing = fit_forcing_term(formulation, lds, fit_demos, n_basis)
@@ -256,7 +267,8 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
     Phase 1 optimizes the LDS parameters on the sum of the per-demonstration costs (skipped
     when ``config.optimize_lds`` is false); phase 2 fits one forcing term to all demos
     stacked in phase, after scaling each to the mean start and goal if
-    ``config.forcing_scaling``. ``progress`` receives dicts: ``{'stage': ...}`` and, per
+    ``config.forcing_scaling`` and, with ``config.align == 'dtw'``, warping each onto the
+    time base of the demonstration of median duration (`core.preprocessing.align`). ``progress`` receives dicts: ``{'stage': ...}`` and, per
     optimizer update, ``{'stage': 'optimizing', 'update': i, 'cost': c}``.
     """
     if not demos:
@@ -280,6 +292,8 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
     start, goal = common_endpoints(demos)
     fit_demos = ([scale_to(d, start, goal) for d in demos] if config.forcing_scaling
                  else list(demos))
+    if config.align == 'dtw' and len(fit_demos) > 1:
+        fit_demos = align(fit_demos, reference=median_duration_index(fit_demos))
     dmp = _fit(formulation, lds, demos, fit_demos, config.n_basis)
     base_dmp = _fit(formulation, defaults, demos, fit_demos, config.n_basis)
     rmse = tuple(evaluate(dmp, d).position_rmse for d in demos)
@@ -295,8 +309,11 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
         'formulation': formulation.value, 'n_basis': config.n_basis,
         'forcing_scaling': {'enabled': config.forcing_scaling, 'start': start.tolist(),
                             'goal': goal.tolist()},
-        'cleaning': {'dt': config.demo.dt, 'cutoff_hz': config.demo.cutoff_hz,
+        'cleaning': {'dt': sorted({src['dt'] for src in sources if 'dt' in src})
+                     or config.demo.dt, 'native_rate': not config.demo.dt,
+                     'cutoff_hz': config.demo.cutoff_hz, 'max_gap': config.demo.max_gap,
                      'time_base': config.demo.time_base},
+        'align': config.align,
         'optimization': record,
         'position_rmse': list(rmse),
         'position_rmse_default_lds': list(base_rmse),
@@ -330,6 +347,7 @@ def run(config: TrainingConfig, progress: Optional[Progress] = None) -> Training
     emit({'stage': 'loading', 'bags': list(config.bag_paths)})
     loaded = load_bags(config.bag_paths, config.demo)
     result = train(config, loaded.trajectories, loaded.space, loaded.sources, progress)
+    result = replace(result, notes=result.notes + loaded.notes)
     save(result.model, config.model_path)
     result = replace(result, model_path=config.model_path)
     if config.report:

@@ -34,7 +34,8 @@ from typing import Any
 
 from dmp_glde_ros.core.formulations import Formulation
 from dmp_glde_ros.io.demos import DemoOptions, NON_FINITE, TIME_BASES
-from dmp_glde_ros.io.training_job import COSTS, ParametricOptions, TrainingConfig
+from dmp_glde_ros.io.training_job import (ALIGNMENTS, COSTS, ParametricOptions,
+                                          TrainingConfig)
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
 
 _DEMO = DemoOptions()
@@ -60,15 +61,20 @@ SCHEMA = (
               '/tf: frame whose pose is demonstrated'),
     ParamSpec('time_base', Kind.STRING, _DEMO.time_base, 'header stamps (receive time where zero) '
               'or bag receive time', choices=TIME_BASES),
-    ParamSpec('dt', Kind.DOUBLE, _DEMO.dt, 'resampling step, s', minimum=1e-4, maximum=1.0),
+    ParamSpec('dt', Kind.DOUBLE, _DEMO.dt, "resampling step, s (0: the topic's median sample "
+              'period, its native rate)', minimum=0.0, maximum=1.0),
     ParamSpec('cutoff_hz', Kind.DOUBLE, _DEMO.cutoff_hz, 'low-pass cutoff (Butterworth 3rd order, '
-              'zero-phase), Hz; 0 turns filtering off', minimum=0.0),
+              'zero-phase), Hz (0: no filtering, the samples as recorded)', minimum=0.0),
+    ParamSpec('max_gap', Kind.DOUBLE, _DEMO.max_gap, 'a step between stamps longer than this '
+              'splits the recording (nothing is interpolated across it), s (0: max(5 median '
+              'periods, 50 ms))', minimum=0.0),
     ParamSpec('non_finite', Kind.STRING, _DEMO.non_finite,
               'drop NaN/inf samples or refuse the bag',
               choices=NON_FINITE),
     ParamSpec('rest_speed', Kind.DOUBLE, _DEMO.rest_speed,
               'speed below which the demonstrator is at '
-              'rest, rad/s or m/s (0: 5 % of the peak speed)', minimum=0.0),
+              'rest, rad/s or m/s (0: 5 % of the peak speed, at least 3 times the noise at rest)',
+              minimum=0.0),
     ParamSpec('min_rest', Kind.DOUBLE, _DEMO.min_rest, 'shortest rest that separates two '
               'demonstrations, s', minimum=1e-3),
     ParamSpec('min_duration', Kind.DOUBLE, _DEMO.min_duration,
@@ -105,6 +111,10 @@ SCHEMA = (
     ParamSpec('seed', Kind.INTEGER, _default('seed'), 'optimizer seed (same seed, same model)',
               minimum=0,
               maximum=2 ** 31 - 1),
+    ParamSpec('align', Kind.STRING, _default('align'), "time alignment of several "
+              "demonstrations before the forcing-term fit: 'none' (stacked in phase) or 'dtw' "
+              '(dynamic time warping onto the one of median duration; the LDS cost keeps the '
+              'unwarped demonstrations)', choices=ALIGNMENTS),
     ParamSpec('forcing_scaling', Kind.BOOL, _default('forcing_scaling'),
               'scale each demonstration to the mean '
               'start and goal before fitting one forcing term to all of them'),

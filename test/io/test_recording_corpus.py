@@ -24,8 +24,7 @@ Issue 13's "Must show" on the recording corpus (bags/make_recording_corpus.py).
 
 The corpus is generated into a temporary folder once per module (< 1 s) and every check
 goes through the ``dmp-glde`` command (``segments --json``, ``fit``, ``evaluate --json``),
-whose options and JSON keys are stable while the package is restructured. Checks of
-behaviour issue 13 has not built yet are strict xfails: the phase that builds it flips them.
+whose options and JSON keys are stable while the package is restructured.
 Tolerances are the issue's: boundaries within 2 sample periods, a model fitted from a bag
 within 5 % (or 0.2 mm / 0.2 mrad) of the model fitted to the same samples as an array.
 """
@@ -51,11 +50,6 @@ CLEAN = ('fast_reach_pose', 'slow_reach_joints', 'jittered_pose', 'sim_time_pose
          'tf_chain_db3')
 SEGMENTED = CLEAN + ('gaps_joints',)
 JUMPS = ('loop_replay_joints', 'sim_clock_reset_pose')
-
-
-def xfail(why: str):
-    """Mark for behaviour issue 13 asks for and the package does not have yet."""
-    return pytest.mark.xfail(reason=f'issue 13: {why}', strict=True)
 
 
 def _load_generator():
@@ -150,15 +144,12 @@ def test_corpus_is_deterministic_small_and_complete(corpus, tmp_path):
 
 # ------------------------------------------------------------------ segmentation
 @pytest.mark.parametrize('name', [
-    pytest.param('fast_reach_pose', marks=xfail('resampled at 0.01 s and low-passed at 10 Hz, '
-                                                'the 0.241 s reach comes out 0.30 s long')),
-    pytest.param('slow_reach_joints', marks=xfail('trimming at 1/4 of 5 % of the peak speed '
-                                                  'cuts 90 ms off each end')),
-    pytest.param('jittered_pose', marks=xfail('trimming cuts ~20 ms off each end')),
-    pytest.param('sim_time_pose', marks=xfail('a first header stamp of 0 (sim time) makes '
-                                              'the reader fall back to wall receive time')),
-    pytest.param('tf_chain', marks=xfail('samples before the mid-bag /tf_static are lost')),
-    pytest.param('tf_chain_db3', marks=xfail('samples before the mid-bag /tf_static are lost')),
+    'fast_reach_pose',
+    'slow_reach_joints',
+    'jittered_pose',
+    'sim_time_pose',
+    'tf_chain',
+    'tf_chain_db3',
 ])
 def test_segment_boundaries(corpus, name):
     e = corpus['entries'][name]
@@ -166,10 +157,8 @@ def test_segment_boundaries(corpus, name):
 
 
 @pytest.mark.parametrize('name', [
-    pytest.param('fast_reach_pose', marks=xfail('dt defaults to 0.01 s, not the native '
-                                                '2.43 ms')),
-    pytest.param('slow_reach_joints', marks=xfail('dt defaults to 0.01 s, not the native '
-                                                  '1 ms')),
+    'fast_reach_pose',
+    'slow_reach_joints',
 ])
 def test_native_rate_by_default(corpus, name):
     e = corpus['entries'][name]
@@ -178,7 +167,6 @@ def test_native_rate_by_default(corpus, name):
         assert abs(row['n_samples'] - expected) <= 2 + 0.03 * expected, (row, expected)
 
 
-@xfail('the resampler interpolates across gaps; rest detection then finds 5 movements')
 def test_gaps_split_not_bridged(corpus):
     e = corpus['entries']['gaps_joints']
     found = rows_of(segments(corpus, 'gaps_joints'))
@@ -194,7 +182,6 @@ def test_gaps_split_not_bridged(corpus):
     assert len(found) <= len(e['segments']) + 2
 
 
-@xfail('gaps are not reported (segments --json is a list of demonstrations only)')
 def test_gaps_reported(corpus):
     e = corpus['entries']['gaps_joints']
     gaps = gaps_of(segments(corpus, 'gaps_joints'))
@@ -210,9 +197,7 @@ def _numbers(text: str) -> List[float]:
 
 @pytest.mark.parametrize('name', [
     'loop_replay_joints',
-    pytest.param('sim_clock_reset_pose', marks=xfail(
-        'first stamp 0 selects receive time, and the clock reset is stitched across the '
-        'pause into an invented third movement')),
+    'sim_clock_reset_pose',
 ])
 def test_time_jump_split_or_refused(corpus, name):
     e = corpus['entries'][name]
@@ -242,8 +227,8 @@ def _read_tf(corpus, name):
 
 
 @pytest.mark.parametrize('name', [
-    pytest.param('tf_chain', marks=xfail('no sample until /tf_static arrives')),
-    pytest.param('tf_chain_db3', marks=xfail('no sample until /tf_static arrives')),
+    'tf_chain',
+    'tf_chain_db3',
 ])
 def test_tf_static_honoured_anywhere(corpus, name):
     e, stream = _read_tf(corpus, name)
@@ -253,10 +238,8 @@ def test_tf_static_honoured_anywhere(corpus, name):
 
 
 @pytest.mark.parametrize('name', [
-    pytest.param('tf_chain', marks=xfail('the slow world->base edge is held, not '
-                                         'interpolated, and adds samples of its own')),
-    pytest.param('tf_chain_db3', marks=xfail('the slow world->base edge is held, not '
-                                             'interpolated, and adds samples of its own')),
+    'tf_chain',
+    'tf_chain_db3',
 ])
 def test_tf_interpolated_at_moving_stamps(corpus, name):
     e, stream = _read_tf(corpus, name)
@@ -277,13 +260,13 @@ def _rmse(model: Path, reference: Path) -> float:
 
 
 FIT_CASES = [
-    pytest.param('fast_reach_pose', 0, marks=xfail('0.01 s / 10 Hz defaults smear the reach')),
-    pytest.param('slow_reach_joints', 0, marks=xfail('trimming shortens the reach by 6 %')),
-    pytest.param('jittered_pose', 0, marks=xfail('multi-demonstration bag; trimming')),
-    pytest.param('jittered_pose', 1, marks=xfail('multi-demonstration bag; trimming')),
-    pytest.param('sim_time_pose', 0, marks=xfail('receive (wall) time used: tau doubled')),
-    pytest.param('tf_chain', 0, marks=xfail('TF samples lost before /tf_static')),
-    pytest.param('tf_chain_db3', 0, marks=xfail('TF samples lost before /tf_static')),
+    ('fast_reach_pose', 0),
+    ('slow_reach_joints', 0),
+    ('jittered_pose', 0),
+    ('jittered_pose', 1),
+    ('sim_time_pose', 0),
+    ('tf_chain', 0),
+    ('tf_chain_db3', 0),
 ]
 
 
@@ -306,12 +289,12 @@ def test_fit_from_bag_matches_fit_from_array(corpus, tmp_path, name, k):
 
 # ------------------------------------------------------------------ filtering
 FILTER_CASES = [
-    pytest.param('fast_reach_pose', marks=xfail('the 10 Hz low-pass widens the 0.24 s reach')),
+    'fast_reach_pose',
     'slow_reach_joints',
     'jittered_pose',
     'sim_time_pose',
-    pytest.param('tf_chain', marks=xfail('the low-pass moves the trimmed ends')),
-    pytest.param('tf_chain_db3', marks=xfail('the low-pass moves the trimmed ends')),
+    'tf_chain',
+    'tf_chain_db3',
 ]
 
 
@@ -328,7 +311,6 @@ def test_filter_keeps_timing(corpus, name):
 
 
 # ------------------------------------------------------------------ options and bad input
-@xfail("--segment's help says 'default: all' while fit refuses a multi-demonstration bag")
 def test_segment_default_agrees_with_help(corpus, tmp_path):
     e = corpus['entries']['jittered_pose']
     helptext = dmp_glde('fit', '--help').stdout
