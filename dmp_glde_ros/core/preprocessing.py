@@ -246,7 +246,9 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     stamps go back by more than ``max_backward_s`` (never sorted across such a jump); sort
     each run and drop duplicate stamps; split where consecutive stamps are more than
     ``max_gap`` apart; resample every piece on its own even grid (step ``dt``, or the
-    median sample period of the stream) by linear interpolation inside the piece; low-pass
+    median sample period of the stream; at the native rate a piece whose stamps are already
+    even within 1 % of a period keeps its samples as recorded, on the even grid through its
+    first and last stamp) by linear interpolation inside the piece; low-pass
     filter only if ``cutoff_hz`` is given; differentiate.
 
     Parameters
@@ -330,6 +332,13 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     return out, report
 
 
+def _evenly_spaced(t: np.ndarray) -> bool:
+    """Whether stamps ``t`` lie on an even grid within 1 % of its step."""
+    step = (t[-1] - t[0]) / (t.size - 1)
+    grid = t[0] + step * np.arange(t.size)
+    return bool(np.max(np.abs(t - grid)) <= 0.01 * step)
+
+
 def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
               ) -> Optional[Trajectory]:
     if t.size < 2 or t.size < min(options.min_samples, 3):
@@ -337,13 +346,19 @@ def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
     v = v.copy()
     if has_quats:
         v[:, d:] = rotations.continuous(v[:, d:] / np.linalg.norm(v[:, d:], axis=1)[:, None])
-    # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
-    # after the low-pass and does not alias sensor noise into the band we keep.
+    if options.dt is None and _evenly_spaced(t):
+        # Native rate and stamps already even within 1 % of a period (clock rounding, small
+        # jitter): the samples are kept as recorded, on the even grid through their stamps.
+        dt = period = (t[-1] - t[0]) / (t.size - 1)
+        grid, values = t[0] + dt * np.arange(t.size), v
+    else:
+        # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
+        # after the low-pass and does not alias sensor noise into the band we keep.
+        grid = _even_grid(t[0], t[-1], min(dt, period))
+        if grid.size < 2:
+            return None
+        values = _interp_rows(t, v, grid)
     fine_dt = min(dt, period)
-    grid = _even_grid(t[0], t[-1], fine_dt)
-    if grid.size < 2:
-        return None
-    values = _interp_rows(t, v, grid)
     if options.cutoff_hz is not None and grid.size > 1:
         values = _lowpass(values, fine_dt, options.cutoff_hz, options.filter_order)
     if not np.isclose(fine_dt, dt, rtol=1e-9, atol=0.0):

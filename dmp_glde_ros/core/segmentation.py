@@ -99,7 +99,7 @@ def _rest_floor(speed: np.ndarray, threshold: float) -> float:
     """Speed of the noise at rest: twice the median speed of the samples below threshold."""
     rest = speed[speed <= threshold]
     floor = 2.0 * float(np.median(rest)) if rest.size else 0.0
-    return max(floor, 1e-9 * float(speed.max(initial=0.0)))
+    return max(floor, 1e-6 * float(speed.max(initial=0.0)))
 
 
 def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
@@ -122,8 +122,8 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     Return (N,) bool: where the demonstrator moves.
 
     A movement is detected where the speed exceeds `rest_threshold`; its ends are then
-    walked outward, sample by sample, while the speed stays above the noise floor at rest,
-    so a boundary lies where the movement starts or stops (on noise-free data the last
+    walked outward, sample by sample, while the speed stays above the noise floor at rest
+    (or, below it, still falls: a drifting rest), so a boundary lies where the movement starts or stops (on noise-free data the last
     sample still at the start, the first already at the goal), not where the speed crosses
     the detection threshold.
     """
@@ -133,12 +133,18 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     floor = min(_rest_floor(speed, threshold), threshold)
     moving = speed > threshold
     above = speed > floor
+    # Below the floor, keep walking while the speed still falls beyond the next sample: a rest
+    # that drifts (a base that creeps) has a constant speed, and the movement ends at the
+    # last sample before that plateau (on a still rest, the last one with speed above 0).
+    tol = 1e-6 * float(speed.max(initial=0.0))
     for i in np.flatnonzero(moving[1:] & ~moving[:-1]) + 1:
-        while i > 0 and above[i - 1] and not moving[i - 1]:
+        while i > 0 and not moving[i - 1] and (
+                above[i - 1] or (i > 1 and speed[i - 1] > speed[i - 2] + tol)):
             i -= 1
             moving[i] = True
     for i in np.flatnonzero(moving[:-1] & ~moving[1:]):
-        while i < n - 1 and above[i + 1] and not moving[i + 1]:
+        while i < n - 1 and not moving[i + 1] and (
+                above[i + 1] or (i < n - 2 and speed[i + 1] > speed[i + 2] + tol)):
             i += 1
             moving[i] = True
     return moving

@@ -182,10 +182,17 @@ class BagDemonstrations:
     notes: Tuple[str, ...] = ()
 
     def trajectories(self) -> List[Trajectory]:
-        """Return the segmented demonstrations, each with times starting at 0."""
+        """
+        Return the segmented demonstrations, each with times starting at 0.
+
+        Derivatives are those of each demonstration's own samples (as for a text file of
+        the same samples), not of the recording around it.
+        """
         out = []
         for seg, k in zip(self.segments, self.owners):
-            out.extend(t.with_times_from_zero() for t in split(self.recordings[k], [seg]))
+            for t in split(self.recordings[k], [seg]):
+                out.append(Trajectory.from_positions(t.times - t.times[0], t.positions,
+                                                     t.orientations, t.names, t.frame_id))
         return out
 
 
