@@ -59,7 +59,8 @@ def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
                    'sensor_msgs/JointState, geometry_msgs/PoseStamped, tf2_msgs/TFMessage '
                    '(/tf) or trajectory_msgs/JointTrajectory (default: the only such topic)')
     g.add_argument('--joint-names', type=_names, default=_DEFAULTS.joint_names,
-                   metavar='A,B,C', help='joints to use, in this order (default: every joint, in the '
+                   metavar='A,B,C', help='joints to use, in this order (default: every joint, '
+                   'in the '
                    'order of the first message)')
     g.add_argument('--parent-frame', metavar='P', default=_DEFAULTS.parent_frame,
                    help='TF: frame the pose is expressed in')
@@ -110,6 +111,7 @@ def demo_options(args: argparse.Namespace) -> DemoOptions:
     return DemoOptions(topic=args.topic, joint_names=args.joint_names,
                        parent_frame=args.parent_frame, child_frame=args.child_frame,
                        time_base=args.time_base, dt=args.dt, cutoff_hz=args.cutoff_hz,
-                       max_gap=args.max_gap, non_finite=args.non_finite, rest_speed=args.rest_speed,
+                       max_gap=args.max_gap, non_finite=args.non_finite,
+                       rest_speed=args.rest_speed,
                        min_rest=args.min_rest, min_duration=args.min_duration,
                        windows=args.windows, trim=args.trim, segments=segments)

@@ -193,7 +193,7 @@ def _lowpass(values: np.ndarray, dt: float, cutoff_hz: float, order: int) -> np.
 
 def _split_at_jumps(times: np.ndarray, index: np.ndarray, max_back: float
                     ) -> Tuple[List[slice], List[TimeJump]]:
-    """Runs of arrival order between backward jumps larger than ``max_back``."""
+    """Split the arrival order into runs between backward jumps larger than ``max_back``."""
     runs, jumps, start = [], [], 0
     while start < times.size:
         behind = np.maximum.accumulate(times[start:]) - times[start:]
@@ -208,8 +208,8 @@ def _split_at_jumps(times: np.ndarray, index: np.ndarray, max_back: float
     return runs, jumps
 
 
-def _sort_dedupe(times: np.ndarray, data: np.ndarray) -> Tuple[np.ndarray, np.ndarray, int,
-                                                                int]:
+def _sort_dedupe(times: np.ndarray, data: np.ndarray
+                 ) -> Tuple[np.ndarray, np.ndarray, int, int]:
     n_out_of_order = int(np.sum(np.diff(times) < 0.0))
     order = np.argsort(times, kind='stable')
     times, data = times[order], data[order]

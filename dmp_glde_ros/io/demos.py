@@ -232,7 +232,7 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
         # A planned trajectory has few, uneven points: its "native rate" means nothing, so it
         # is resampled at 10 ms unless dt is given, and never split at its point spacing.
         cleaning = replace(cleaning, min_samples=3, dt=cleaning.dt or PLANNED_DT,
-                           max_gap=cleaning.max_gap or float('inf'))
+                           max_gap=cleaning.max_gap or 1e9)
     origin = streams[0].origin_ns
     recordings, reports, segments, owners, notes = [], [], [], [], []
     gaps, jumps = [], []
@@ -260,6 +260,7 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
         raise ValueError(f'no demonstration found on {topic} in bag {path!r}: no movement '
                          f'longer than {segmentation.min_duration:g} s above the rest speed '
                          '(see --rest-speed, --min-duration, --windows)'
+                         + ''.join(f'; split where {j.describe()}' for j in jumps)
                          + ''.join(f'; {n}' for n in notes))
     return BagDemonstrations(topic, streams[0].msgtype, tuple(recordings), tuple(reports),
                              tuple(segments), tuple(owners), streams[0].time_base,
@@ -303,7 +304,7 @@ def load_demonstrations(path: str, options: DemoOptions = DemoOptions()) -> List
 
 def load_one_demonstration(path: str, options: DemoOptions = DemoOptions()) -> Trajectory:
     """
-    The one demonstration ``path`` holds, or the one ``options.segments`` selects.
+    Return the one demonstration ``path`` holds, or the one ``options.segments`` selects.
 
     Raises
     ------

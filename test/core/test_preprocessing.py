@@ -65,7 +65,7 @@ def test_clean_rejects_what_it_must():
         clean(t, y, options=CleaningOptions(non_finite='reject'))
     back = t.copy()
     back[50:] -= 0.3
-    with pytest.raises(ValueError, match='time goes backwards'):
+    with pytest.raises(ValueError, match='time goes back by 0.29 s at sample 50'):
         clean(back, t[:, None])
     with pytest.raises(ValueError, match=r'too few samples: 9 usable of 10'):
         clean(t[:10], y[:10])

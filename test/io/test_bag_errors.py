@@ -115,7 +115,8 @@ def test_time_going_backwards(tmp_path):
     stamps = t.copy()
     stamps[150:] -= 0.5  # the clock jumps back half a second
     path = write_joint_bag(tmp_path / 'back', t, q, stamps_s=stamps + 1.0)
-    with pytest.raises(ValueError, match=r'time goes backwards by 0.49\d* s at sample 150'):
+    # Split at the jump; both pieces of the reach are cut by it, so none is kept.
+    with pytest.raises(ValueError, match=r'time goes back by 0.49\d* s at sample 150'):
         _load(path)
     # Receive time (bag order) is monotone, so it still works on request.
     assert _load(path, time_base='receive')
@@ -178,10 +179,13 @@ def test_no_movement(tmp_path):
 
 def test_cli_segments_json(capsys):
     assert main(['segments', JOINTS, '--topic', '/joint_states', '--json']) == 0
-    rows = json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {'segments', 'gaps', 'time_jumps', 'notes'}
+    assert out['gaps'] == [] and out['time_jumps'] == []
+    rows = out['segments']
     assert len(rows) == 3
     assert set(rows[0]) == {'start_time', 'end_time', 'duration', 'n_samples', 'start',
-                            'goal'}
+                            'goal', 'piece'}
     assert len(rows[0]['start']) == 7
     assert rows[0]['duration'] == pytest.approx(rows[0]['end_time'] - rows[0]['start_time'])
 
@@ -189,7 +193,7 @@ def test_cli_segments_json(capsys):
 def test_cli_segments_table_and_windows(capsys):
     assert main(['segments', CART, '--topic', '/demo_pose', '--windows', '0.5:2.8,3:5']) == 0
     out = capsys.readouterr().out
-    assert 'geometry_msgs/msg/PoseStamped' in out and 'low-pass 10 Hz' in out
+    assert 'geometry_msgs/msg/PoseStamped' in out and 'low-pass off' in out
     assert len([line for line in out.splitlines() if line.strip()[:1].isdigit()]) == 2
 
 
