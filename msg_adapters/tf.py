@@ -231,8 +231,8 @@ class TfSeries:
         ps = np.asarray(ps)[order][keep]
         qs = rotations.continuous(rotations.normalize(np.asarray(qs)[order][keep]))
         if ns.size == 1:
-            return np.broadcast_to(ps[0], (stamps.size, 3)), np.broadcast_to(qs[0],
-                                                                              (stamps.size, 4))
+            m = stamps.size
+            return np.broadcast_to(ps[0], (m, 3)), np.broadcast_to(qs[0], (m, 4))
         # Relative to the first stamp: absolute ns do not fit a float64 exactly.
         t = (ns - ns[0]).astype(float)
         at = np.clip((stamps - ns[0]).astype(float), t[0], t[-1])

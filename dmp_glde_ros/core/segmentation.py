@@ -123,7 +123,8 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
 
     A movement is detected where the speed exceeds `rest_threshold`; its ends are then
     walked outward, sample by sample, while the speed stays above the noise floor at rest
-    (or, below it, still falls: a drifting rest), so a boundary lies where the movement starts or stops (on noise-free data the last
+    (or, below it, still falls: a drifting rest), so a boundary lies where the movement
+    starts or stops (on noise-free data the last
     sample still at the start, the first already at the goal), not where the speed crosses
     the detection threshold.
     """

@@ -268,7 +268,8 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
     when ``config.optimize_lds`` is false); phase 2 fits one forcing term to all demos
     stacked in phase, after scaling each to the mean start and goal if
     ``config.forcing_scaling`` and, with ``config.align == 'dtw'``, warping each onto the
-    time base of the demonstration of median duration (`core.preprocessing.align`). ``progress`` receives dicts: ``{'stage': ...}`` and, per
+    time base of the demonstration of median duration (`core.preprocessing.align`).
+    ``progress`` receives dicts: ``{'stage': ...}`` and, per
     optimizer update, ``{'stage': 'optimizing', 'update': i, 'cost': c}``.
     """
     if not demos:
