@@ -51,6 +51,7 @@ from dmp_glde_ros.core.lds import LdsParameters
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_forcing_term
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, optimize_lds
 from dmp_glde_ros.core.model_io import Model, Space
+from dmp_glde_ros.core.plausibility import demonstration_peaks, PEAKS_KEY
 from dmp_glde_ros.core.preprocessing import align
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.demos import DemoOptions, load_bags
@@ -318,6 +319,7 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
         'optimization': record,
         'position_rmse': list(rmse),
         'position_rmse_default_lds': list(base_rmse),
+        PEAKS_KEY: demonstration_peaks(demos),
     }
     model = Model(dmp, space, first.names, first.frame_id, start_q, goal_q, None, training)
     baseline = Model(base_dmp, space, first.names, first.frame_id, start_q, goal_q, None,
@@ -333,14 +335,21 @@ def _check_model_folder(config: TrainingConfig) -> None:
         raise ValueError(f'model_path {config.model_path!r}: folder {folder!r} does not exist')
 
 
-def run(config: TrainingConfig, progress: Optional[Progress] = None) -> TrainingResult:
+def run(config: TrainingConfig, progress: Optional[Progress] = None,
+        on_saved: Optional[Callable[[TrainingResult], None]] = None) -> TrainingResult:
     """
-    Load the bags, train, write the model atomically and (optionally) the report PNG.
+    Load the bags, train, write the model atomically, then (optionally) the report PNG.
+
+    The order is the promise: the model file is replaced first, ``on_saved(result)`` runs
+    next (the trainer node publishes the model there), and only then the optional report is
+    drawn. A report that cannot be written (no matplotlib, disk full, a folder in the way)
+    is a note in ``result.notes`` (a ``warning: ...`` one for a write failure), never a
+    failed training.
 
     Raises
     ------
     ValueError
-        For any problem with the configuration, the bags or the output path.
+        For any problem with the configuration, the bags or the model path.
 
     """
     emit = progress or (lambda event: None)
@@ -351,8 +360,11 @@ def run(config: TrainingConfig, progress: Optional[Progress] = None) -> Training
     result = replace(result, notes=result.notes + loaded.notes)
     save(result.model, config.model_path)
     result = replace(result, model_path=config.model_path)
+    if on_saved is not None:
+        on_saved(result)
     if config.report:
-        result = _write_report(result, config.model_path)
+        emit({'stage': 'report'})
+        result = _write_report(result, config.model_path, on_saved is not None)
     emit({'stage': 'done', 'summary': result.summary()})
     return result
 
@@ -363,7 +375,8 @@ def report_path_for(model_path: str) -> str:
     return root + '.report.png'
 
 
-def _write_report(result: TrainingResult, model_path: str) -> TrainingResult:
+def _write_report(result: TrainingResult, model_path: str,
+                  published: bool = False) -> TrainingResult:
     from dmp_glde_ros.report import training_report
 
     path = report_path_for(model_path)
@@ -371,6 +384,11 @@ def _write_report(result: TrainingResult, model_path: str) -> TrainingResult:
         training_report(result.demos, result.baseline, result.model, path)
     except ImportError:
         return replace(result, notes=result.notes + ('no report: matplotlib is not installed',))
+    except Exception as exc:  # optional output: whatever went wrong, the model stands
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        return replace(result, notes=result.notes + (
+            f'warning: report {path} not written ({type(exc).__name__}: {reason}); the model '
+            f'was saved{" and published" if published else ""}',))
     return replace(result, report_path=path)
 
 
@@ -410,7 +428,7 @@ def train_parametric(formulation, demos: Sequence[Trajectory], task_parameters,
     pdmp = par.fit_parametric(formulation, demos, task_parameters, lds, n_basis,
                               intersection_height, forcing_fit, endpoints, max_covariance,
                               length_scale, noise)
-    info = dict(training or {}, optimization=record,
+    info = dict(training or {}, optimization=record, **{PEAKS_KEY: demonstration_peaks(demos)},
                 task_parameters=pdmp.task_parameters.tolist())
     return par.to_model(pdmp, info, **model_fields)
 
