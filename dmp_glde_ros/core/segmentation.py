@@ -29,9 +29,10 @@ from typing import List, Optional, Sequence, Tuple
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 
-__all__ = ['Segment', 'SegmentationOptions', 'find_segments', 'moving_mask', 'rest_threshold',
-           'split']
+__all__ = ['Segment', 'SegmentationOptions', 'detection_speed', 'find_segments', 'moving_mask',
+           'rest_threshold', 'split']
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,9 @@ class SegmentationOptions:
         given, rest detection only trims their ends.
     trim : cut the rest at both ends of each demonstration; otherwise boundaries lie in
         the middle of the rest periods and the first and last samples are kept.
+    smoothing_s : width of the centred moving average applied to the velocities before
+        motion is detected (`detection_speed`), s; 0 detects on the raw speed. Segmentation
+        only: the demonstrations keep their recorded samples.
 
     """
 
@@ -59,6 +63,7 @@ class SegmentationOptions:
     min_duration: float = 0.2
     windows: Tuple[Tuple[float, float], ...] = ()
     trim: bool = True
+    smoothing_s: float = 0.05
 
     def __post_init__(self) -> None:
         if self.rest_speed is not None:
@@ -66,6 +71,9 @@ class SegmentationOptions:
         if not 0.0 < self.rest_fraction < 1.0:
             raise ValueError(f'rest_fraction must be in (0, 1), got {self.rest_fraction!r}')
         check_positive('min_rest', self.min_rest)
+        if not (self.smoothing_s >= 0.0 and np.isfinite(self.smoothing_s)):
+            raise ValueError(f'smoothing_s must be a finite number >= 0, got '
+                             f'{self.smoothing_s!r}')
         if not (self.min_duration >= 0.0):
             raise ValueError(f'min_duration must be >= 0, got {self.min_duration!r}')
         windows = tuple((float(a), float(b)) for a, b in self.windows)
@@ -106,33 +114,47 @@ def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> floa
     """
     Return the speed above which `find_segments` detects a movement, units/s.
 
-    ``rest_speed`` when given; otherwise ``rest_fraction`` of the peak speed, raised to
-    3 times the noise floor (`_rest_floor`) so that sensor noise at rest is not a movement.
+    ``rest_speed`` when given; otherwise ``rest_fraction`` of the peak `detection_speed`,
+    raised to 3 times its noise floor (`_rest_floor`) so that sensor noise at rest is not a
+    movement.
     """
     if options.rest_speed is not None:
         return float(options.rest_speed)
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
+    speed = detection_speed(trajectory, options)
     threshold = float(options.rest_fraction * speed.max())
     return max(threshold, 3.0 * _rest_floor(speed, threshold))
 
 
-def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
-                ) -> np.ndarray:
-    """
-    Return (N,) bool: where the demonstrator moves.
+def _smoothing_half_width(trajectory: Trajectory, options: SegmentationOptions) -> int:
+    """Half-width, in samples, of the moving average `detection_speed` applies."""
+    if trajectory.n_samples < 2 or options.smoothing_s <= 0.0:
+        return 0
+    dt = float(np.median(np.diff(trajectory.times)))
+    return int(np.clip(round(0.5 * options.smoothing_s / dt), 0, trajectory.n_samples // 4))
 
-    A movement is detected where the speed exceeds `rest_threshold`; its ends are then
-    walked outward, sample by sample, while the speed stays above the noise floor at rest
-    (or, below it, still falls: a drifting rest), so a boundary lies where the movement
-    starts or stops (on noise-free data the last
-    sample still at the start, the first already at the goal), not where the speed crosses
-    the detection threshold.
+
+def detection_speed(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
+                    ) -> np.ndarray:
     """
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
+    Return (N,) the speed that motion detection reads, units/s.
+
+    The norm of the velocities after a centred (zero-phase) moving average over
+    ``options.smoothing_s`` seconds (an odd number of samples, from the sampling rate):
+    averaging the velocity vector before taking its norm lowers the speed that sensor
+    noise shows at rest about as much as the window is long, so a threshold near the noise
+    floor sits close to where the movement starts. Used only to find segments: the samples
+    of a demonstration are never smoothed.
+    """
+    velocities = np.asarray(trajectory.velocities, dtype=float)
+    k = _smoothing_half_width(trajectory, options)
+    if k:
+        velocities = uniform_filter1d(velocities, 2 * k + 1, axis=0, mode='nearest')
+    return np.linalg.norm(velocities, axis=1)
+
+
+def _walk_out(moving: np.ndarray, speed: np.ndarray, floor: float) -> None:
+    """Extend every run of ``moving`` outward while the speed is above ``floor`` or falls."""
     n = speed.size
-    threshold = rest_threshold(trajectory, options)
-    floor = min(_rest_floor(speed, threshold), threshold)
-    moving = speed > threshold
     above = speed > floor
     # Below the floor, keep walking while the speed still falls beyond the next sample: a rest
     # that drifts (a base that creeps) has a constant speed, and the movement ends at the
@@ -148,6 +170,42 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
                 above[i + 1] or (i < n - 2 and speed[i + 1] > speed[i + 2] + tol)):
             i += 1
             moving[i] = True
+
+
+def _pull_in(moving: np.ndarray, raw: np.ndarray, floor: float, k: int) -> None:
+    """Drop up to ``k`` samples at each end of every run whose own speed is at rest."""
+    for a, b in _runs(moving):
+        lo, hi = a, b
+        while lo < min(a + k, hi) and raw[lo] <= floor:
+            lo += 1
+        while hi > max(b - k, lo) and raw[hi] <= floor:
+            hi -= 1
+        moving[a:lo] = False
+        moving[hi + 1:b + 1] = False
+
+
+def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
+                ) -> np.ndarray:
+    """
+    Return (N,) bool: where the demonstrator moves.
+
+    A movement is detected where `detection_speed` exceeds `rest_threshold`; its ends are
+    then walked outward, sample by sample, while that speed stays above its noise floor at
+    rest (or, below it, still falls: a drifting rest), so a boundary lies where the movement
+    starts or stops, not where the speed crosses the detection threshold. The moving
+    average spreads an onset by its half-width, so the walk ends up to that many samples
+    early; those end samples whose own (unsmoothed) speed is at its rest floor are given
+    back to the rest. On noise-free data a boundary is thus the last sample still at the
+    start and the first already at the goal.
+    """
+    speed = detection_speed(trajectory, options)
+    threshold = rest_threshold(trajectory, options)
+    floor = min(_rest_floor(speed, threshold), threshold)
+    moving = speed > threshold
+    _walk_out(moving, speed, floor)
+    k = _smoothing_half_width(trajectory, options)
+    if k:
+        _pull_in(moving, np.linalg.norm(trajectory.velocities, axis=1), floor, k)
     return moving
 
 

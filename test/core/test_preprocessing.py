@@ -23,7 +23,8 @@
 from __future__ import annotations
 
 from dmp_glde_ros.core.preprocessing import align, clean, CleaningOptions, dtw_path
-from dmp_glde_ros.core.segmentation import find_segments, SegmentationOptions, split
+from dmp_glde_ros.core.segmentation import (detection_speed, find_segments, SegmentationOptions,
+                                            split)
 from dmp_glde_ros.core.trajectory import Trajectory
 import numpy as np
 import pytest
@@ -155,6 +156,33 @@ def test_explicit_windows():
         find_segments(traj, SegmentationOptions(windows=((20.0, 30.0),)))
     with pytest.raises(ValueError, match='end > start'):
         SegmentationOptions(windows=((2.0, 1.0),))
+
+
+def test_noisy_boundaries_close_to_the_movement():
+    """Detection on the smoothed speed: noise at rest does not push the boundaries in."""
+    t, y, plan = _recording()
+    traj, _ = clean(t, y)
+    segments = find_segments(traj)
+    assert len(segments) == 3
+    for seg, (t0, d, _, _) in zip(segments, plan):
+        assert abs(seg.start_time - t0) <= 0.05 and abs(seg.end_time - (t0 + d)) <= 0.05
+    raw = np.linalg.norm(traj.velocities[t < 0.9], axis=1)
+    assert np.median(detection_speed(traj)[t < 0.9]) < 0.25 * np.median(raw)
+
+
+def test_detection_smoothing_leaves_samples_and_clean_boundaries_alone():
+    t, y, plan = _recording(noise=0.0)
+    traj, _ = clean(t, y)
+    smoothed = find_segments(traj)
+    unsmoothed = find_segments(traj, SegmentationOptions(smoothing_s=0.0))
+    assert [(s.start_index, s.end_index) for s in smoothed] == [
+        (s.start_index, s.end_index) for s in unsmoothed]
+    for seg, part, (t0, d, _, _) in zip(smoothed, split(traj, smoothed), plan):
+        assert abs(seg.start_time - t0) <= 2 * 0.005 and abs(seg.end_time - t0 - d) <= 0.01
+        np.testing.assert_array_equal(part.positions,
+                                      traj.positions[seg.start_index:seg.end_index + 1])
+    with pytest.raises(ValueError, match='smoothing_s'):
+        SegmentationOptions(smoothing_s=-0.01)
 
 
 def test_dtw_recovers_a_known_warp():

@@ -49,7 +49,14 @@ def _check_joint(path):
         assert traj.times[0] == 0.0
         np.testing.assert_allclose(traj.start, GEN.JOINT_WAYPOINTS[k], atol=0.01)
         np.testing.assert_allclose(traj.goal, GEN.JOINT_WAYPOINTS[k + 1], atol=0.01)
-        np.testing.assert_allclose(np.diff(traj.times), 0.01, atol=1e-9)
+        # Native rate: evenly sampled at the stream's median period (the jittered stamps'
+        # clock runs 0.0064 % slow), not at a fixed 10 ms.
+        steps = np.diff(traj.times)
+        np.testing.assert_allclose(steps, steps[0], rtol=1e-9)
+        assert abs(steps[0] - 1.0 / GEN.JOINT_RATE_HZ) <= 0.01 / GEN.JOINT_RATE_HZ
+        assert demos.reports[0].native_dt
+        np.testing.assert_allclose(demos.reports[0].dt, np.median(
+            np.diff(read_streams(path, '/joint_states')[0].times)), rtol=1e-3)
 
 
 def _check_cartesian(path, **kw):
