@@ -21,61 +21,55 @@
 # THE SOFTWARE.
 
 """
-Leave-one-out: DTW alignment before the forcing-term fit of several demonstrations.
+Leave-one-out: the trainer's ``align`` option ('none' or 'dtw') on the datasets.
 
-    python bench/bench_alignment.py [--optimize] [--out bench/results/bench_alignment.json]
+    python bench/bench_alignment.py [--optimize] [--datasets DIR] [--out FILE.json]
 
-For each dataset of ../shared/datasets (traj000..traj011), each trajectory in turn is held
-out; one model is trained on the other 11 with `dmp_glde_ros.io.training_job.train` (the
-trainer's pipeline: LDS parameters, then one forcing term fitted to all demonstrations
-stacked in phase after scaling each onto the mean start and goal) and evaluated on the
-held-out one (`dmp_glde_ros.core.learning.fitting.evaluate`: rollout from its start to its
-goal over its duration; position RMSE). Variants:
+For each dataset of ``DIR`` (default ../shared/datasets; traj000..traj011), each trajectory in
+turn is held out; one model is trained on the other 11 with
+`dmp_glde_ros.io.training_job.train` (the trainer's pipeline: LDS parameters, then one forcing
+term fitted to all demonstrations after scaling each onto the mean start and goal) and
+evaluated on the held-out one (`dmp_glde_ros.core.learning.fitting.evaluate`: rollout from
+its start to its goal over its duration; position RMSE). Variants, the trainer parameter
+``align``:
 
-- ``phase``: the 11 demonstrations as they are (today's behaviour);
-- ``dtw``: first warped onto the time base of the one of median duration with
-  `dmp_glde_ros.core.preprocessing.align` (the library's DTW, used nowhere else today).
-
-The library has no option for the second variant, so it is built here: align, then call
-`train` on the aligned demonstrations. What the library should expose instead: a
-``TrainingConfig.alignment`` ('none' | 'dtw', default 'none'), applied in `train` to the
-scaled ``fit_demos`` only (after `scale_to`, before `fit_forcing_term`; the LDS cost keeps
-the unwarped demonstrations) with the reference chosen as the median-duration demonstration,
-and the same switch as ``--align`` for the CLI.
+- ``none``: the 11 demonstrations stacked in phase (the default);
+- ``dtw``: before the forcing-term fit, each is warped by DTW onto the time base of the one
+  of median duration (`dmp_glde_ros.core.preprocessing.align`); the LDS cost keeps the
+  unwarped demonstrations.
 """
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 import json
 from pathlib import Path
 import sys
 import time
 
 from dmp_glde_ros.core.learning.fitting import evaluate
-from dmp_glde_ros.core.preprocessing import align
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io.training_job import train, TrainingConfig
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-DATASETS = HERE.parent.parent / 'shared' / 'datasets'
 NAMES = ('stulp09compact', 'stulp13learning_meka', 'coathanger23')
 
 
-def median_duration_index(demos) -> int:
-    """Index of the demonstration whose duration is the median (the lower one if even)."""
-    order = np.argsort([d.duration for d in demos], kind='stable')
-    return int(order[(len(demos) - 1) // 2])
+def _default_datasets() -> Path:
+    """../shared/datasets beside the checkout (a worktree sits one folder deeper)."""
+    for root in HERE.parents:
+        candidate = root / 'shared' / 'datasets'
+        if candidate.is_dir():
+            return candidate
+    return HERE.parent.parent / 'shared' / 'datasets'
 
 
-def leave_one_out(demos, config: TrainingConfig, aligned: bool) -> list:
+def leave_one_out(demos, config: TrainingConfig) -> list:
     """Held-out position RMSE for every demonstration, m."""
     out = []
     for k in range(len(demos)):
-        train_set = [d for i, d in enumerate(demos) if i != k]
-        if aligned:
-            train_set = align(train_set, reference=median_duration_index(train_set))
-        result = train(config, train_set)
+        result = train(config, [d for i, d in enumerate(demos) if i != k])
         out.append(evaluate(result.model.dmp, demos[k]).position_rmse)
     return out
 
@@ -84,23 +78,26 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--optimize', action='store_true', help='optimize the LDS parameters '
                         '(the trainer node default; slower) instead of the default parameters')
+    parser.add_argument('--datasets', type=Path, default=_default_datasets(),
+                        help='folder of the datasets (default: %(default)s)')
     parser.add_argument('--out', default=str(HERE / 'results' / 'bench_alignment.json'))
     args = parser.parse_args(argv)
     config = TrainingConfig(bag_paths=(), model_path='unused.json', optimize_lds=args.optimize,
                             report=False)
-    results = {'optimize_lds': args.optimize, 'decoupled': config.decoupled,
+    results = {'optimize_lds': args.optimize, 'align': ['none', 'dtw'],
+               'decoupled': config.decoupled,
                'n_basis': config.n_basis, 'forcing_scaling': config.forcing_scaling,
                'datasets': {}}
     print(f'LDS {"optimized (trainer defaults)" if args.optimize else "default parameters"}, '
           f'{config.n_basis} basis functions; held-out position RMSE, mm')
-    print(f'{"dataset":<22} {"phase mean":>10} {"dtw mean":>9} {"phase max":>10} '
+    print(f'{"dataset":<22} {"none mean":>10} {"dtw mean":>9} {"none max":>10} '
           f'{"dtw max":>8} {"dtw better":>10} {"s":>6}')
     for name in NAMES:
-        files = [DATASETS / name / f'traj{i:03d}.txt' for i in range(12)]
+        files = [args.datasets / name / f'traj{i:03d}.txt' for i in range(12)]
         demos = [Trajectory.load_text(f) for f in files]
         t0 = time.perf_counter()
-        phase = leave_one_out(demos, config, aligned=False)
-        dtw = leave_one_out(demos, config, aligned=True)
+        phase = leave_one_out(demos, config)
+        dtw = leave_one_out(demos, replace(config, align='dtw'))
         elapsed = time.perf_counter() - t0
         p, d = np.array(phase) * 1e3, np.array(dtw) * 1e3
         results['datasets'][name] = {'phase_rmse_m': phase, 'dtw_rmse_m': dtw,

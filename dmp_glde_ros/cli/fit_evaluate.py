@@ -24,10 +24,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import Any, Callable, List, Tuple
 
 from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
 from dmp_glde_ros.core.dynamics.integration import Integrator
 from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.learning.costs import default_goal_weight
 from dmp_glde_ros.core.learning.fitting import evaluate, fit_dmp
 from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
 from dmp_glde_ros.core.model_io import Model, Space
@@ -35,6 +37,7 @@ from dmp_glde_ros.core.plausibility import demonstration_peaks, PEAKS_KEY
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.demos import load_one_demonstration
+from dmp_glde_ros.io.training_job import TrainingConfig
 import numpy as np
 
 
@@ -202,3 +205,91 @@ def register(sub: argparse._SubParsersAction) -> None:
     ev.add_argument('--integrator', default='exact', choices=[i.value for i in Integrator])
     add_demo_arguments(ev)
     ev.set_defaults(run=run_evaluate)
+
+
+# ------------------------------------------------------------------ fit vs trainer defaults
+def _fit_defaults() -> argparse.Namespace:
+    """Return the defaults of ``dmp-glde fit``, read from its own parser."""
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers())
+    return parser.parse_args(['fit', 'DEMO', '--out', 'MODEL'])
+
+
+def _goal_weight_text(weight, cost: str) -> str:
+    if weight is None or weight < 0:
+        return f"the cost's own: {default_goal_weight(Cost(cost)):g} for {cost}"
+    return f'{weight:g}'
+
+
+def _period_text(value: float) -> str:
+    return "0: the topic's median sample period" if not value else f'{value:g} s'
+
+
+def _cutoff_text(value: float) -> str:
+    return '0: no filter' if not value else f'{value:g} Hz'
+
+
+_Row = Tuple[str, Callable[[Any], str], Callable[[TrainingConfig], str], str]
+_DEFAULT_ROWS: Tuple[_Row, ...] = (
+    ('LDS optimization (`--optimize` / `optimize_lds`)',
+     lambda a: 'on' if a.optimize else 'off', lambda c: 'on' if c.optimize_lds else 'off',
+     "`fit` is the quick look at one demonstration (the formulation's default LDS, no "
+     "search); the trainer makes the models that run on the robot, with the paper's "
+     'two-phase training (held-out RMSE 39.7 mm default LDS, 36.1 mm optimized: *Default cost* '
+     'under *Trainer node*)'),
+    ('LDS parameter sets (`--decoupled` / `decoupled`)',
+     lambda a: 'one per dimension' if a.decoupled else 'one shared set',
+     lambda c: 'one per dimension' if c.decoupled else 'one shared set',
+     'matters only with optimization; `fit --optimize` and `fit --optimize --decoupled` are '
+     'the two variants `reproduce fig3` compares, the trainer takes the one the paper advises '
+     '(Section IV-B)'),
+    ('cost (`--cost` / `cost`)', lambda a: a.cost, lambda c: c.cost, 'same'),
+    ('goal weight u (`--goal-weight` / `goal_cost_weight`)',
+     lambda a: _goal_weight_text(a.goal_weight, a.cost),
+     lambda c: _goal_weight_text(c.goal_cost_weight, c.cost),
+     "`fit` uses the weight of the authors' evaluation code, as `reproduce fig3` does; the "
+     "trainer's u = 1e4 is the weight its default cost was measured with "
+     '(`bench/bench_trainer_cost_default.py`, *Default cost*)'),
+    ('PI^BB updates x samples, seed', lambda a: f'{a.n_updates} x {a.n_samples}, {a.seed}',
+     lambda c: f'{c.n_updates} x {c.n_samples}, {c.seed}', 'same'),
+    ('basis functions (`--n-basis` / `n_basis`)', lambda a: str(a.n_basis),
+     lambda c: str(c.n_basis), 'same'),
+    ('resampling step (`--dt` / `dt`)', lambda a: _period_text(a.dt),
+     lambda c: _period_text(c.demo.dt), 'same (both read `DemoOptions`)'),
+    ('low-pass cutoff (`--cutoff-hz` / `cutoff_hz`)', lambda a: _cutoff_text(a.cutoff_hz),
+     lambda c: _cutoff_text(c.demo.cutoff_hz), 'same (both read `DemoOptions`)'),
+    ('gap threshold (`--max-gap` / `max_gap`)', lambda a: _period_text(a.max_gap).replace(
+        "the topic's median sample period", 'max(5 periods, 50 ms)'),
+     lambda c: _period_text(c.demo.max_gap).replace(
+        "the topic's median sample period", 'max(5 periods, 50 ms)'),
+     'same (both read `DemoOptions`)'),
+    ('rest detection (`--min-rest`, `--min-duration`)',
+     lambda a: f'{a.min_rest:g} s, {a.min_duration:g} s',
+     lambda c: f'{c.demo.min_rest:g} s, {c.demo.min_duration:g} s',
+     'same (both read `DemoOptions`)'),
+    ('demonstrations used (`--segment` / `segments`)',
+     lambda a: 'the only one; `--segment N` required when there are several',
+     lambda c: 'all of every bag' if not c.demo.segments else str(list(c.demo.segments)),
+     '`fit` fits one demonstration; the trainer fits one forcing term to all of them'),
+    ('time alignment (`align`)', lambda a: 'none (one demonstration)', lambda c: c.align,
+     'nothing to align in one demonstration; why the trainer leaves it off: *Alignment of '
+     'several demonstrations* above'),
+    ('scaling to the mean start and goal (`forcing_scaling`)',
+     lambda a: 'none (one demonstration)', lambda c: 'on' if c.forcing_scaling else 'off',
+     'only several demonstrations have a mean start and goal'),
+)
+
+
+def defaults_table() -> str:
+    """
+    Return the README's Markdown table of `dmp-glde fit` against the trainer defaults.
+
+    The values are read from ``fit``'s parser and from `TrainingConfig`, so the table
+    cannot drift from the code; the last column says why a default differs.
+    """
+    args = _fit_defaults()
+    config = TrainingConfig(bag_paths=(), model_path='model.json')
+    lines: List[str] = ['| setting | `dmp-glde fit` | trainer | why |', '|---|---|---|---|']
+    for label, cli_value, trainer_value, why in _DEFAULT_ROWS:
+        lines.append(f'| {label} | {cli_value(args)} | {trainer_value(config)} | {why} |')
+    return '\n'.join(lines) + '\n'
