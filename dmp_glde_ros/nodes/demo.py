@@ -123,8 +123,11 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
         trainer_values['segments'] = segments
     trainer = TrainerNode(context=ctx, parameter_overrides=typed(
         trainer_params.SCHEMA, trainer_values))
+    # The demo has no robot: the executor starts from the model's start (it refuses to start
+    # blind otherwise).
     executor = ExecutorNode(context=ctx, parameter_overrides=typed(
-        executor_params.SCHEMA, {'rate_hz': float(settings.rate_hz)}))
+        executor_params.SCHEMA, {'rate_hz': float(settings.rate_hz),
+                                 'start_without_state': True}))
     client = rclpy.create_node('demo_client', context=ctx)
     recorder = BagRecorder(record, 'mcap')
     topic = JOINT_OUTPUT_TOPIC
