@@ -111,7 +111,7 @@ SCHEMA = (
     ParamSpec('seed', Kind.INTEGER, _default('seed'), 'optimizer seed (same seed, same model)',
               minimum=0,
               maximum=2 ** 31 - 1),
-    ParamSpec('align', Kind.STRING, _default('align'), "time alignment of several "
+    ParamSpec('align', Kind.STRING, _default('align'), 'time alignment of several '
               "demonstrations before the forcing-term fit: 'none' (stacked in phase) or 'dtw' "
               '(dynamic time warping onto the one of median duration; the LDS cost keeps the '
               'unwarped demonstrations)', choices=ALIGNMENTS),
