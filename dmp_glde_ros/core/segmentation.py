@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
+from dmp_glde_ros.core.rotations import conjugate, multiply, rotation_vector
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
 import numpy as np
@@ -196,7 +197,8 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     average spreads an onset by its half-width, so the walk ends up to that many samples
     early; those end samples whose own (unsmoothed) speed is at its rest floor are given
     back to the rest. On noise-free data a boundary is thus the last sample still at the
-    start and the first already at the goal.
+    start and the first already at the goal. A pose also moves where its orientation does
+    (`_angular_moving`).
     """
     speed = detection_speed(trajectory, options)
     threshold = rest_threshold(trajectory, options)
@@ -206,6 +208,43 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     k = _smoothing_half_width(trajectory, options)
     if k:
         _pull_in(moving, np.linalg.norm(trajectory.velocities, axis=1), floor, k)
+    return moving | _angular_moving(trajectory, options)
+
+
+def _angular_speed(trajectory: Trajectory) -> np.ndarray:
+    """Return |omega| (N,) rad/s of the orientations (zeros without any)."""
+    q = trajectory.orientations
+    if q is None or q.shape[0] < 2:
+        return np.zeros(trajectory.n_samples)
+    rates = np.linalg.norm(rotation_vector(multiply(q[1:], conjugate(q[:-1]))), axis=1)
+    rates = rates / np.diff(trajectory.times)
+    return np.concatenate([rates[:1], 0.5 * (rates[1:] + rates[:-1]), rates[-1:]])
+
+
+def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.ndarray:
+    """
+    Return (N,) bool: where the orientation moves.
+
+    Above ``rest_fraction`` of the angular speed's own peak (a rotation may start before the
+    reach), each run extended out to where that speed falls to a quarter of it. All False
+    without orientations or without rotation.
+    """
+    angular = _angular_speed(trajectory)
+    peak = float(angular.max(initial=0.0))
+    if peak <= 0.0:
+        return np.zeros(trajectory.n_samples, dtype=bool)
+    threshold = options.rest_fraction * peak
+    moving = angular > threshold
+    slow = angular < 0.25 * threshold
+    n = angular.size
+    for i in np.flatnonzero(moving[1:] & ~moving[:-1]) + 1:
+        while i > 0 and not slow[i - 1]:
+            i -= 1
+            moving[i] = True
+    for i in np.flatnonzero(moving[:-1] & ~moving[1:]):
+        while i < n - 1 and not slow[i + 1]:
+            i += 1
+            moving[i] = True
     return moving
 
 
