@@ -30,7 +30,7 @@ from __future__ import annotations
 import argparse
 from typing import Tuple
 
-from dmp_glde_ros.io.demos import DemoOptions, NON_FINITE, TIME_BASES
+from dmp_glde_ros.io.demos import AUTO_CUTOFF_HZ, DemoOptions, NON_FINITE, TIME_BASES
 
 _DEFAULTS = DemoOptions()
 
@@ -45,6 +45,20 @@ def _windows(text: str) -> Tuple[Tuple[float, float], ...]:
                 f'window {part!r} is not START:END in seconds') from None
         out.append((start, end))
     return tuple(out)
+
+
+def cutoff_argument(text: str) -> float:
+    """Parse ``--cutoff-hz``: ``auto`` (`AUTO_CUTOFF_HZ`), 0 (no filter) or a cutoff, Hz."""
+    if text.strip().lower() == 'auto':
+        return AUTO_CUTOFF_HZ
+    try:
+        value = float(text)
+    except ValueError:
+        value = float('nan')
+    if not value >= 0.0:
+        raise argparse.ArgumentTypeError(f"--cutoff-hz must be 'auto', 0 (no filter) or a "
+                                         f'cutoff in Hz, got {text!r}')
+    return value
 
 
 def _names(text: str) -> Tuple[str, ...]:
@@ -74,9 +88,11 @@ def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
                    'time (default: %(default)s)')
     g.add_argument('--dt', type=float, default=_DEFAULTS.dt,
                    help="resampling step, s (default: 0, the topic's median sample period)")
-    g.add_argument('--cutoff-hz', type=float, default=_DEFAULTS.cutoff_hz,
-                   help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz (default: 0, '
-                   'no filtering: the samples as recorded)')
+    g.add_argument('--cutoff-hz', type=cutoff_argument, default=_DEFAULTS.cutoff_hz,
+                   metavar='HZ|auto',
+                   help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz; 0: no '
+                   'filtering, the samples as recorded (default: auto, chosen per piece from '
+                   'its spectrum, none for a noise-free recording)')
     g.add_argument('--max-gap', type=float, default=_DEFAULTS.max_gap,
                    help='a step between stamps longer than this splits the recording, s '
                    '(default: 0, max(5 median periods, 50 ms))')

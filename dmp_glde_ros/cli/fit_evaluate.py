@@ -230,6 +230,8 @@ def _period_text(value: float) -> str:
 
 
 def _cutoff_text(value: float) -> str:
+    if value == -1.0:
+        return 'auto'
     return '0: no filter' if not value else f'{value:g} Hz'
 
 

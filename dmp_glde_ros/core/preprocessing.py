@@ -26,7 +26,8 @@ Pipeline for one recorded stream (arrays in arrival order, as read from a bag):
 
 1. `clean_pieces`: drop or reject non-finite samples, split at backward time jumps, sort,
    drop duplicate stamps, split at gaps, resample every piece at the native rate (or a
-   given step), low-pass filter only when asked (Butterworth, zero-phase), differentiate.
+   given step), low-pass filter (Butterworth, zero-phase) at a cutoff given or chosen
+   from each piece's spectrum (`auto_cutoff`; none for a noise-free piece), differentiate.
    Returns the pieces and a `CleaningReport` (what was dropped, gaps, time jumps); `clean`
    is the same for a stream that must be one piece.
 2. ``core.segmentation``: split at rest periods (speed below a threshold for a minimum
@@ -36,13 +37,29 @@ Pipeline for one recorded stream (arrays in arrival order, as read from a bag):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple, Union
 
 from dmp_glde_ros.core import rotations
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
 import numpy as np
+from scipy.ndimage import median_filter
 from scipy.signal import butter, sosfiltfilt
+
+
+AUTO = 'auto'
+"""`CleaningOptions.cutoff_hz` value: choose the cutoff from each piece (`auto_cutoff`)."""
+
+#: `auto_cutoff`: the estimated noise (position std) of a column below this fraction of
+#: the column's range is negligible (float rounding, interpolation of clean samples).
+NEGLIGIBLE_NOISE = 1e-4
+#: `auto_cutoff`: the spectrum is "near the noise floor" below this multiple of it.
+FLOOR_MARGIN = 4.0
+#: `auto_cutoff`: cutoff = this times the highest frequency above the floor margin.
+SAFETY_FACTOR = 2.0
+#: `auto_cutoff`: the cutoff is clamped to [MIN_CUTOFF_HZ, MAX_NYQUIST_FRACTION Nyquist].
+MIN_CUTOFF_HZ = 1.0
+MAX_NYQUIST_FRACTION = 0.4
 
 
 @dataclass(frozen=True)
@@ -53,8 +70,9 @@ class CleaningOptions:
     Attributes
     ----------
     dt : output time step, s; None: the stream's own median sample period (native rate).
-    cutoff_hz : low-pass cutoff, Hz; None (the default) leaves the samples unfiltered, so
-        the movement keeps its recorded shape and timing. Must be below 1/(2 dt).
+    cutoff_hz : low-pass cutoff, Hz (below 1/(2 dt)); None leaves the samples unfiltered;
+        ``'auto'`` (the default) chooses one per piece from its spectrum (`auto_cutoff`):
+        none for a noise-free piece, so a clean recording keeps its samples as recorded.
     filter_order : Butterworth order (applied forward and backward, so the effective order
         doubles and the phase lag cancels).
     non_finite : ``'drop'`` NaN/inf samples (counted in the report) or ``'reject'`` them
@@ -70,7 +88,7 @@ class CleaningOptions:
     """
 
     dt: Optional[float] = None
-    cutoff_hz: Optional[float] = None
+    cutoff_hz: Union[float, str, None] = AUTO
     filter_order: int = 3
     non_finite: str = 'drop'
     max_backward_s: float = 0.1
@@ -80,7 +98,11 @@ class CleaningOptions:
     def __post_init__(self) -> None:
         if self.dt is not None:
             check_positive('dt', self.dt)
-        if self.cutoff_hz is not None:
+        if isinstance(self.cutoff_hz, str):
+            if self.cutoff_hz != AUTO:
+                raise ValueError(f"cutoff_hz must be a number, None or 'auto', "
+                                 f'got {self.cutoff_hz!r}')
+        elif self.cutoff_hz is not None:
             check_positive('cutoff_hz', self.cutoff_hz)
             if self.dt is not None and self.cutoff_hz >= 0.5 / self.dt:
                 raise ValueError(f'cutoff_hz={self.cutoff_hz!r} must be below the Nyquist '
@@ -149,17 +171,23 @@ class CleaningReport:
     n_output: int
     max_gap_s: float
     dt: float
-    cutoff_hz: Optional[float]
+    cutoff_hz: Union[float, str, None]
     native_dt: bool = False
     max_gap: float = float('inf')
     gaps: Tuple[Gap, ...] = ()
     time_jumps: Tuple[TimeJump, ...] = ()
     n_pieces: int = 1
     n_dropped_pieces: int = 0
+    piece_cutoffs_hz: Tuple[Optional[float], ...] = ()
 
     def summary(self) -> str:
         """One line for logs and service replies."""
-        cutoff = 'off' if self.cutoff_hz is None else f'{self.cutoff_hz:g} Hz'
+        if self.cutoff_hz == AUTO:
+            chosen = ', '.join('off' if c is None else f'{c:.3g} Hz'
+                               for c in self.piece_cutoffs_hz)
+            cutoff = f'auto ({chosen or "no piece"})'
+        else:
+            cutoff = 'off' if self.cutoff_hz is None else f'{self.cutoff_hz:g} Hz'
         rate = ' (median sample period)' if self.native_dt else ''
         text = (f'{self.n_input} samples in, {self.n_non_finite} non-finite and '
                 f'{self.n_duplicates} duplicate stamps dropped, {self.n_out_of_order} '
@@ -249,7 +277,8 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     median sample period of the stream; at the native rate a piece whose stamps are already
     even within 1 % of a period keeps its samples as recorded, on the even grid through its
     first and last stamp) by linear interpolation inside the piece; low-pass
-    filter only if ``cutoff_hz`` is given; differentiate.
+    filter at ``cutoff_hz`` (``'auto'``: `auto_cutoff` of each piece, which leaves a
+    noise-free piece as it is); differentiate.
 
     Parameters
     ----------
@@ -307,7 +336,8 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     period = float(np.median(steps))
     dt = period if options.dt is None else float(options.dt)
     max_gap = default_max_gap(period) if options.max_gap is None else float(options.max_gap)
-    if options.cutoff_hz is not None and options.cutoff_hz >= 0.5 / min(dt, period):
+    fixed = None if options.cutoff_hz == AUTO else options.cutoff_hz
+    if fixed is not None and fixed >= 0.5 / min(dt, period):
         raise ValueError(f'cutoff_hz={options.cutoff_hz:g} must be below the Nyquist '
                          f'frequency of the data, {0.5 / min(dt, period):g} Hz')
     gaps, pieces = [], []
@@ -316,14 +346,15 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
         gaps.extend(Gap(float(t[c]), float(t[c + 1])) for c in cuts)
         bounds = [0] + list(cuts + 1) + [t.size]
         pieces.extend((t[a:b], v[a:b]) for a, b in zip(bounds[:-1], bounds[1:]))
-    out, dropped = [], 0
+    out, cutoffs, dropped = [], [], 0
     for t, v in pieces:
-        traj = _resample(t, v, d, orientations is not None, dt, period, options, names,
-                         frame_id)
-        if traj is None:
+        result = _resample(t, v, d, orientations is not None, dt, period, options, names,
+                           frame_id)
+        if result is None:
             dropped += 1
         else:
-            out.append(traj)
+            out.append(result[0])
+            cutoffs.append(result[1])
     if not out:
         raise ValueError(f'too few samples: no piece between gaps and time jumps has '
                          f'{options.min_samples} samples at dt={dt:.6g} s ({len(pieces)} '
@@ -331,7 +362,7 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     report = CleaningReport(n_input, n_non_finite, n_out_of_order, n_duplicates,
                             sum(p.n_samples for p in out), float(steps.max()), dt,
                             options.cutoff_hz, options.dt is None, max_gap, tuple(gaps),
-                            tuple(jumps), len(out), dropped)
+                            tuple(jumps), len(out), dropped, tuple(cutoffs))
     return out, report
 
 
@@ -342,8 +373,65 @@ def _evenly_spaced(t: np.ndarray) -> bool:
     return bool(np.max(np.abs(t - grid)) <= 0.01 * step)
 
 
+def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
+    """
+    Choose a low-pass cutoff for evenly sampled ``values`` (N, K), Hz; None: no filter.
+
+    Per column: the power spectrum of the sample-to-sample velocity (rfft), divided by the
+    gain of the difference, ``(2 sin(pi f dt))**2``, is that of the positions without the
+    leakage of a reach's net displacement; white sensor noise is flat in it. The noise
+    floor is its median over the top of the band (0.6 to 0.9 of Nyquist). A column whose
+    noise (the floor as a position std) is below `NEGLIGIBLE_NOISE` of its range is clean.
+    Otherwise the movement's band ends at the highest frequency where the spectrum's
+    running median over ~9 bins (blind to a lone spike) is above `FLOOR_MARGIN` times the floor; the column's cutoff is
+    `SAFETY_FACTOR` times that, clamped to [`MIN_CUTOFF_HZ`, `MAX_NYQUIST_FRACTION`
+    Nyquist]. The result is the highest cutoff of the noisy columns (no column's movement
+    is smeared), None when every column is clean or the piece is too short (< 32 samples)
+    to tell.
+
+    Parameters
+    ----------
+    values
+        (N, K) positions (m, rad or quaternion components), sampled every ``dt`` s.
+    dt
+        sample period, s.
+
+    Returns
+    -------
+    The cutoff, Hz, or None.
+
+    """
+    values = np.asarray(values, dtype=float).reshape(len(values), -1)
+    n = values.shape[0] - 1
+    if n < 32:
+        return None
+    nyquist = 0.5 / dt
+    freqs = np.fft.rfftfreq(n, dt)
+    gain = (2.0 * np.sin(np.pi * freqs * dt)) ** 2
+    top = (freqs >= 0.6 * nyquist) & (freqs <= 0.9 * nyquist)
+    if top.sum() < 4:
+        return None
+    width = max(3, min(9, n // 32)) | 1
+    best = None
+    for column in values.T:
+        span = float(column.max() - column.min())
+        power = np.abs(np.fft.rfft(np.diff(column))) ** 2
+        power[1:] /= gain[1:]
+        floor = float(np.median(power[top]))
+        sigma = np.sqrt(floor / np.log(2.0) / n)
+        if span <= 0.0 or sigma < NEGLIGIBLE_NOISE * span:
+            continue
+        smooth = median_filter(power, size=width, mode='nearest')
+        above = np.flatnonzero(smooth[1:] > FLOOR_MARGIN * floor)
+        edge = float(freqs[1 + above[-1]]) if above.size else 0.0
+        cutoff = float(np.clip(SAFETY_FACTOR * edge, MIN_CUTOFF_HZ,
+                               MAX_NYQUIST_FRACTION * nyquist))
+        best = cutoff if best is None else max(best, cutoff)
+    return best
+
+
 def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
-              ) -> Optional[Trajectory]:
+              ) -> Optional[Tuple[Trajectory, Optional[float]]]:
     if t.size < 2 or t.size < min(options.min_samples, 3):
         return None
     v = v.copy()
@@ -362,8 +450,11 @@ def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
             return None
         values = _interp_rows(t, v, grid)
     fine_dt = min(dt, period)
-    if options.cutoff_hz is not None and grid.size > 1:
-        values = _lowpass(values, fine_dt, options.cutoff_hz, options.filter_order)
+    cutoff = options.cutoff_hz
+    if cutoff == AUTO:
+        cutoff = auto_cutoff(values, fine_dt)
+    if cutoff is not None and grid.size > 1:
+        values = _lowpass(values, fine_dt, cutoff, options.filter_order)
     if not np.isclose(fine_dt, dt, rtol=1e-9, atol=0.0):
         out_grid = _even_grid(t[0], t[-1], dt)
         values = _interp_rows(grid, values, out_grid)
@@ -371,7 +462,7 @@ def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
     if grid.size < options.min_samples:
         return None
     quats = values[:, d:] if has_quats else None
-    return Trajectory.from_positions(grid, values[:, :d], quats, names, frame_id)
+    return Trajectory.from_positions(grid, values[:, :d], quats, names, frame_id), cutoff
 
 
 def clean(times: np.ndarray, positions: np.ndarray, orientations: Optional[np.ndarray] = None,

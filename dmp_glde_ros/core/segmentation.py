@@ -226,8 +226,9 @@ def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.
     Return (N,) bool: where the orientation moves.
 
     Above ``rest_fraction`` of the angular speed's own peak (a rotation may start before the
-    reach), each run extended out to where that speed falls to a quarter of it. All False
-    without orientations or without rotation.
+    reach), each run walked out as in `moving_mask` (while the angular speed is above its
+    noise floor at rest, or still falls), so a base that turns slowly all the time is rest.
+    All False without orientations or without rotation.
     """
     angular = _angular_speed(trajectory)
     peak = float(angular.max(initial=0.0))
@@ -235,16 +236,7 @@ def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.
         return np.zeros(trajectory.n_samples, dtype=bool)
     threshold = options.rest_fraction * peak
     moving = angular > threshold
-    slow = angular < 0.25 * threshold
-    n = angular.size
-    for i in np.flatnonzero(moving[1:] & ~moving[:-1]) + 1:
-        while i > 0 and not slow[i - 1]:
-            i -= 1
-            moving[i] = True
-    for i in np.flatnonzero(moving[:-1] & ~moving[1:]):
-        while i < n - 1 and not slow[i + 1]:
-            i += 1
-            moving[i] = True
+    _walk_out(moving, angular, min(_rest_floor(angular, threshold), threshold))
     return moving
 
 

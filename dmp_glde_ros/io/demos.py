@@ -33,11 +33,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
 import os
-from typing import Any, Dict, List, Mapping, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from dmp_glde_ros.core.model_io import Space
-from dmp_glde_ros.core.preprocessing import (clean_pieces, CleaningOptions, CleaningReport,
-                                             Gap, TimeJump)
+from dmp_glde_ros.core.preprocessing import (AUTO, clean_pieces, CleaningOptions,
+                                             CleaningReport, Gap, TimeJump)
 from dmp_glde_ros.core.segmentation import (find_segments, moving_mask, Segment,
                                             SegmentationOptions, split)
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -49,6 +49,15 @@ _SEGMENTATION = SegmentationOptions()
 NON_FINITE = ('drop', 'reject')
 # Resampling step of planned trajectories (JointTrajectory) when dt is not given, s.
 PLANNED_DT = 0.01
+
+
+AUTO_CUTOFF_HZ = -1.0
+"""`DemoOptions.cutoff_hz` (and the trainer's ``cutoff_hz``) value: choose it per piece."""
+
+
+def cutoff_choice(value: Optional[float]) -> Any:
+    """Return a chosen cutoff as recorded in a source: its value, Hz, or 0 (no filter)."""
+    return 0.0 if value is None else round(float(value), 3)
 
 
 @dataclass(frozen=True)
@@ -66,7 +75,9 @@ class DemoOptions:
     parent_frame, child_frame : TF: the frame pair of the demonstrated pose (both or none).
     time_base : ``'header'`` stamps (receive time where they are zero) or ``'receive'``.
     dt : resampling step, s; 0: the topic's median sample period (native rate).
-    cutoff_hz : low-pass cutoff, Hz; 0 (default): no filtering, the samples as recorded.
+    cutoff_hz : low-pass cutoff, Hz; `AUTO_CUTOFF_HZ` (-1, the default): chosen per piece
+        from its spectrum, none for a noise-free recording (`core.preprocessing.auto_cutoff`);
+        0: no filtering, the samples as recorded.
     max_gap : a step between stamps longer than this splits the recording, nothing is
         interpolated across it, s; 0: max(5 median periods, 50 ms).
     non_finite : ``'drop'`` NaN/inf samples or ``'reject'`` the bag.
@@ -94,7 +105,7 @@ class DemoOptions:
     child_frame: str = ''
     time_base: str = TIME_BASES[0]
     dt: float = 0.0
-    cutoff_hz: float = 0.0
+    cutoff_hz: float = AUTO_CUTOFF_HZ
     max_gap: float = 0.0
     non_finite: str = _CLEANING.non_finite
     rest_speed: float = 0.0
@@ -117,7 +128,12 @@ class DemoOptions:
         if self.non_finite not in NON_FINITE:
             raise ValueError(f'non_finite must be one of {list(NON_FINITE)}, '
                              f'got {self.non_finite!r}')
-        for name in ('dt', 'cutoff_hz', 'max_gap'):
+        if float(self.cutoff_hz) == AUTO_CUTOFF_HZ:
+            object.__setattr__(self, 'cutoff_hz', AUTO_CUTOFF_HZ)
+        elif not (float(self.cutoff_hz) >= 0.0):
+            raise ValueError(f'cutoff_hz must be >= 0 (0: no filter) or {AUTO_CUTOFF_HZ:g} '
+                             f'(auto), got {self.cutoff_hz!r}')
+        for name in ('dt', 'max_gap'):
             value = getattr(self, name)
             if not (float(value) >= 0.0):
                 raise ValueError(f'{name} must be >= 0 (0: the default), got {value!r}')
@@ -148,7 +164,8 @@ class DemoOptions:
 
     def cleaning(self) -> CleaningOptions:
         """Return the core's cleaning options."""
-        return CleaningOptions(dt=self.dt or None, cutoff_hz=self.cutoff_hz or None,
+        cutoff = AUTO if self.cutoff_hz == AUTO_CUTOFF_HZ else (self.cutoff_hz or None)
+        return CleaningOptions(dt=self.dt or None, cutoff_hz=cutoff,
                                max_gap=self.max_gap or None, non_finite=self.non_finite)
 
     def segmentation(self) -> SegmentationOptions:
@@ -167,7 +184,8 @@ class BagDemonstrations:
     topic's first sample (t = 0; after a time jump the stamps start again where the clock
     does); each segment indexes into the recording of the same position in ``owners``.
     ``reports`` has one entry per stream read (one per message for JointTrajectory);
-    ``gaps`` and ``time_jumps`` are those of all streams, ``notes`` says what was dropped.
+    ``gaps`` and ``time_jumps`` are those of all streams, ``notes`` says what was dropped;
+    ``cutoffs_hz`` is the low-pass cutoff each recording got, Hz (None: unfiltered).
     """
 
     topic: str
@@ -180,6 +198,7 @@ class BagDemonstrations:
     gaps: Tuple[Gap, ...] = ()
     time_jumps: Tuple[TimeJump, ...] = ()
     notes: Tuple[str, ...] = ()
+    cutoffs_hz: Tuple[Optional[float], ...] = ()
 
     def trajectories(self) -> List[Trajectory]:
         """
@@ -234,7 +253,7 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
         cleaning = replace(cleaning, min_samples=3, dt=cleaning.dt or PLANNED_DT,
                            max_gap=cleaning.max_gap or 1e9)
     origin = streams[0].origin_ns
-    recordings, reports, segments, owners, notes = [], [], [], [], []
+    recordings, reports, segments, owners, notes, cutoffs = [], [], [], [], [], []
     gaps, jumps = [], []
     for s in streams:
         shift = (s.origin_ns - origin) * 1e-9
@@ -249,10 +268,17 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
         if report.n_dropped_pieces:
             notes.append(f'{report.n_dropped_pieces} piece(s) between gaps or time jumps '
                          f'too short to use ({cleaning.min_samples} samples), dropped')
-        for k, traj in enumerate(pieces):
-            found = find_segments(traj, segmentation)
+        cutoffs.extend(report.piece_cutoffs_hz)
+        # Rest detection reads the unfiltered samples (it smooths its own speed and measures
+        # the noise at rest), so the filter never moves a boundary: same grid, same pieces.
+        raw = pieces
+        if any(c is not None for c in report.piece_cutoffs_hz):
+            raw, _ = clean_pieces(s.times + shift, s.positions, s.orientations, s.names,
+                                  s.frame_id, replace(cleaning, cutoff_hz=None))
+        for k, (traj, unfiltered) in enumerate(zip(pieces, raw)):
+            found = find_segments(unfiltered, segmentation)
             if not segmentation.windows and len(pieces) > 1:
-                found = _complete(traj, found, segmentation, k, len(pieces), notes)
+                found = _complete(unfiltered, found, segmentation, k, len(pieces), notes)
             segments.extend(found)
             owners.extend([len(recordings)] * len(found))
             recordings.append(traj)
@@ -264,7 +290,7 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
                          + ''.join(f'; {n}' for n in notes))
     return BagDemonstrations(topic, streams[0].msgtype, tuple(recordings), tuple(reports),
                              tuple(segments), tuple(owners), streams[0].time_base,
-                             tuple(gaps), tuple(jumps), tuple(notes))
+                             tuple(gaps), tuple(jumps), tuple(notes), tuple(cutoffs))
 
 
 def _complete(traj: Trajectory, found: Sequence[Segment], options: SegmentationOptions,
@@ -399,7 +425,8 @@ def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
                             'segment': i, 'start_time': seg.start_time,
                             'end_time': seg.end_time, 'duration': traj.duration,
                             'n_samples': traj.n_samples,
-                            'dt': float(traj.times[1] - traj.times[0])})
+                            'dt': float(traj.times[1] - traj.times[0]),
+                            'cutoff_hz': cutoff_choice(bag.cutoffs_hz[bag.owners[i]])})
             found.append(traj)
         notes.extend(describe_breaks(bag, path))
     if len(spaces) > 1:

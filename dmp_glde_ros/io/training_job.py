@@ -316,6 +316,8 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
         'cleaning': {'dt': sorted({src['dt'] for src in sources if 'dt' in src})
                      or config.demo.dt, 'native_rate': not config.demo.dt,
                      'cutoff_hz': config.demo.cutoff_hz, 'max_gap': config.demo.max_gap,
+                     'cutoffs_hz': sorted({src['cutoff_hz'] for src in sources
+                                          if 'cutoff_hz' in src}),
                      'time_base': config.demo.time_base},
         'align': config.align,
         'optimization': record,

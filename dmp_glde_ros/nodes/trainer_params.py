@@ -64,7 +64,9 @@ SCHEMA = (
     ParamSpec('dt', Kind.DOUBLE, _DEMO.dt, "resampling step, s (0: the topic's median sample "
               'period, its native rate)', minimum=0.0, maximum=1.0),
     ParamSpec('cutoff_hz', Kind.DOUBLE, _DEMO.cutoff_hz, 'low-pass cutoff (Butterworth 3rd order, '
-              'zero-phase), Hz (0: no filtering, the samples as recorded)', minimum=0.0),
+              'zero-phase), Hz (-1: auto, chosen per piece from its spectrum, none for a '
+              'noise-free recording; 0: no filtering, the samples as recorded)',
+              minimum=-1.0),
     ParamSpec('max_gap', Kind.DOUBLE, _DEMO.max_gap, 'a step between stamps longer than this '
               'splits the recording (nothing is interpolated across it), s (0: max(5 median '
               'periods, 50 ms))', minimum=0.0),

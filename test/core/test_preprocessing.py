@@ -161,7 +161,7 @@ def test_explicit_windows():
 def test_noisy_boundaries_close_to_the_movement():
     """Detection on the smoothed speed: noise at rest does not push the boundaries in."""
     t, y, plan = _recording()
-    traj, _ = clean(t, y)
+    traj, _ = clean(t, y, options=CleaningOptions(cutoff_hz=None))  # what detection reads
     segments = find_segments(traj)
     assert len(segments) == 3
     for seg, (t0, d, _, _) in zip(segments, plan):
