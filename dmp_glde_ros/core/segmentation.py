@@ -104,6 +104,10 @@ def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
     return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1))
 
 
+PULL_WIDTH = 3
+PULL_FACTOR = 1.5
+
+
 def _rest_floor(speed: np.ndarray, threshold: float) -> float:
     """Speed of the noise at rest: twice the median speed of the samples below threshold."""
     rest = speed[speed <= threshold]
@@ -173,16 +177,31 @@ def _walk_out(moving: np.ndarray, speed: np.ndarray, floor: float) -> None:
             moving[i] = True
 
 
-def _pull_in(moving: np.ndarray, raw: np.ndarray, floor: float, k: int) -> None:
-    """Drop up to ``k`` samples at each end of every run whose own speed is at rest."""
+def _pull_in(moving: np.ndarray, rest: np.ndarray, k: int) -> None:
+    """Drop up to ``k`` samples at each end of every run where ``rest`` (N,) bool is True."""
     for a, b in _runs(moving):
         lo, hi = a, b
-        while lo < min(a + k, hi) and raw[lo] <= floor:
+        while lo < min(a + k, hi) and rest[lo]:
             lo += 1
-        while hi > max(b - k, lo) and raw[hi] <= floor:
+        while hi > max(b - k, lo) and rest[hi]:
             hi -= 1
         moving[a:lo] = False
         moving[hi + 1:b + 1] = False
+
+
+def _at_rest(trajectory: Trajectory, floor: float, threshold: float) -> np.ndarray:
+    """
+    Return (N,) bool: samples whose own speed is at rest.
+
+    The unsmoothed speed at most ``floor`` (exact on noise-free data), or the speed of a
+    `PULL_WIDTH`-sample average at most `PULL_FACTOR` times its own floor at rest (noise
+    alone rarely gets there, while a movement's first samples do).
+    """
+    velocities = np.asarray(trajectory.velocities, dtype=float)
+    raw = np.linalg.norm(velocities, axis=1)
+    near = np.linalg.norm(uniform_filter1d(velocities, PULL_WIDTH, axis=0, mode='nearest'),
+                          axis=1)
+    return (raw <= floor) | (near <= PULL_FACTOR * _rest_floor(near, threshold))
 
 
 def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
@@ -195,8 +214,9 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     rest (or, below it, still falls: a drifting rest), so a boundary lies where the movement
     starts or stops, not where the speed crosses the detection threshold. The moving
     average spreads an onset by its half-width, so the walk ends up to that many samples
-    early; those end samples whose own (unsmoothed) speed is at its rest floor are given
-    back to the rest. On noise-free data a boundary is thus the last sample still at the
+    early; those end samples whose own (unsmoothed) speed is at rest (at most 3 times the
+    median unsmoothed speed at rest, which noise alone exceeds about once in 2000 samples)
+    are given back to the rest. On noise-free data a boundary is thus the last sample still at the
     start and the first already at the goal. A pose also moves where its orientation does
     (`_angular_moving`).
     """
@@ -207,7 +227,7 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     _walk_out(moving, speed, floor)
     k = _smoothing_half_width(trajectory, options)
     if k:
-        _pull_in(moving, np.linalg.norm(trajectory.velocities, axis=1), floor, k)
+        _pull_in(moving, _at_rest(trajectory, floor, threshold), k)
     return moving | _angular_moving(trajectory, options)
 
 
@@ -226,7 +246,7 @@ def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.
     Return (N,) bool: where the orientation moves.
 
     Above ``rest_fraction`` of the angular speed's own peak (a rotation may start before the
-    reach), each run walked out as in `moving_mask` (while the angular speed is above its
+    reach), raised to 3 times its noise floor at rest as in `rest_threshold`, each run walked out as in `moving_mask` (while the angular speed is above its
     noise floor at rest, or still falls), so a base that turns slowly all the time is rest.
     All False without orientations or without rotation.
     """
@@ -235,6 +255,7 @@ def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.
     if peak <= 0.0:
         return np.zeros(trajectory.n_samples, dtype=bool)
     threshold = options.rest_fraction * peak
+    threshold = max(threshold, 3.0 * _rest_floor(angular, threshold))
     moving = angular > threshold
     _walk_out(moving, angular, min(_rest_floor(angular, threshold), threshold))
     return moving

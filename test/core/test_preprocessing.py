@@ -164,8 +164,10 @@ def test_noisy_boundaries_close_to_the_movement():
     traj, _ = clean(t, y, options=CleaningOptions(cutoff_hz=None))  # what detection reads
     segments = find_segments(traj)
     assert len(segments) == 3
+    # The first and last ~5 % of a minimum-jerk reach move less than the 0.2 mm noise: a
+    # boundary lies up to 0.1 s inside them (an abrupt real start: test/io, within 1 sample).
     for seg, (t0, d, _, _) in zip(segments, plan):
-        assert abs(seg.start_time - t0) <= 0.05 and abs(seg.end_time - (t0 + d)) <= 0.05
+        assert abs(seg.start_time - t0) <= 0.1 and abs(seg.end_time - (t0 + d)) <= 0.1
     raw = np.linalg.norm(traj.velocities[t < 0.9], axis=1)
     assert np.median(detection_speed(traj)[t < 0.9]) < 0.25 * np.median(raw)
 
@@ -199,3 +201,45 @@ def test_dtw_recovers_a_known_warp():
     assert np.max(np.abs(shape - ref.positions)) < 0.03
     with pytest.raises(ValueError, match='out of range'):
         align([ref], reference=3)
+
+
+def _min_jerk_acceleration(t, plan):
+    acc = np.zeros((t.size, 2))
+    for t0, d, a, b in plan:
+        s = np.clip((t - t0) / d, 0.0, 1.0)
+        inside = ((t > t0) & (t < t0 + d))[:, None]
+        shape = (60 * s - 180 * s**2 + 120 * s**3)[:, None] / d**2
+        acc = np.where(inside, shape * (np.asarray(b) - np.asarray(a)), acc)
+    return acc
+
+
+def test_auto_cutoff_filters_noise_above_the_movement():
+    """The default (auto) finds the noise and cuts above the movement's band, not into it."""
+    t, y, plan = _recording()
+    traj, report = clean(t, y)
+    raw, raw_report = clean(t, y, options=CleaningOptions(cutoff_hz=None))
+    assert CleaningOptions().cutoff_hz == 'auto' and report.cutoff_hz == 'auto'
+    (cutoff,) = report.piece_cutoffs_hz
+    # Minimum-jerk reaches of 1.2-1.8 s carry nothing above ~3 Hz; Nyquist is 100 Hz.
+    assert 2.0 < cutoff <= 0.4 * 100.0
+    assert f'low-pass auto ({cutoff:.3g} Hz)' in report.summary()
+    assert raw_report.piece_cutoffs_hz == (None,) and 'low-pass off' in raw_report.summary()
+    truth = _min_jerk_acceleration(traj.times, plan)
+    inner = slice(10, -10)
+    err = np.sqrt(np.mean((traj.accelerations[inner] - truth[inner]) ** 2))
+    err_raw = np.sqrt(np.mean((raw.accelerations[inner] - truth[inner]) ** 2))
+    assert err < 0.1 * err_raw, (err, err_raw)
+    np.testing.assert_allclose(traj.positions, y, atol=5 * 2e-4)
+
+
+def test_auto_cutoff_leaves_a_clean_recording_as_recorded():
+    t, y, _ = _recording(noise=0.0)
+    traj, report = clean(t, y)
+    assert report.piece_cutoffs_hz == (None,) and 'low-pass auto (off)' in report.summary()
+    np.testing.assert_array_equal(traj.positions, y)
+
+
+@pytest.mark.parametrize('value', ['sometimes', ''])
+def test_cutoff_option_refuses_unknown_words(value):
+    with pytest.raises(ValueError, match="cutoff_hz must be a number, None or 'auto'"):
+        CleaningOptions(cutoff_hz=value)

@@ -193,7 +193,7 @@ def test_cli_segments_json(capsys):
 def test_cli_segments_table_and_windows(capsys):
     assert main(['segments', CART, '--topic', '/demo_pose', '--windows', '0.5:2.8,3:5']) == 0
     out = capsys.readouterr().out
-    assert 'geometry_msgs/msg/PoseStamped' in out and 'low-pass off' in out
+    assert 'geometry_msgs/msg/PoseStamped' in out and 'low-pass auto (' in out
     assert len([line for line in out.splitlines() if line.strip()[:1].isdigit()]) == 2
 
 

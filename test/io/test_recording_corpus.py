@@ -39,6 +39,7 @@ import subprocess
 import sys
 from typing import Any, Dict, List, Optional
 
+from harness.data import write_pose_bag
 import numpy as np
 import pytest
 
@@ -312,6 +313,59 @@ def test_filter_keeps_timing(corpus, name):
         assert abs(f['start_time'] - r['start_time']) <= 2 * e['period_s'], (f, r)
         assert abs(f['end_time'] - r['end_time']) <= 2 * e['period_s'], (f, r)
         assert abs(f['duration'] - r['duration']) <= 0.03 * r['duration'], (f, r)
+
+
+@pytest.mark.parametrize('name', CLEAN)
+def test_auto_cutoff_leaves_clean_recordings_unfiltered(corpus, name):
+    e = corpus['entries'][name]
+    proc = dmp_glde('segments', corpus['dir'] / e['bag'], *e['cli_args'])
+    assert proc.returncode == 0, proc.stderr
+    lines = [line for line in proc.stdout.splitlines() if 'cleaning:' in line]
+    assert lines and all('low-pass auto (off)' in line for line in lines), proc.stdout
+
+
+def _fit_rmse(*args: str) -> float:
+    proc = dmp_glde('fit', *args)
+    assert proc.returncode == 0, proc.stderr
+    return float(re.search(r'position RMSE ([0-9.eE+-]+)', proc.stdout).group(1))
+
+
+def test_auto_cutoff_restores_the_fit_on_the_noisy_sample_bag(tmp_path):
+    """The sample bag's 2e-4 rad noise: the old 10 Hz filter fitted 0.51 mrad, none 6.6."""
+    bag = REPO / 'bags' / 'joint_demos'
+    auto = _fit_rmse(bag, '--segment', '0', '--out', tmp_path / 'auto.json')
+    off = _fit_rmse(bag, '--segment', '0', '--cutoff-hz', '0', '--out', tmp_path / 'off.json')
+    assert auto <= 0.9e-3, auto
+    assert off > 3e-3, off  # what the unfiltered default gave
+
+
+def test_auto_cutoff_does_not_smear_a_fast_noisy_reach(corpus, tmp_path):
+    """The real 0.24 s reach at 411 Hz with 0.1 mm noise: filtered, boundaries kept."""
+    e = corpus['entries']['fast_reach_pose']
+    samples = np.load(corpus['dir'] / e['samples'])
+    noisy = samples['positions'] + np.random.default_rng(5).normal(0.0, 1e-4,
+                                                                     samples['positions'].shape)
+    bag = write_pose_bag(tmp_path / 'noisy', samples['times'], noisy, samples['orientations'],
+                         rest=0.0)
+    text = dmp_glde('segments', bag)
+    assert text.returncode == 0, text.stderr
+    cutoff = float(re.search(r'low-pass auto \(([0-9.]+) Hz\)', text.stdout).group(1))
+    assert 10.0 <= cutoff <= 0.4 * 0.5 / e['period_s'], text.stdout
+    (row,) = rows_of(dmp_glde('segments', bag, '--json'))
+    (truth,) = e['segments']
+    assert abs(row['duration'] - truth['duration']) <= 0.03 * truth['duration'], (row, truth)
+    assert abs(row['start_time'] - truth['start_time']) <= 2 * e['period_s'], (row, truth)
+    reference = corpus['dir'] / e['references'][0]
+    proc = dmp_glde('fit', bag, '--out', tmp_path / 'noisy.json')
+    assert proc.returncode == 0, proc.stderr
+    proc = dmp_glde('fit', reference, '--out', tmp_path / 'clean.json')
+    assert proc.returncode == 0, proc.stderr
+    from_noisy = _rmse(tmp_path / 'noisy.json', reference)
+    from_clean = _rmse(tmp_path / 'clean.json', reference)
+    print(f'fast reach + 0.1 mm noise: cutoff {cutoff:g} Hz, duration {row["duration"]:.4f} s '
+          f'(truth {truth["duration"]:.4f}), RMSE vs the clean samples {from_noisy * 1e3:.2f} '
+          f'mm (model of the clean samples {from_clean * 1e3:.2f} mm)')
+    assert from_noisy <= from_clean + 5e-3, (from_noisy, from_clean)
 
 
 # ------------------------------------------------------------------ options and bad input
