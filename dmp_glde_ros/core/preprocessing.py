@@ -383,9 +383,9 @@ def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
     floor is its median over the top of the band (0.6 to 0.9 of Nyquist). A column whose
     noise (the floor as a position std) is below `NEGLIGIBLE_NOISE` of its range is clean.
     Otherwise the movement's band ends at the highest frequency where the spectrum's
-    running median over ~9 bins (blind to a lone spike) is above `FLOOR_MARGIN` times the floor; the column's cutoff is
-    `SAFETY_FACTOR` times that, clamped to [`MIN_CUTOFF_HZ`, `MAX_NYQUIST_FRACTION`
-    Nyquist]. The result is the highest cutoff of the noisy columns (no column's movement
+    running median over ~9 bins (blind to a lone spike) is above `FLOOR_MARGIN` times the
+    floor; the column's cutoff is `SAFETY_FACTOR` times that, clamped to
+    [`MIN_CUTOFF_HZ`, `MAX_NYQUIST_FRACTION` Nyquist]. The result is the highest cutoff of the noisy columns (no column's movement
     is smeared), None when every column is clean or the piece is too short (< 32 samples)
     to tell.
 
