@@ -385,9 +385,9 @@ def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
     Otherwise the movement's band ends at the highest frequency where the spectrum's
     running median over ~9 bins (blind to a lone spike) is above `FLOOR_MARGIN` times the
     floor; the column's cutoff is `SAFETY_FACTOR` times that, clamped to
-    [`MIN_CUTOFF_HZ`, `MAX_NYQUIST_FRACTION` Nyquist]. The result is the highest cutoff of the noisy columns (no column's movement
-    is smeared), None when every column is clean or the piece is too short (< 32 samples)
-    to tell.
+    [`MIN_CUTOFF_HZ`, `MAX_NYQUIST_FRACTION` Nyquist]. The result is the highest cutoff of
+    the noisy columns (no column's movement is smeared), None when every column is clean or
+    the piece is too short (< 32 samples) to tell.
 
     Parameters
     ----------
