@@ -246,8 +246,9 @@ def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.
     Return (N,) bool: where the orientation moves.
 
     Above ``rest_fraction`` of the angular speed's own peak (a rotation may start before the
-    reach), raised to 3 times its noise floor at rest as in `rest_threshold`, each run walked out as in `moving_mask` (while the angular speed is above its
-    noise floor at rest, or still falls), so a base that turns slowly all the time is rest.
+    reach), raised to 3 times its noise floor at rest as in `rest_threshold`; each run is
+    walked out as in `moving_mask` (while the angular speed is above its noise floor at
+    rest, or still falls), so a base that turns slowly all the time is rest.
     All False without orientations or without rotation.
     """
     angular = _angular_speed(trajectory)

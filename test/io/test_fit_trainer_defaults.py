@@ -57,4 +57,4 @@ def test_every_difference_has_a_reason_and_every_same_is_same():
     assert by_setting['LDS optimization'][1:3] == [
         'off', 'on' if config.optimize_lds else 'off']
     assert by_setting['resampling step'][1] == by_setting['resampling step'][2]
-    assert by_setting['low-pass cutoff'][1] == '0: no filter'
+    assert by_setting['low-pass cutoff'][1] == 'auto'

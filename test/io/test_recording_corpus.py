@@ -343,8 +343,8 @@ def test_auto_cutoff_does_not_smear_a_fast_noisy_reach(corpus, tmp_path):
     """The real 0.24 s reach at 411 Hz with 0.1 mm noise: filtered, boundaries kept."""
     e = corpus['entries']['fast_reach_pose']
     samples = np.load(corpus['dir'] / e['samples'])
-    noisy = samples['positions'] + np.random.default_rng(5).normal(0.0, 1e-4,
-                                                                     samples['positions'].shape)
+    noise = np.random.default_rng(5).normal(0.0, 1e-4, samples['positions'].shape)
+    noisy = samples['positions'] + noise
     bag = write_pose_bag(tmp_path / 'noisy', samples['times'], noisy, samples['orientations'],
                          rest=0.0)
     text = dmp_glde('segments', bag)
