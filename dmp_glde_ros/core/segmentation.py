@@ -30,8 +30,10 @@ from dmp_glde_ros.core.rotations import conjugate, multiply, rotation_vector
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.core.validation import check_positive
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 
-__all__ = ['Segment', 'SegmentationOptions', 'find_segments', 'rest_threshold', 'split']
+__all__ = ['Segment', 'SegmentationOptions', 'detection_speed', 'find_segments', 'moving_mask',
+           'rest_threshold', 'split']
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,9 @@ class SegmentationOptions:
         given, rest detection only trims their ends.
     trim : cut the rest at both ends of each demonstration; otherwise boundaries lie in
         the middle of the rest periods and the first and last samples are kept.
+    smoothing_s : width of the centred moving average applied to the velocities before
+        motion is detected (`detection_speed`), s; 0 detects on the raw speed. Segmentation
+        only: the demonstrations keep their recorded samples.
 
     """
 
@@ -59,6 +64,7 @@ class SegmentationOptions:
     min_duration: float = 0.2
     windows: Tuple[Tuple[float, float], ...] = ()
     trim: bool = True
+    smoothing_s: float = 0.05
 
     def __post_init__(self) -> None:
         if self.rest_speed is not None:
@@ -66,6 +72,9 @@ class SegmentationOptions:
         if not 0.0 < self.rest_fraction < 1.0:
             raise ValueError(f'rest_fraction must be in (0, 1), got {self.rest_fraction!r}')
         check_positive('min_rest', self.min_rest)
+        if not (self.smoothing_s >= 0.0 and np.isfinite(self.smoothing_s)):
+            raise ValueError(f'smoothing_s must be a finite number >= 0, got '
+                             f'{self.smoothing_s!r}')
         if not (self.min_duration >= 0.0):
             raise ValueError(f'min_duration must be >= 0, got {self.min_duration!r}')
         windows = tuple((float(a), float(b)) for a, b in self.windows)
@@ -95,12 +104,131 @@ def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
     return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1))
 
 
+PULL_WIDTH = 3
+PULL_FACTOR = 1.5
+
+
+def _rest_floor(speed: np.ndarray, threshold: float) -> float:
+    """Speed of the noise at rest: twice the median speed of the samples below threshold."""
+    rest = speed[speed <= threshold]
+    floor = 2.0 * float(np.median(rest)) if rest.size else 0.0
+    return max(floor, 1e-6 * float(speed.max(initial=0.0)))
+
+
 def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
-    """Return the speed below which `find_segments` considers ``trajectory`` at rest, units/s."""
+    """
+    Return the speed above which `find_segments` detects a movement, units/s.
+
+    ``rest_speed`` when given; otherwise ``rest_fraction`` of the peak `detection_speed`,
+    raised to 3 times its noise floor (`_rest_floor`) so that sensor noise at rest is not a
+    movement.
+    """
     if options.rest_speed is not None:
         return float(options.rest_speed)
-    speed = np.linalg.norm(trajectory.velocities, axis=1)
-    return float(options.rest_fraction * speed.max())
+    speed = detection_speed(trajectory, options)
+    threshold = float(options.rest_fraction * speed.max())
+    return max(threshold, 3.0 * _rest_floor(speed, threshold))
+
+
+def _smoothing_half_width(trajectory: Trajectory, options: SegmentationOptions) -> int:
+    """Half-width, in samples, of the moving average `detection_speed` applies."""
+    if trajectory.n_samples < 2 or options.smoothing_s <= 0.0:
+        return 0
+    dt = float(np.median(np.diff(trajectory.times)))
+    return int(np.clip(round(0.5 * options.smoothing_s / dt), 0, trajectory.n_samples // 4))
+
+
+def detection_speed(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
+                    ) -> np.ndarray:
+    """
+    Return (N,) the speed that motion detection reads, units/s.
+
+    The norm of the velocities after a centred (zero-phase) moving average over
+    ``options.smoothing_s`` seconds (an odd number of samples, from the sampling rate):
+    averaging the velocity vector before taking its norm lowers the speed that sensor
+    noise shows at rest about as much as the window is long, so a threshold near the noise
+    floor sits close to where the movement starts. Used only to find segments: the samples
+    of a demonstration are never smoothed.
+    """
+    velocities = np.asarray(trajectory.velocities, dtype=float)
+    k = _smoothing_half_width(trajectory, options)
+    if k:
+        velocities = uniform_filter1d(velocities, 2 * k + 1, axis=0, mode='nearest')
+    return np.linalg.norm(velocities, axis=1)
+
+
+def _walk_out(moving: np.ndarray, speed: np.ndarray, floor: float) -> None:
+    """Extend every run of ``moving`` outward while the speed is above ``floor`` or falls."""
+    n = speed.size
+    above = speed > floor
+    # Below the floor, keep walking while the speed still falls beyond the next sample: a rest
+    # that drifts (a base that creeps) has a constant speed, and the movement ends at the
+    # last sample before that plateau (on a still rest, the last one with speed above 0).
+    tol = 1e-6 * float(speed.max(initial=0.0))
+    for i in np.flatnonzero(moving[1:] & ~moving[:-1]) + 1:
+        while i > 0 and not moving[i - 1] and (
+                above[i - 1] or (i > 1 and speed[i - 1] > speed[i - 2] + tol)):
+            i -= 1
+            moving[i] = True
+    for i in np.flatnonzero(moving[:-1] & ~moving[1:]):
+        while i < n - 1 and not moving[i + 1] and (
+                above[i + 1] or (i < n - 2 and speed[i + 1] > speed[i + 2] + tol)):
+            i += 1
+            moving[i] = True
+
+
+def _pull_in(moving: np.ndarray, rest: np.ndarray, k: int) -> None:
+    """Drop up to ``k`` samples at each end of every run where ``rest`` (N,) bool is True."""
+    for a, b in _runs(moving):
+        lo, hi = a, b
+        while lo < min(a + k, hi) and rest[lo]:
+            lo += 1
+        while hi > max(b - k, lo) and rest[hi]:
+            hi -= 1
+        moving[a:lo] = False
+        moving[hi + 1:b + 1] = False
+
+
+def _at_rest(trajectory: Trajectory, floor: float, threshold: float) -> np.ndarray:
+    """
+    Return (N,) bool: samples whose own speed is at rest.
+
+    The unsmoothed speed at most ``floor`` (exact on noise-free data), or the speed of a
+    `PULL_WIDTH`-sample average at most `PULL_FACTOR` times its own floor at rest (noise
+    alone rarely gets there, while a movement's first samples do).
+    """
+    velocities = np.asarray(trajectory.velocities, dtype=float)
+    raw = np.linalg.norm(velocities, axis=1)
+    near = np.linalg.norm(uniform_filter1d(velocities, PULL_WIDTH, axis=0, mode='nearest'),
+                          axis=1)
+    return (raw <= floor) | (near <= PULL_FACTOR * _rest_floor(near, threshold))
+
+
+def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
+                ) -> np.ndarray:
+    """
+    Return (N,) bool: where the demonstrator moves.
+
+    A movement is detected where `detection_speed` exceeds `rest_threshold`; its ends are
+    then walked outward, sample by sample, while that speed stays above its noise floor at
+    rest (or, below it, still falls: a drifting rest), so a boundary lies where the movement
+    starts or stops, not where the speed crosses the detection threshold. The moving
+    average spreads an onset by its half-width, so the walk ends up to that many samples
+    early; those end samples whose own (unsmoothed) speed is at rest (at most 3 times the
+    median unsmoothed speed at rest, which noise alone exceeds about once in 2000 samples)
+    are given back to the rest. On noise-free data a boundary is thus the last sample still at the
+    start and the first already at the goal. A pose also moves where its orientation does
+    (`_angular_moving`).
+    """
+    speed = detection_speed(trajectory, options)
+    threshold = rest_threshold(trajectory, options)
+    floor = min(_rest_floor(speed, threshold), threshold)
+    moving = speed > threshold
+    _walk_out(moving, speed, floor)
+    k = _smoothing_half_width(trajectory, options)
+    if k:
+        _pull_in(moving, _at_rest(trajectory, floor, threshold), k)
+    return moving | _angular_moving(trajectory, options)
 
 
 def _angular_speed(trajectory: Trajectory) -> np.ndarray:
@@ -113,24 +241,31 @@ def _angular_speed(trajectory: Trajectory) -> np.ndarray:
     return np.concatenate([rates[:1], 0.5 * (rates[1:] + rates[:-1]), rates[-1:]])
 
 
-def _relative_speed(trajectory: Trajectory, options: SegmentationOptions) -> np.ndarray:
+def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.ndarray:
     """
-    Return the speed over the rest threshold (N,): moving above 1.
+    Return (N,) bool: where the orientation moves.
 
-    A pose moves when its position or its orientation does: the angular speed counts
-    relative to ``rest_fraction`` of its own peak (a rotation may start before the reach).
+    Above ``rest_fraction`` of the angular speed's own peak (a rotation may start before the
+    reach), raised to 3 times its noise floor at rest as in `rest_threshold`; each run is
+    walked out as in `moving_mask` (while the angular speed is above its noise floor at
+    rest, or still falls), so a base that turns slowly all the time is rest.
+    All False without orientations or without rotation.
     """
-    speed = np.linalg.norm(trajectory.velocities, axis=1) / rest_threshold(trajectory, options)
     angular = _angular_speed(trajectory)
-    if angular.max() > 0.0:
-        speed = np.maximum(speed, angular / (options.rest_fraction * angular.max()))
-    return speed
+    peak = float(angular.max(initial=0.0))
+    if peak <= 0.0:
+        return np.zeros(trajectory.n_samples, dtype=bool)
+    threshold = options.rest_fraction * peak
+    threshold = max(threshold, 3.0 * _rest_floor(angular, threshold))
+    moving = angular > threshold
+    _walk_out(moving, angular, min(_rest_floor(angular, threshold), threshold))
+    return moving
 
 
 def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
                   ) -> List[Segment]:
     """
-    Demonstrations found in ``trajectory`` (see `SegmentationOptions`).
+    Demonstrations found in ``trajectory`` (see `SegmentationOptions` and `moving_mask`).
 
     Raises
     ------
@@ -140,22 +275,7 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
     """
     t = trajectory.times
     n = t.size
-    speed = _relative_speed(trajectory, options)
-    threshold = 1.0
-    moving = speed > threshold
-    # Hysteresis: once a movement is detected, its ends extend out to where the speed falls
-    # to a quarter of the threshold, so trimming keeps the slow start and end of a reach.
-    slow = speed < 0.25 * threshold
-    grow_left = np.flatnonzero(moving[1:] & ~moving[:-1]) + 1
-    grow_right = np.flatnonzero(moving[:-1] & ~moving[1:])
-    for i in grow_left:
-        while i > 0 and not slow[i - 1]:
-            i -= 1
-            moving[i] = True
-    for i in grow_right:
-        while i < n - 1 and not slow[i + 1]:
-            i += 1
-            moving[i] = True
+    moving = moving_mask(trajectory, options)
     spans: List[Tuple[int, int]] = []
     if options.windows:
         for i, (a, b) in enumerate(options.windows):
@@ -166,7 +286,7 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
             lo, hi = int(inside[0]), int(inside[-1])
             active = np.flatnonzero(moving[lo:hi + 1])
             if options.trim and active.size:
-                lo, hi = max(lo, lo + int(active[0]) - 1), min(hi, lo + int(active[-1]) + 1)
+                lo, hi = lo + int(active[0]), lo + int(active[-1])
             spans.append((lo, hi))
     else:
         # A short pause inside a movement does not split it.
@@ -174,9 +294,9 @@ def find_segments(trajectory: Trajectory, options: SegmentationOptions = Segment
                  if t[b] - t[a] >= options.min_rest or a == 0 or b == n - 1]
         bounds = [(-1, -1)] + rests + [(n, n)]
         for (_, prev_end), (next_start, _) in zip(bounds[:-1], bounds[1:]):
-            if next_start - prev_end < 2:
+            lo, hi = prev_end + 1, next_start - 1
+            if hi <= lo:
                 continue
-            lo, hi = max(prev_end, 0), min(next_start, n - 1)
             spans.append((lo, hi))
         spans = [(a, b) for a, b in spans if t[b] - t[a] >= options.min_duration]
         if not options.trim and spans:
