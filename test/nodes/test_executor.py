@@ -188,10 +188,12 @@ def test_velocity_clamp_limits_the_motion_and_status_reports_what_was_sent(
     g = graph_factory(model_path=model_file, velocity_max=[0.1], rate_hz=100.0)
     assert g.call('execute').success
     status = g.wait_state('timed_out', timeout=15.0)
-    g.wait_setpoints(status['ticks'] - status['early_ticks'])
-    y = g.positions()
-    v = np.array([list(m.points[0].velocities) for m in g.setpoints])
+    g.wait_setpoints(status['ticks'] - status['early_ticks'] + 1)  # + the hold at the end
+    msgs = g.setpoints  # once: y and v from the same messages
+    y = np.array([list(m.points[0].positions) for m in msgs])
+    v = np.array([list(m.points[0].velocities) for m in msgs])
     assert status['clamped_ticks'] > 0
+    assert not v[-1].any()  # a timed-out movement is held at rest
     assert np.abs(v).max() <= 0.1 + 1e-9
     elapsed = status['steps'] * 0.01
     travel = np.abs(np.diff(np.vstack([demo.start, y]), axis=0)).sum(axis=0)

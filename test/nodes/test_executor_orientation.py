@@ -29,7 +29,7 @@ position and the orientation goal; bad goal quaternions are refused and the move
 from __future__ import annotations
 
 from dmp_glde_ros.core.orientation import angle_between
-from dmp_glde_ros.core.rotations import multiply
+from dmp_glde_ros.core.rotations import multiply, slerp
 from dmp_glde_ros.experiments.twisting_demos import axis_angle, twisting_demos
 from dmp_glde_ros.io import model_files
 from dmp_glde_ros.io.demos import DemoOptions, load_demonstrations
@@ -76,11 +76,16 @@ def test_trained_pose_model_plays_the_demonstrated_orientation(tmp_path, bags, n
     p, q = pose_arrays(setpoints)
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
     # Time-aligned: each setpoint is one sample of the model's rollout on the 100 Hz grid
-    # (late ticks skip samples); the demonstration is on the same grid (dt 0.01 s).
+    # (late ticks skip samples); the demonstration (at its native rate) is slerped there.
     grid = model.dmp.time_grid(0.01, 2.0)
     index = grid_indices(p, model.dmp.rollout(grid).positions)
-    inside = index < demo.n_samples
-    errors = np.degrees(angle_between(q[inside], demo.orientations[index[inside]]))
+    t = grid[index]
+    demo_t = demo.times - demo.times[0]
+    inside = t <= demo_t[-1]
+    k = np.clip(np.searchsorted(demo_t, t[inside]), 1, demo.n_samples - 1)
+    fraction = (t[inside] - demo_t[k - 1]) / (demo_t[k] - demo_t[k - 1])
+    demonstrated = slerp(demo.orientations[k - 1], demo.orientations[k], fraction)
+    errors = np.degrees(angle_between(q[inside], demonstrated))
     final = np.degrees(angle_between(q[-1], demo.orientations[-1]))
     print(f'\n{name}: executed orientation vs demonstration max {errors.max():.3f} deg, '
           f'RMSE {np.sqrt(np.mean(errors ** 2)):.3f} deg over {inside.sum()} setpoints; '
