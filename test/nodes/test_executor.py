@@ -78,14 +78,18 @@ def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_f
     y = g.positions()
     assert len(y) == status['ticks'] - status['early_ticks']
     # Every setpoint is a sample of the offline rollout on the same grid (late ticks skip
-    # samples but never leave the grid).
-    nearest = np.min(np.linalg.norm(y[:, None, :] - ref[None, :, :], axis=2), axis=1)
-    assert nearest.max() < 1e-9
+    # samples but never leave the grid), and its time_from_start says how many grid steps
+    # it moved on from the one before: one period, or two after a late tick.
+    distance = np.linalg.norm(y[:, None, :] - ref[None, :, :], axis=2)
+    assert distance.min(axis=1).max() < 1e-9
+    index = distance.argmin(axis=1)
+    periods = np.array([m.points[0].time_from_start.nanosec for m in g.setpoints[:len(y)]])
+    assert set(periods.tolist()) <= {10_000_000, 20_000_000}
+    np.testing.assert_array_equal(np.diff(np.concatenate([[0], index])), periods // 10_000_000)
     assert status['final_error'] < 2e-3
     np.testing.assert_allclose(y[-1], demo.goal, atol=0.05)
     point = g.setpoints[0].points[0]
     assert list(g.setpoints[0].joint_names) == JOINTS
-    assert point.time_from_start.nanosec == 10_000_000
     assert len(point.velocities) == len(point.accelerations) == 7
     preview = g.previews[-1]
     planned = np.array([list(p.positions) for p in preview.points])
