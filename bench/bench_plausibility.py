@@ -1,0 +1,122 @@
+# Copyright 2026 dmp_glde_ros developers
+# All rights reserved.
+#
+# Permission is hereby granted, free of charge, to any person obtaining a copy
+# of this software and associated documentation files (the "Software"), to deal
+# in the Software without restriction, including without limitation the rights
+# to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+# copies of the Software, and to permit persons to whom the Software is
+# furnished to do so, subject to the following conditions:
+#
+# The above copyright notice and this permission notice shall be included in
+# all copies or substantial portions of the Software.
+#
+# THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+# IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+# FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL
+# THE AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+# LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+# OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
+# THE SOFTWARE.
+
+"""
+The margins of the model bounds: train every model the package makes and check it.
+
+    python bench/bench_plausibility.py [--datasets ../shared/datasets] [--optimize-every 6]
+
+IJS, KUL and SCT are fitted to every dataset file (default LDS; optimized with both costs,
+coupled and decoupled, on every ``--optimize-every``-th file) and trained by the trainer's
+pipeline on the joint and Cartesian sample bags, optimized or not. Every model must pass
+`plausibility.check_bounds` and `plausibility.check_rollout`; the script prints the ranges
+of the trained fields and the largest rollout/demonstration peak ratios (the margins under
+`SPEED_MULTIPLE` and `ACCELERATION_MULTIPLE`). Results: bench/results/plausibility.json.
+"""
+import argparse
+import json
+from pathlib import Path
+import sys
+import tempfile
+import time
+
+from dmp_glde_ros.core import plausibility
+from dmp_glde_ros.core.formulations import Formulation
+from dmp_glde_ros.core.learning.fitting import fit_dmp
+from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings, train
+from dmp_glde_ros.io import training_job
+from dmp_glde_ros.io.demos import DemoOptions, load_bags, load_demonstrations
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0].strip())
+    parser.add_argument('--datasets', default=str(REPO.parent / 'shared' / 'datasets'))
+    parser.add_argument('--optimize-every', type=int, default=6)
+    parser.add_argument('--out', default=str(REPO / 'bench' / 'results' / 'plausibility.json'))
+    args = parser.parse_args()
+    ranges, ratios = {}, []
+
+    def widen(name, values):
+        values = np.abs(np.asarray(values, dtype=float)).ravel()
+        low, high = ranges.get(name, (np.inf, 0.0))
+        ranges[name] = (min(low, float(values.min())), max(high, float(values.max())))
+
+    def check(label, dmp, demos):
+        widen('tau', dmp.tau)
+        for name, value in dmp.lds.arrays().items():
+            widen(name, value)
+        if dmp.forcing is not None:
+            widen('weights', dmp.forcing.weights)
+        plausibility.check_bounds(dmp)
+        ratio = plausibility.check_rollout(dmp, plausibility.demonstration_peaks(demos))
+        ratios.append((label, ratio['speed_ratio'], ratio['acceleration_ratio']))
+
+    start = time.time()
+    files = sorted(Path(args.datasets).glob('*/*.txt'))
+    if not files:
+        print(f'no dataset files under {args.datasets}', file=sys.stderr)
+        return 2
+    for i, path in enumerate(files):
+        demo = load_demonstrations(str(path))[0]
+        for form in Formulation:
+            check(f'{path.name} {form.value} fit', fit_dmp(form, demo), [demo])
+            if i % args.optimize_every:
+                continue
+            for cost in (Cost.FORCING_TARGETS, Cost.ACCELERATION):
+                for decoupled in (False, True):
+                    dmp, _ = train(form, [demo], OptimizationSettings(cost=cost,
+                                                                      decoupled=decoupled))
+                    check(f'{path.name} {form.value} {cost.value} decoupled={decoupled}', dmp,
+                          [demo])
+    with tempfile.TemporaryDirectory() as tmp:
+        for bag, topic in (('joint_demos', ''), ('cartesian_demos', '/demo_pose')):
+            options = DemoOptions(topic=topic)
+            loaded = load_bags([str(REPO / 'bags' / bag)], options)
+            demos = list(loaded.trajectories)
+            for form in Formulation:
+                for optimize in (False, True):
+                    config = training_job.TrainingConfig(
+                        (str(REPO / 'bags' / bag),), str(Path(tmp) / 'm.json'), options,
+                        formulation=form, optimize_lds=optimize, report=False)
+                    result = training_job.train(config, demos, loaded.space, loaded.sources)
+                    check(f'{bag} {form.value} trainer optimize={optimize}', result.model.dmp,
+                          demos)
+    speed = max(ratios, key=lambda r: r[1])
+    acceleration = max(ratios, key=lambda r: r[2])
+    out = {'models': len(ratios), 'seconds': time.time() - start,
+           'ranges': {k: list(v) for k, v in ranges.items()},
+           'largest_speed_ratio': list(speed), 'largest_acceleration_ratio': list(acceleration),
+           'speed_multiple': plausibility.SPEED_MULTIPLE,
+           'acceleration_multiple': plausibility.ACCELERATION_MULTIPLE}
+    for name, (low, high) in ranges.items():
+        print(f'{name:16s} |value| from {low:.4g} to {high:.4g}')
+    print(f'{len(ratios)} models, all within the bounds; largest speed ratio {speed[1]:.3f} '
+          f'({speed[0]}), acceleration ratio {acceleration[2]:.3f} ({acceleration[0]}); '
+          f'{out["seconds"]:.1f} s')
+    Path(args.out).write_text(json.dumps(out, indent=2))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
