@@ -22,7 +22,7 @@
 """
 The margins of the model bounds: train every model the package makes and check it.
 
-    python bench/bench_plausibility.py [--datasets ../shared/datasets] [--optimize-every 6]
+    python bench/bench_plausibility.py [--datasets ../shared/datasets] [--optimize-every 1]
 
 IJS, KUL and SCT are fitted to every dataset file (default LDS; optimized with both costs,
 coupled and decoupled, on every ``--optimize-every``-th file) and trained by the trainer's
@@ -52,7 +52,7 @@ REPO = Path(__file__).resolve().parents[1]
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0].strip())
     parser.add_argument('--datasets', default=str(REPO.parent / 'shared' / 'datasets'))
-    parser.add_argument('--optimize-every', type=int, default=6)
+    parser.add_argument('--optimize-every', type=int, default=1)
     parser.add_argument('--out', default=str(REPO / 'bench' / 'results' / 'plausibility.json'))
     args = parser.parse_args()
     ranges, ratios = {}, []
