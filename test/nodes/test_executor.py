@@ -52,20 +52,6 @@ def model_file(demo, tmp_path):
     return write_model(joint_model(demo), tmp_path / 'model.json')
 
 
-@pytest.fixture
-def graph_factory():
-    graphs = []
-
-    def make(**kwargs):
-        g = ExecutorGraph(**kwargs)
-        graphs.append(g)
-        return g
-
-    yield make
-    for g in graphs:
-        g.close()
-
-
 def test_execute_streams_the_offline_rollout_and_finishes(graph_factory, model_file, demo):
     g = graph_factory(model_path=model_file, rate_hz=100.0)
     g.wait_state('idle')

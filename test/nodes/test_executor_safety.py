@@ -32,7 +32,6 @@ import time
 from dmp_glde_ros.core import model_io
 from harness.data import cartesian_demos, cartesian_model, joint_demos, joint_model, JOINTS
 from harness.data import write_model
-from harness.executor_graph import ExecutorGraph
 from harness.ros import wait_for
 import numpy as np
 import pytest
@@ -43,20 +42,6 @@ from std_msgs.msg import String
 @pytest.fixture(scope='module')
 def demo():
     return joint_demos()[0]
-
-
-@pytest.fixture
-def graph_factory():
-    graphs = []
-
-    def make(**kwargs):
-        g = ExecutorGraph(**kwargs)
-        graphs.append(g)
-        return g
-
-    yield make
-    for g in graphs:
-        g.close()
 
 
 def _state(g, values, names=JOINTS, age=0.0):
