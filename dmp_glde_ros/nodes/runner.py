@@ -23,24 +23,37 @@
 The one way our nodes start and stop (the ros2/demos pattern, shared by every executable).
 
 ``rclpy.init`` (a params file that is not valid YAML fails here), build the node, spin,
-leave quietly on Ctrl-C or an external shutdown, and always destroy the node and shut rclpy
-down. A configuration error (bad parameter value or type, unreadable file) is one FATAL log
-line and exit code 1, never a traceback. ``-h``/``--help`` before ``--ros-args`` prints the
+leave quietly on Ctrl-C, SIGTERM or an external shutdown, and always destroy the node and shut
+rclpy down. A configuration error (bad parameter value or type, unreadable file) is one FATAL
+log line and exit code 1, never a traceback. ``-h``/``--help`` before ``--ros-args`` prints the
 node's usage and parameters (from its schema) and exits 0 without starting ROS.
+
+Signals are ours, not rclpy's. rclpy 7.1's handlers shut the context down from a thread of
+their own (``rcl_shutdown`` while the main thread may be inside ``rcl``/``rmw`` building a
+publisher, destroying the node or shutting down too), and a SIGINT sent just after start-up
+then ended the process with SIGSEGV or with ``RCLError: rcl_shutdown already called`` (both
+seen on a loaded machine; rclpy fixed the second race in 7.7). Here a SIGINT or SIGTERM only
+sets a flag, in the main thread and between bytecodes; the spin loop sees it within one slice
+and every step of the shutdown then runs in the main thread, one after the other. A second
+signal while shutting down leaves at once.
 """
 from __future__ import annotations
 
 import os
+import signal
 import sys
+import threading
 from typing import Callable, List, Optional, Sequence, TextIO
 
 import rclpy
 from rclpy.exceptions import InvalidParameterValueException, ParameterException
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 CONFIG_ERRORS = (ValueError, ParameterException, InvalidParameterValueException)
-SPIN_SLICE_S = 0.5
+SPIN_SLICE_S = 0.2  # also the longest a SIGINT/SIGTERM waits to be seen by the spin loop
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 HELP_FLAGS = ('-h', '--help')
 README_URL = "dmp_glde_ros's README.md"
 
@@ -80,27 +93,64 @@ def usage(name: str, schema: Sequence = (), out: Optional[TextIO] = None) -> Non
           file=out)
 
 
+class StopRequest:
+    """
+    What SIGINT and SIGTERM do in a node process started by `run_node`.
+
+    The first asks the spin loop to leave; a second raises ``KeyboardInterrupt`` (leave now,
+    e.g. while the shutdown awaits a training).
+
+    Python runs the handler in the main thread between bytecodes, so a signal never cuts
+    into an ``rcl`` call the main thread is making (rclpy's own handlers do, see above).
+    """
+
+    def __init__(self) -> None:
+        self.signum: Optional[int] = None
+        self._event = threading.Event()
+
+    def __call__(self, signum: int, frame=None) -> None:
+        if self._event.is_set():
+            raise KeyboardInterrupt
+        self.signum = signum
+        self._event.set()
+
+    def is_set(self) -> bool:
+        """Return whether a stop signal has arrived."""
+        return self._event.is_set()
+
+
+_NEVER = StopRequest()  # spin_until_shutdown outside run_node: only the context stops it
+_stop_request = _NEVER
+
+
 def spin_until_shutdown(executor, context=None, slice_s: float = SPIN_SLICE_S) -> None:
     """
-    Spin ``executor`` until its context shuts down, in waits of at most ``slice_s``.
+    Spin ``executor`` until its context shuts down or a stop signal arrives (see `run_node`).
 
-    ``Executor.spin()`` waits without a timeout, and a SIGTERM that shuts the context down
-    while a ``MultiThreadedExecutor`` is inside that wait was missed now and then (the
-    process kept running for > 10 s in a few of ~25 stops): a bounded wait sees the shutdown
-    within one slice. rclpy 7.1.6's EventsExecutor never runs a callback from ``spin()`` or
-    from ``spin_until_future_complete`` without a timeout once a node has a service, while
-    bounded calls work, so it is spun in bounded slices too.
+    Waits last at most ``slice_s``: ``Executor.spin()`` waits without a timeout, and a
+    SIGTERM that shut the context down while a ``MultiThreadedExecutor`` was inside that wait
+    was missed now and then (the process kept running for > 10 s in a few of ~25 stops); and
+    a signal handled by Python is seen only when the wait returns. rclpy 7.1.6's
+    EventsExecutor never runs a callback from ``spin()`` or from
+    ``spin_until_future_complete`` without a timeout once a node has a service, while bounded
+    calls work, so it is spun in bounded slices too. On leaving, the executor is shut down
+    (its guard conditions destroyed) here, in this thread, before the node is destroyed.
     """
     from rclpy.task import Future
 
-    # rclpy.experimental.EventsExecutor is a factory of a C++ class, not a Python subclass.
-    if not isinstance(executor, Executor):
-        never = Future()
-        while rclpy.ok(context=context):
-            executor.spin_until_future_complete(never, timeout_sec=slice_s)
-        return
-    while rclpy.ok(context=context):
-        executor.spin_once(timeout_sec=slice_s)
+    stop = _stop_request
+    try:
+        # rclpy.experimental.EventsExecutor is a factory of a C++ class, not a Python subclass.
+        if not isinstance(executor, Executor):
+            never = Future()
+            while rclpy.ok(context=context) and not stop.is_set():
+                executor.spin_until_future_complete(never, timeout_sec=slice_s)
+            return
+        while rclpy.ok(context=context) and not stop.is_set():
+            executor.spin_once(timeout_sec=slice_s)
+    finally:
+        if isinstance(executor, Executor):
+            executor.shutdown(timeout_sec=0)
 
 
 def run_node(name: str, make_node: Callable[[], Node],
@@ -134,15 +184,35 @@ def run_node(name: str, make_node: Callable[[], Node],
             sys.stdout = open(os.devnull, 'w')
         return 0
     logger = rclpy.logging.get_logger(name)
+    global _stop_request
+    own_signals = threading.current_thread() is threading.main_thread()
+    stop, previous = StopRequest(), {}
+    if own_signals:  # before rclpy.init: a signal during start-up is seen by the spin loop
+        previous = {sig: signal.signal(sig, stop) for sig in STOP_SIGNALS}
+        _stop_request = stop
     try:
-        rclpy.init(args=args)
-    except Exception as exc:  # rclpy raises its own RCLError for a broken --params-file
-        logger.fatal(f'cannot start: {exc}')
-        return 1
+        try:
+            rclpy.init(args=args, signal_handler_options=(
+                SignalHandlerOptions.NO if own_signals else None))
+        except Exception as exc:  # rclpy raises its own RCLError for a broken --params-file
+            logger.fatal(f'cannot start: {exc}')
+            return 1
+        return _build_spin_destroy(logger, make_node, spin)
+    except KeyboardInterrupt:  # a second signal: already leaving, no traceback
+        return 0
+    finally:
+        _stop_request = _NEVER
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _build_spin_destroy(logger, make_node: Callable[[], Node],
+                        spin: Callable[[Node], None]) -> int:
     node = None
     try:
         node = make_node()
-        spin(node)
+        if not _stop_request.is_set():
+            spin(node)
     except CONFIG_ERRORS as exc:
         logger.fatal(f'configuration error: {exc}')
         return 1
@@ -151,10 +221,13 @@ def run_node(name: str, make_node: Callable[[], Node],
     except Exception:
         if rclpy.ok():
             raise
-        # A SIGTERM shut the context down while the executor was inside a wait: rclpy then
-        # raises RCLError ('context is not valid') instead of ExternalShutdownException.
+        # The context was shut down (e.g. by another thread) while the executor was inside a
+        # wait: rclpy then raises RCLError ('context is not valid'), not
+        # ExternalShutdownException.
     finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            if node is not None:
+                node.destroy_node()
+        finally:
+            rclpy.try_shutdown()
     return 0
