@@ -37,12 +37,11 @@ import textwrap
 import threading
 from typing import List
 
+from harness.ros import wait_for
 import pytest
 
-from harness.ros import wait_for
-
 # The child: a node whose construction and destruction report on stdout what they see.
-CHILD = textwrap.dedent('''
+CHILD = textwrap.dedent("""
     import os, signal, sys, time
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -82,7 +81,7 @@ CHILD = textwrap.dedent('''
                 signal.getsignal(signal.SIGTERM) is signal.SIG_DFL)
     say('returned', code, 'handlers restored' if restored else 'handlers NOT restored')
     sys.exit(code)
-''')
+""")
 
 
 class Child:
