@@ -81,20 +81,9 @@ def _rollout_positions(model: Path, out: Path, dt: float, start=None, goal=None)
     return data[:, 1:1 + n]
 
 
-def allowed_motion(paths, max_steps: int):
-    """``allowed[m - 1, j]``: the most joint j moves over m periods anywhere on ``paths``."""
-    import numpy as np
-
-    out = np.zeros((max_steps, paths[0].shape[1]))
-    for y in paths:
-        for m in range(1, max_steps + 1):
-            if m < len(y):
-                out[m - 1] = np.maximum(out[m - 1], np.abs(y[m:] - y[:-m]).max(axis=0))
-    return out
-
-
 def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
                     work: Path) -> dict:
+    from dmp_glde_ros.core.tick_schedule import motion_over_periods, step_ratios
     import numpy as np
     import rclpy
     from rclpy.context import Context
@@ -113,7 +102,7 @@ def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
     paths = [_rollout_positions(model, work / 'fwd.txt', period),
              _rollout_positions(model, work / 'back.txt', period, goal, start)]
     max_steps = 200
-    allowed = allowed_motion(paths, max_steps)
+    allowed = motion_over_periods(paths, max_steps)
     # Joints that barely move are judged against a floor (numerical noise is not motion).
     floor = 1e-9 + 1e-6 * np.abs(np.concatenate(paths)).max()
 
@@ -216,8 +205,7 @@ def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
                     for m in msgs])
     non_finite = int((~np.isfinite(y)).any(axis=1).sum())
     steps = np.abs(np.diff(y, axis=0))
-    m = np.clip(np.ceil(tfs[1:] / period - 1e-6).astype(int), 1, max_steps)
-    ratio = steps / np.maximum(allowed[m - 1], floor)
+    ratio = step_ratios(y, np.ceil(tfs / period - 1e-6), allowed, floor)
     worst = int(np.argmax(ratio.max(axis=1))) if len(ratio) else 0
     delivered = min((st.get('delivered', 1.0) for st in ended), default=1.0)
     largest_gap = max((st.get('largest_gap_ms', 0.0) for st in ended), default=0.0)

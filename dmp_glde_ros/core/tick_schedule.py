@@ -193,3 +193,60 @@ class TickSchedule:
             'tick_error_p50_us': self._percentile_us(0.5),
             'tick_error_p99_us': self._percentile_us(0.99),
         }
+
+
+def motion_over_periods(paths, max_periods: int) -> np.ndarray:
+    """
+    Return the most each dimension moves over 1 … ``max_periods`` periods on ``paths``.
+
+    What a setpoint whose ``time_from_start`` states m periods may move: row ``m - 1``,
+    column j holds max |y[i + m, j] - y[i, j]| over every i of every path.
+
+    Parameters
+    ----------
+    paths
+        positions (N_k, D) sampled at the control period (e.g. the model's rollouts)
+    max_periods
+        the largest number of periods a point may state
+
+    Returns
+    -------
+    (max_periods, D) array, in the positions' units
+
+    """
+    if max_periods < 1 or not paths:
+        raise ValueError('motion_over_periods needs max_periods >= 1 and at least one path')
+    out = np.zeros((int(max_periods), np.shape(paths[0])[1]))
+    for y in paths:
+        y = np.asarray(y, dtype=float)
+        for m in range(1, min(int(max_periods), len(y) - 1) + 1):
+            np.maximum(out[m - 1], np.abs(y[m:] - y[:-m]).max(axis=0), out=out[m - 1])
+    return out
+
+
+def step_ratios(positions, periods, allowed: np.ndarray, floor: float = 1e-12) -> np.ndarray:
+    """
+    Return each setpoint step relative to the motion its point's timing allows.
+
+    Parameters
+    ----------
+    positions
+        (N, D) published setpoints, in order
+    periods
+        (N,) the periods each point's ``time_from_start`` states (the first is not used);
+        clipped to 1 … ``len(allowed)``
+    allowed
+        `motion_over_periods` of the model's rollouts
+    floor
+        motion below which a dimension is judged against ``floor`` instead (numerical noise
+        is not motion)
+
+    Returns
+    -------
+    (N - 1, D) array: |y[i] - y[i - 1]| / max(allowed[periods[i] - 1], floor); ≤ 1 means the
+    step asks for no more than the DMP moves over the interval the point states
+
+    """
+    y = np.asarray(positions, dtype=float)
+    m = np.clip(np.asarray(periods, dtype=int)[1:], 1, len(allowed))
+    return np.abs(np.diff(y, axis=0)) / np.maximum(allowed[m - 1], floor)

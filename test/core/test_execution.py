@@ -21,7 +21,8 @@
 
 """Tick schedule (late ticks on the grid, statistics) and setpoint limits, without ROS."""
 from dmp_glde_ros.core.execution import LimitAction, Limits, SetpointLimits
-from dmp_glde_ros.core.tick_schedule import LatePolicy, TickSchedule
+from dmp_glde_ros.core.tick_schedule import LatePolicy, motion_over_periods, step_ratios
+from dmp_glde_ros.core.tick_schedule import TickSchedule
 import numpy as np
 import pytest
 
@@ -175,3 +176,21 @@ def test_limited_plan_is_rate_limited_too():
     assert np.all(np.abs(np.diff(out_y[:, 0], prepend=0.0)) <= 1.0 * dt + 1e-15)
     assert out_y.max() == 0.15 and out_v[-1, 0] == 0.0
     np.testing.assert_array_equal(lim.sent_position, [0.0])
+
+
+def test_step_ratios_judge_each_step_against_the_periods_its_point_states():
+    t = np.arange(0.0, 1.0, 0.01)
+    path = np.column_stack([2.0 * t, np.sin(np.pi * t)])  # fastest: 0.02 and ~0.0314 per period
+    allowed = motion_over_periods([path, path[::-1]], 3)
+    np.testing.assert_allclose(allowed[:, 0], [0.02, 0.04, 0.06])
+    assert allowed[0, 1] == pytest.approx(np.abs(np.diff(path[:, 1])).max())
+    # Points on every second sample: each says 2 periods (ratio <= 1), or wrongly 1 (ratio 2).
+    points = path[::2]
+    honest = step_ratios(points, np.full(len(points), 2), allowed)
+    assert honest.max() == pytest.approx(1.0)
+    assert step_ratios(points, np.ones(len(points)), allowed)[:, 0].max() == pytest.approx(2.0)
+    # A point that states more periods than are tabled is judged against the largest.
+    assert step_ratios(points, np.full(len(points), 99), allowed)[:, 0].max() == \
+        pytest.approx(2.0 / 3.0)
+    with pytest.raises(ValueError):
+        motion_over_periods([path], 0)

@@ -30,6 +30,7 @@ import json
 import time
 
 from dmp_glde_ros.core import model_io
+from dmp_glde_ros.core.tick_schedule import motion_over_periods, step_ratios
 from harness.data import cartesian_demos, cartesian_model, joint_demos, joint_model, JOINTS
 from harness.data import write_model
 from harness.ros import wait_for
@@ -73,10 +74,8 @@ def test_a_stalled_tick_never_asks_for_more_than_its_interval(graph_factory, tmp
     ref = model.dmp.rollout(model.dmp.time_grid(0.002, 2.0)).positions
     steps = np.round(tfs / 0.002).astype(int)
     assert steps.max() <= 2 and steps.min() >= 1
-    most = {m: np.abs(ref[m:] - ref[:-m]).max(axis=0) for m in (1, 2)}
-    moved = np.abs(np.diff(y, axis=0))
-    allowed = np.array([most[m] for m in steps[1:]])
-    assert np.all(moved <= 1.05 * allowed + 1e-12), (moved / (allowed + 1e-12)).max()
+    ratio = step_ratios(y, steps, motion_over_periods([ref], 2))
+    assert ratio.max() <= 1.05, ratio.max()
 
 
 def test_catch_up_is_an_explicit_option_and_its_points_say_so(graph_factory, tmp_path, demo):
