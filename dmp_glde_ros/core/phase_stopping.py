@@ -46,6 +46,7 @@ from dataclasses import replace
 import math
 from typing import Optional, Tuple
 
+from dmp_glde_ros.core import goal_filter
 from dmp_glde_ros.core.dmp import Dmp, DmpState
 from dmp_glde_ros.core.validation import check_finite_array, check_positive
 import numpy as np
@@ -271,11 +272,8 @@ class PhaseStoppingStepper:
     def _filter(self, stages, h: float):
         if not self._filtered:
             return stages
-        first, second = stages
-        a = -math.expm1(-h / self._time_constant)
-        first = first + a * (self._goal - first)
-        second = second + a * (first - second)
-        return first, second
+        return goal_filter.advanced(self._goal, stages,
+                                    goal_filter.stage_rate(h, self._time_constant))
 
     def _update_outputs(self, previous_kappa: float, kappa: float) -> None:
         state = self._state
@@ -362,7 +360,7 @@ class PhaseStoppingStepper:
     @property
     def filter_gain(self) -> float:
         """Per-step gain of each goal-filter stage at kappa = 1 (1: no filter)."""
-        return -math.expm1(-self.dt / self._time_constant) if self._filtered else 1.0
+        return goal_filter.stage_rate(self.dt, self._time_constant) if self._filtered else 1.0
 
     # ---------------------------------------------------------------- planning
     def plan(self, n_steps: int, every: int = 1, kappa: float = 1.0
@@ -420,10 +418,8 @@ class PhaseStoppingStepper:
         progress = spec.goal_progress(dmp.lds, dmp.tau, times)
         if spec.goal_hat_from_progress:
             if self._filtered:
-                a = -math.expm1(-h / self._time_constant)  # the filter runs in DMP time
-                decay = (1.0 - a) ** kept[:, None]
-                e1, e2 = self._stages[0] - self._goal, self._stages[1] - self._goal
-                goal = self._goal + decay * (e2 + kept[:, None] * a * e1)
+                a = goal_filter.stage_rate(h, self._time_constant)  # in DMP time
+                goal = goal_filter.preview(self._goal, self._stages, a, kept)
             else:
                 goal = self._stages[1]
             goal_hat = state.start + progress * (goal - state.start)

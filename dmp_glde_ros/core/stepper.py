@@ -44,9 +44,9 @@ linear too and lives in M. That is three numpy calls per step, no allocation.
 
 Goal changes: SCT's g_hat = y0 + p (g - y0) and IJS's g_hat = g jump with g, and the
 acceleration jumps with g_hat. For those formulations the goal can be passed through a
-critically damped filter (two identical first-order stages, time constant ``T`` each, exact
-discretization), which keeps g_hat and the acceleration continuous. KUL's delayed goal already
-follows the goal exponentially, so it is never filtered.
+critically damped filter (`goal_filter`: two identical first-order stages, time constant ``T``
+each, exact discretization), which keeps g_hat and the acceleration continuous. KUL's delayed
+goal already follows the goal exponentially, so it is never filtered.
 
 Steps always advance by exactly ``dt``: a late caller takes several steps (see the executor
 node), so the online sequence stays on the grid of ``Dmp.rollout(dmp.time_grid(dt))``.
@@ -65,6 +65,7 @@ from __future__ import annotations
 import math
 from typing import Tuple
 
+from dmp_glde_ros.core import goal_filter
 from dmp_glde_ros.core.dmp import Dmp
 from dmp_glde_ros.core.dynamics.integration import discretize, Integrator
 from dmp_glde_ros.core.validation import check_finite_array, check_positive
@@ -78,9 +79,6 @@ MAX_PLAN_POINTS = 200_000
 """Most points one ``plan`` returns (~50 MB for 7 dimensions); decimate with ``every``."""
 MAX_PLAN_STEPS = 100_000_000
 """Longest horizon ``plan`` accepts, steps (28 h at 1 kHz)."""
-
-# Filter transients shorter than this fraction of the goal step are snapped to the goal.
-_FILTER_SNAP = 1e-13
 
 
 class OnlineStepper:
@@ -115,7 +113,7 @@ class OnlineStepper:
         n = dmp.n_dims
         self.n_dims = n
         self._filtered = goal_filter_time_constant > 0.0 and self._from_progress
-        self._alpha = (-math.expm1(-self.dt / goal_filter_time_constant)
+        self._alpha = (goal_filter.stage_rate(self.dt, goal_filter_time_constant)
                        if self._filtered else 1.0)
         if self._alpha >= 1.0:
             self._filtered, self._alpha = False, 1.0
@@ -285,6 +283,7 @@ class OnlineStepper:
         self._n = n1
 
     def _filter_step(self) -> None:
+        # goal_filter.advanced, in place (this runs every tick while a goal settles).
         a = self._alpha
         first, second = self._goal_stage
         tmp = self._tmp
@@ -294,11 +293,11 @@ class OnlineStepper:
         np.subtract(first, second, out=tmp)
         tmp *= a
         second += tmp
-        # The cascade's step response leaves (1 - a)^m (1 + m a / (1 - a)) of the step after m
-        # steps; once that is negligible (and the stages agree), snap to the goal exactly.
+        # Once what is left of the goal step is negligible (and the stages agree), snap to the
+        # goal exactly.
         m = self._filter_steps + 1
         self._filter_steps = m
-        if (1.0 - a) ** m * (1.0 + m * a / (1.0 - a)) < _FILTER_SNAP:
+        if goal_filter.residual(a, m) < goal_filter.SNAP_RESIDUAL:
             scale = 1.0 + float(np.max(np.abs(self._goal)))
             if float(np.max(np.abs(self._goal - second))) < 1e-12 * scale:
                 first[:] = self._goal
@@ -449,15 +448,10 @@ class OnlineStepper:
         matrix, e_rows, f_rows = self._transitions[stride]
         steps = self._n + offsets
         phase, _, progress, _, const = self._rows(steps, e_rows, f_rows)
-        first, second = self._goal_stage
         if self._filter_steps >= 0:
-            a = self._alpha
-            mm = offsets.astype(float)[:, None]
-            decay = (1.0 - a) ** mm
-            goal_in = self._goal + decay * ((second - self._goal)
-                                            + mm * a * (first - self._goal))
+            goal_in = goal_filter.preview(self._goal, self._goal_stage, self._alpha, offsets)
         else:
-            goal_in = np.broadcast_to(second, (m, n))
+            goal_in = np.broadcast_to(self._goal_stage[1], (m, n))
         if self._from_progress:
             goal_in = progress * goal_in
         a_pow = matrix[:big, :big].copy()
