@@ -98,7 +98,7 @@ class Graph:
         if service not in self._triggers:
             self._triggers[service] = self.client.create_client(Trigger, service)
         client = self._triggers[service]
-        assert client.wait_for_service(timeout_sec=10.0), f'{service} not available'
+        assert client.wait_for_service(timeout_sec=30.0), f'{service} not available in 30 s'
         return client.call_async(Trigger.Request())
 
     def trigger(self, service: str, timeout: float = 60.0) -> Trigger.Response:

@@ -24,22 +24,20 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+import signal
 import sys
-import threading
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.io import model_files
 from dmp_glde_ros.nodes.qos import LATCHED
 from harness.data import joint_demos, joint_model, joint_parametric_model, JOINTS, write_model
 from harness.executor_graph import ExecutorGraph
-from harness.ros import wait_for
+from harness.process import assert_clean_exit, installed, NodeProcess
+from harness.ros import Graph, wait_for
 import numpy as np
 import pytest
 import rclpy
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import String
-from std_srvs.srv import Trigger
 
 
 @pytest.fixture(scope='module')
@@ -329,45 +327,25 @@ def test_installed_executor_runs_with_each_executor_type(executor_type, model_fi
 
     rclpy 7.1.6's EventsExecutor needs bounded spinning: see nodes/executor.py.
     """
-    import subprocess
-
-    exe = Path(sys.executable).with_name('executor')
-    if not exe.exists():
-        pytest.skip('console script executor not installed in this environment')
-    proc = subprocess.Popen([str(exe), '--ros-args', '-p', f'executor_type:={executor_type}',
-                             '-p', f'model_path:={model_file}', '-p', 'rate_hz:=500.0',
-                             '-p', 'start_without_state:=true'],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    ctx = Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node('executor_type_client', context=ctx)
+    executor = NodeProcess([installed('executor'), '--ros-args',
+                            '-p', f'executor_type:={executor_type}',
+                            '-p', f'model_path:={model_file}', '-p', 'rate_hz:=500.0',
+                            '-p', 'start_without_state:=true'], cwd=tmp_path)
+    graph = Graph('executor_type_client')
     statuses = []
-    node.create_subscription(String, '/executor/status',
-                             lambda m: statuses.append(json.loads(m.data)), LATCHED)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    thread = threading.Thread(target=ex.spin, daemon=True)
-    thread.start()
+    graph.client.create_subscription(String, '/executor/status',
+                                     lambda m: statuses.append(json.loads(m.data)), LATCHED)
+    graph.start()
     try:
-        client = node.create_client(Trigger, '/executor/execute')
-        assert client.wait_for_service(timeout_sec=20.0), proc.stderr.read() if \
-            proc.poll() is not None else 'no ~/execute'
-        future = client.call_async(Trigger.Request())
-        wait_for(future.done, 10.0, '~/execute reply')
-        assert future.result().success, future.result().message
+        reply = graph.trigger('/executor/execute', timeout=20.0)
+        assert reply.success, reply.message
         status = wait_for(lambda: statuses and statuses[-1]['state'] == 'finished'
                           and statuses[-1], 15.0, 'finished')
         assert status['rate_hz'] == 500.0 and status['steps'] > 500
     finally:
-        ex.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        rclpy.shutdown(context=ctx)
-        proc.terminate()
-        try:
-            assert proc.wait(timeout=10) is not None
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            pytest.fail(f'executor ({executor_type}) ignored SIGTERM')
+        graph.close()
+        code = executor.stop(signal.SIGTERM)
+    assert_clean_exit(executor, code)
 
 
 def test_status_counts_refused_task_parameters(tmp_path):

@@ -27,13 +27,15 @@ asks for more motion than its own time_from_start carries, a refused input leave
 serving, and a movement never starts from a state it cannot trust.
 """
 import json
+import signal
 import time
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.core.tick_schedule import motion_over_periods, step_ratios
 from harness.data import cartesian_demos, cartesian_model, joint_demos, joint_model, JOINTS
 from harness.data import write_model
-from harness.ros import wait_for
+from harness.process import assert_clean_exit, installed, NodeProcess
+from harness.ros import Graph, wait_for
 import numpy as np
 import pytest
 from sensor_msgs.msg import JointState
@@ -111,58 +113,32 @@ def test_joint_and_cartesian_models_swap_in_both_directions(tmp_path, demo):
 
     It used to die creating the preview publisher for the other message type.
     """
-    import subprocess
-    import sys
-    from pathlib import Path
-
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from std_srvs.srv import Trigger
-
     from dmp_glde_ros.nodes.qos import LATCHED
-    import threading
 
-    exe = Path(sys.executable).with_name('executor')
-    proc = subprocess.Popen([str(exe), '--ros-args', '-p', 'start_without_state:=true'],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    ctx = Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node('swap_client', context=ctx)
+    executor = NodeProcess([installed('executor'), '--ros-args',
+                            '-p', 'start_without_state:=true'], cwd=tmp_path)
+    graph = Graph('swap_client')
     statuses = []
-    node.create_subscription(String, '/executor/status',
-                             lambda m: statuses.append(json.loads(m.data)), LATCHED)
-    pub = node.create_publisher(String, '/trainer/model', LATCHED)
-    execute = node.create_client(Trigger, '/executor/execute')
-    stop = node.create_client(Trigger, '/executor/stop')
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    thread = threading.Thread(target=ex.spin, daemon=True)
-    thread.start()
+    graph.client.create_subscription(String, '/executor/status',
+                                     lambda m: statuses.append(json.loads(m.data)), LATCHED)
+    pub = graph.client.create_publisher(String, '/trainer/model', LATCHED)
+    graph.start()
     try:
-        assert execute.wait_for_service(timeout_sec=20.0)
         joint = joint_model(demo)
         pose = cartesian_model(cartesian_demos()[0])
         for model, kind in [(joint, 'joint_trajectory'), (pose, 'pose')] * 3:
             pub.publish(String(data=model_io.dumps(model)))
             wait_for(lambda: statuses and statuses[-1].get('output_kind') == kind, 10.0,
                      f'the {kind} model')
-            future = execute.call_async(Trigger.Request())
-            wait_for(future.done, 10.0, '~/execute')
-            assert future.result().success, future.result().message
-            future = stop.call_async(Trigger.Request())
-            wait_for(future.done, 10.0, '~/stop')
-        assert proc.poll() is None, proc.stderr.read()
+            reply = graph.trigger('/executor/execute', timeout=20.0)
+            assert reply.success, reply.message
+            graph.trigger('/executor/stop', timeout=10.0)
+        assert executor.alive(), executor.output
         assert statuses[-1]['faults'] == 0
     finally:
-        ex.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        rclpy.shutdown(context=ctx)
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        graph.close()
+        code = executor.stop(signal.SIGTERM)
+    assert_clean_exit(executor, code)
 
 
 def test_an_absurd_goal_is_refused_and_reported_while_idle(graph_factory, tmp_path, demo):

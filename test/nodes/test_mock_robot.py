@@ -32,9 +32,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 import re
+import signal
 import subprocess
-import sys
-import threading
 import time
 from typing import Any, Callable
 
@@ -42,13 +41,11 @@ from builtin_interfaces.msg import Duration
 from dmp_glde_ros.nodes.mock_robot import SCHEMA
 from dmp_glde_ros.nodes.params import schema_table
 from geometry_msgs.msg import PoseStamped
+from harness.process import assert_clean_exit, installed, NodeProcess
 from harness.robot_graph import RobotGraph
-from harness.ros import wait_for
+from harness.ros import Graph, wait_for
 import numpy as np
 import pytest
-import rclpy
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -345,15 +342,8 @@ def test_readme_table_matches_the_schema():
     assert schema_table(SCHEMA) in section
 
 
-def _installed(name: str) -> Path:
-    exe = Path(sys.executable).with_name(name)
-    if not exe.exists():
-        pytest.skip(f'console script {name} not installed in this environment')
-    return exe
-
-
 def test_installed_mock_robot_config_errors_are_one_fatal_line(tmp_path):
-    exe = _installed('mock_robot')
+    exe = installed('mock_robot')
     broken = tmp_path / 'broken.yaml'
     broken.write_text('mock_robot:\n  ros__parameters:\n    rate_hz: fast\n')
     for extra, word in ((['-p', 'joint_names:=[a]', '-p', 'rate_hz:=50.0'], 'rate_hz'),
@@ -370,44 +360,30 @@ def test_installed_mock_robot_config_errors_are_one_fatal_line(tmp_path):
         assert len(fatal) == 1 and word in fatal[0], result.stderr
 
 
-def test_installed_mock_robot_publishes_at_rate_and_stops_on_sigterm():
-    exe = _installed('mock_robot')
-    proc = subprocess.Popen([str(exe), '--ros-args', '-p', 'joint_names:=[j1, j2]',
-                             '-p', 'initial_positions:=[0.5, -0.5]', '-p', 'rate_hz:=500.0',
-                             '-p', 'executor_type:=events'],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    ctx = Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node('mock_robot_installed_client', context=ctx)
+def test_installed_mock_robot_publishes_at_rate_and_stops_on_sigterm(tmp_path):
+    robot = NodeProcess([installed('mock_robot'), '--ros-args', '-p', 'joint_names:=[j1, j2]',
+                         '-p', 'initial_positions:=[0.5, -0.5]', '-p', 'rate_hz:=500.0',
+                         '-p', 'executor_type:=events'], cwd=tmp_path)
+    graph = Graph('mock_robot_installed_client')
     states = []
-    node.create_subscription(JointState, '/joint_states',
-                             lambda m: states.append((m.header.stamp.sec
-                                                      + m.header.stamp.nanosec * 1e-9,
-                                                      list(m.name), list(m.position))),
-                             QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT))
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    thread = threading.Thread(target=ex.spin, daemon=True)
-    thread.start()
+    graph.client.create_subscription(
+        JointState, '/joint_states',
+        lambda m: states.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9,
+                                 list(m.name), list(m.position))),
+        QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT))
+    graph.start()
     try:
-        wait_for(lambda: len(states) > 1000 or proc.poll() is not None, 30.0, '1000 states')
-        assert proc.poll() is None, proc.stderr.read()
+        wait_for(lambda: len(states) > 1000 or not robot.alive(), 30.0, '1000 states')
+        assert robot.alive(), robot.output
         assert states[-1][1] == ['j1', 'j2'] and states[-1][2] == [0.5, -0.5]
         span = states[-1][0] - states[0][0]
         rate = (len(states) - 1) / span
         print(f'installed mock_robot: {rate:.0f} states/s received at rate_hz 500')
         assert rate > 100.0
     finally:
-        ex.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        rclpy.shutdown(context=ctx)
-        proc.terminate()
-        try:
-            assert proc.wait(timeout=10) == 0
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            pytest.fail('mock_robot ignored SIGTERM')
-    assert 'Traceback' not in proc.stderr.read()
+        graph.close()
+        code = robot.stop(signal.SIGTERM)
+    assert_clean_exit(robot, code)
 
 
 def test_schema_documents_every_parameter():

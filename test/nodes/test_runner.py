@@ -31,13 +31,10 @@ signal it at chosen points: the node says (on stdout) what it saw at each step.
 from __future__ import annotations
 
 import signal
-import subprocess
 import sys
 import textwrap
-import threading
-from typing import List
 
-from harness.ros import wait_for
+from harness.process import assert_clean_exit, NodeProcess
 import pytest
 
 # The child: a node whose construction and destruction report on stdout what they see.
@@ -84,73 +81,46 @@ CHILD = textwrap.dedent("""
 """)
 
 
-class Child:
-    """The probe node in a process of its own, its stdout read line by line."""
-
-    def __init__(self, mode: str) -> None:
-        self.proc = subprocess.Popen([sys.executable, '-c', CHILD, mode],
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                     text=True)
-        self.lines: List[str] = []
-        self._reader = threading.Thread(target=lambda: self.lines.extend(self.proc.stdout),
-                                        daemon=True)
-        self._reader.start()
-
-    def wait_line(self, start: str, timeout: float = 30.0) -> str:
-        wait_for(lambda: self.line(start), timeout, f'a line starting {start!r}: '
-                 f'{self.lines}')
-        return self.line(start)
-
-    def line(self, start: str) -> str:
-        return next((ln.strip() for ln in self.lines if ln.startswith(start)), '')
-
-    def finish(self, timeout: float = 15.0) -> int:
-        try:
-            code = self.proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
-            pytest.fail(f'the process did not stop in {timeout} s: {self.lines}')
-        self._reader.join(5.0)
-        return code
+def child(mode: str) -> NodeProcess:
+    """Start the probe node in a process of its own."""
+    return NodeProcess([sys.executable, '-c', CHILD, mode])
 
 
-def assert_clean_exit(child: Child, code: int) -> None:
-    output = ''.join(child.lines)
-    assert code == 0, output
-    assert 'Traceback' not in output, output
-    assert child.line('returned') == 'returned 0 handlers restored', output
+def assert_stopped_in_order(probe: NodeProcess, code: int) -> None:
+    assert probe.line('destroying') == 'destroying ok', probe.output
+    assert_clean_exit(probe, code)
+    assert probe.line('returned') == 'returned 0 handlers restored', probe.output
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_a_signal_while_spinning_destroys_the_node_before_the_context_goes_down(sig):
-    child = Child('plain')
+    probe = child('plain')
     try:
-        child.wait_line('spinning')
-        assert child.line('built') == 'built ok'
+        probe.wait_output('spinning')
+        assert probe.line('built') == 'built ok'
     finally:
-        child.proc.send_signal(sig)
-        code = child.finish()
-    assert child.line('destroying') == 'destroying ok', child.lines
-    assert_clean_exit(child, code)
+        code = probe.stop(sig)
+    assert_stopped_in_order(probe, code)
 
 
 def test_a_signal_during_start_up_lets_the_node_finish_building_then_stops_it():
-    child = Child('signal_in_construction')  # SIGINTs itself half way through __init__
-    code = child.finish()
-    assert child.line('built') == 'built ok', child.lines
-    assert not child.line('spinning'), 'the node spun after a stop signal'
-    assert child.line('destroying') == 'destroying ok', child.lines
-    assert_clean_exit(child, code)
+    probe = child('signal_in_construction')  # SIGINTs itself half way through __init__
+    code = probe.wait_exit(15.0)
+    if code is None:
+        probe.kill()
+        pytest.fail(f'the probe did not stop after its own SIGINT:\n{probe.output}')
+    assert probe.line('built') == 'built ok', probe.output
+    assert not probe.line('spinning'), 'the node spun after a stop signal'
+    assert_stopped_in_order(probe, code)
 
 
 def test_a_second_signal_leaves_a_shutdown_that_hangs():
-    child = Child('slow_destroy')  # destroy_node sleeps for a minute
+    probe = child('slow_destroy')  # destroy_node sleeps for a minute
     try:
-        child.wait_line('spinning')
+        probe.wait_output('spinning')
     finally:
-        child.proc.send_signal(signal.SIGINT)
-    child.wait_line('destroying')
-    child.proc.send_signal(signal.SIGINT)
-    code = child.finish(timeout=15.0)  # far less than the minute destroy_node would take
-    assert_clean_exit(child, code)
+        probe.send(signal.SIGINT)
+    probe.wait_output('destroying')
+    code = probe.stop(signal.SIGINT)  # far less than the minute destroy_node would take
+    assert_clean_exit(probe, code)
+    assert probe.line('returned') == 'returned 0 handlers restored', probe.output

@@ -29,16 +29,13 @@ from __future__ import annotations
 import os
 from pathlib import Path
 import signal
-import subprocess
 import sys
 
 from dmp_glde_ros.core import model_io
 from dmp_glde_ros.io import model_files
+from harness.process import assert_clean_exit, NodeProcess
+from harness.ros import Graph
 import pytest
-import rclpy
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
-from std_srvs.srv import Trigger
 
 REPO = Path(__file__).resolve().parents[2]
 JOINT_BAG = REPO / 'bags' / 'joint_demos'
@@ -65,34 +62,20 @@ def test_installed_trainer_resolves_through_ament_index_and_trains(install_prefi
     env = dict(os.environ, PYTHONPATH=str(site))
     model = tmp_path / 'model.json'
     # Run from an unrelated folder so nothing of the checkout but the bag is used.
-    proc = subprocess.Popen(
-        [sys.executable, str(exe), '--ros-args', '--params-file', str(config),
+    trainer = NodeProcess(
+        [sys.executable, exe, '--ros-args', '--params-file', config,
          '-p', f'bag_paths:=[{JOINT_BAG}]', '-p', f'model_path:={model}',
          '-p', 'n_updates:=3', '-p', 'n_samples:=4', '-p', 'report:=false'],
-        cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    ctx = Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node('installed_trainer_client', context=ctx)
+        cwd=tmp_path, env=env)
+    graph = Graph('installed_trainer_client')
+    graph.start()
     try:
-        client = node.create_client(Trigger, '/trainer/train')
-        assert client.wait_for_service(timeout_sec=20.0), 'installed trainer did not start'
-        future = client.call_async(Trigger.Request())
-        executor = SingleThreadedExecutor(context=ctx)
-        executor.add_node(node)
-        executor.spin_until_future_complete(future, timeout_sec=60.0)
-        reply = future.result()
-        assert reply is not None, 'no reply from the installed trainer'
+        reply = graph.trigger('/trainer/train', timeout=60.0)
         assert reply.success, reply.message
         assert 'trained on 3 demonstration(s)' in reply.message
         assert model_files.load(model).space is model_io.Space.JOINT
     finally:
-        node.destroy_node()
-        rclpy.shutdown(context=ctx)
-        proc.send_signal(signal.SIGINT)
-        try:
-            out, _ = proc.communicate(timeout=10.0)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            out, _ = proc.communicate()
-    assert proc.returncode == 0, out
-    assert 'ready: call ~/train' in out
+        graph.close()
+        code = trainer.stop(signal.SIGINT)
+    assert_clean_exit(trainer, code)
+    assert 'ready: call ~/train' in trainer.output

@@ -39,10 +39,11 @@ import subprocess
 import sys
 import threading
 import time
-from typing import List, Optional
+from typing import List
 
 from dmp_glde_ros.nodes.qos import RELIABLE
 from harness.data import JOINT_BAG
+from harness.process import assert_clean_exit, installed, NodeProcess
 from harness.ros import wait_for, wait_future
 import pytest
 import rclpy
@@ -60,9 +61,9 @@ TOPIC = '/joint_states'  # the sample bag's topic: the same parameters record an
 FAST = ['-p', 'n_updates:=3', '-p', 'n_samples:=4', '-p', 'report:=false']
 
 
-class TrainerProcess:
+class TrainerProcess(NodeProcess):
     """
-    The installed trainer as a subprocess; its merged output is collected by a thread.
+    The installed trainer as a subprocess, with the sample bag and fast optimizer settings.
 
     Each process gets its own namespace: a killed process stays in the graph for a while, and
     a client must not send its request to that one.
@@ -73,41 +74,14 @@ class TrainerProcess:
     def __init__(self, folder: Path, *extra: str, umask: int = 0o022) -> None:
         TrainerProcess.count += 1
         self.ns = f'/run{TrainerProcess.count}'
-        self.lines: List[str] = []
-        self.proc = subprocess.Popen(
-            [str(EXE), '--ros-args', '-r', f'__ns:={self.ns}',
+        super().__init__(
+            [EXE, '--ros-args', '-r', f'__ns:={self.ns}',
              '-p', f'bag_paths:=[{JOINT_BAG}]', '-p', f'topic:={TOPIC}',
              '-p', f'model_path:={folder / "model.json"}', '-p', f'record_dir:={folder}',
-             *FAST, *extra],
-            cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, umask=umask)
-        self._reader = threading.Thread(target=self._read, daemon=True)
-        self._reader.start()
-
-    def _read(self) -> None:
-        for line in self.proc.stdout:
-            self.lines.append(line)
-
-    @property
-    def output(self) -> str:
-        return ''.join(self.lines)
+             *FAST, *extra], cwd=folder, umask=umask)
 
     def wait_ready(self, timeout: float = 30.0) -> None:
-        wait_for(lambda: 'ready: call ~/train' in self.output or self.proc.poll() is not None,
-                 timeout, 'the trainer to start')
-        assert self.proc.poll() is None, self.output
-
-    def wait_exit(self, timeout: float) -> Optional[int]:
-        try:
-            code = self.proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            return None
-        self._reader.join(timeout=5.0)
-        return code
-
-    def kill(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.kill()
-        self.proc.wait()
+        self.wait_output('ready: call ~/train', timeout)
 
 
 class Client:
@@ -212,8 +186,7 @@ def test_kill_9_while_recording_loses_at_most_the_last_second(client, tmp_path, 
                                        if e.get('stage') == 'recording'
                                        and e['saved'] >= sent_at_1_5 * 0.5), None),
                          20.0, 'a flush reported on ~/progress')
-        trainer.proc.send_signal(signal.SIGKILL)
-        assert trainer.wait_exit(10.0) == -signal.SIGKILL
+        assert trainer.stop(signal.SIGKILL) == -signal.SIGKILL
     finally:
         stream.stop()
         trainer.kill()
@@ -241,9 +214,8 @@ def test_kill_9_while_recording_loses_at_most_the_last_second(client, tmp_path, 
         assert str(bags[0]) in reply.message
         assert 'at start-up' not in client.call('train').message
     finally:
-        restarted.proc.send_signal(signal.SIGINT)
-        assert restarted.wait_exit(15.0) == 0, restarted.output
-        restarted.kill()
+        code = restarted.stop(signal.SIGINT)
+    assert_clean_exit(restarted, code)
 
 
 def test_sigint_and_sigterm_stop_the_trainer_cleanly_at_any_moment(client, tmp_path):
@@ -269,11 +241,11 @@ def test_sigint_and_sigterm_stop_the_trainer_cleanly_at_any_moment(client, tmp_p
                          'the training to run')
                 assert not pending.done()
         time.sleep(rng.uniform(0.0, 0.3))  # a random moment within that phase
-        trainer.proc.send_signal(sig)
-        code = trainer.wait_exit(10.0)
-        if stream is not None:
-            stream.stop()
-        trainer.kill()
+        try:
+            code = trainer.stop(sig, timeout=10.0)
+        finally:
+            if stream is not None:
+                stream.stop()
         what = f'run {i}: {signal.Signals(sig).name} while {moment}'
         assert code == 0, f'{what}: exit code {code}\n{trainer.output}'
         assert 'Traceback' not in trainer.output, f'{what}\n{trainer.output}'
@@ -303,16 +275,9 @@ def test_help_prints_the_parameters_and_exits_without_ros(exe):
 
 
 def test_executor_says_at_start_up_that_it_has_no_model_yet(tmp_path):
-    exe = Path(sys.executable).with_name('executor')
-    proc = subprocess.Popen([str(exe)], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    lines: List[str] = []
-    reader = threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True)
-    reader.start()
+    executor = NodeProcess([installed('executor')], cwd=tmp_path)
     try:
-        wait_for(lambda: any('no model yet' in line for line in lines), 30.0,
-                 'the no-model line')
+        executor.wait_output('no model yet')
     finally:
-        proc.send_signal(signal.SIGINT)
-        code = proc.wait(timeout=15.0)
-    assert code == 0
+        code = executor.stop(signal.SIGINT)
+    assert_clean_exit(executor, code)
