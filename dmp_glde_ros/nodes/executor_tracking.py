@@ -66,6 +66,8 @@ class ExecutorTracking:
         self._tracking_vector: Optional[np.ndarray] = None
         self._tracking_max = 0.0
         self._kappa_min = 1.0
+        self._error_stamp_ns = 0            # stamp of the state the latest error came from
+        self._feedback_age_max_ns = 0
         self._exceeded: Optional[Dict[str, Any]] = None
         self.tracking_fault: Optional[Dict[str, Any]] = None
         self._plan_origin = (0, 0.0, 1.0, 0)  # step index, DMP time, kappa, ticks of the plan
@@ -90,6 +92,8 @@ class ExecutorTracking:
         self._tracking_vector = None
         self._tracking_max = 0.0
         self._kappa_min = 1.0
+        self._error_stamp_ns = 0
+        self._feedback_age_max_ns = 0
         self._exceeded = None
         self.tracking_fault = None
         self._plan_origin = (0, 0.0, 1.0, 0)
@@ -108,6 +112,7 @@ class ExecutorTracking:
         vector = position - due
         error = float(np.linalg.norm(vector))
         self.tracking_error = error
+        self._error_stamp_ns = int(stamp_ns)
         self._tracking_vector = vector
         self._tracking_max = max(self._tracking_max, error)
         limit = self._tracking['limit']
@@ -125,6 +130,12 @@ class ExecutorTracking:
         """Return kappa for this tick (1 unless phase stopping is on and there is an error)."""
         kappa = time_scaling(self.tracking_error, self._tracking['gain'])
         self._kappa_min = min(self._kappa_min, kappa)
+        if self._error_stamp_ns:
+            # How old the feedback this kappa comes from is: the robot moves on (or is held)
+            # for that long before the DMP's time reacts, so the error grows with it.
+            age = self.get_clock().now().nanoseconds - self._error_stamp_ns
+            if age > self._feedback_age_max_ns:
+                self._feedback_age_max_ns = age
         return kappa
 
     def _tracking_watchdog(self) -> bool:
@@ -198,4 +209,5 @@ class ExecutorTracking:
         return {'time_scaling': kappa, 'time_scaling_min': self._kappa_min,
                 'tracking_error': None if math.isnan(error) else error,
                 'tracking_error_max': self._tracking_max,
+                'feedback_age_max_ms': self._feedback_age_max_ns * 1e-6,
                 'tracking_fault': self.tracking_fault}

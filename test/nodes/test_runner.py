@@ -73,9 +73,10 @@ CHILD = textwrap.dedent("""
         say('spinning')
         spin_until_shutdown(executor)
 
+    before = (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM))
     code = run_node('runner_probe', Probe, spin, ['runner_probe'])
-    restored = (signal.getsignal(signal.SIGINT) is signal.default_int_handler and
-                signal.getsignal(signal.SIGTERM) is signal.SIG_DFL)
+    # As they were (a job started in the background of a script inherits SIGINT ignored).
+    restored = (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
     say('returned', code, 'handlers restored' if restored else 'handlers NOT restored')
     sys.exit(code)
 """)
