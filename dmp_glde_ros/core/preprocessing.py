@@ -60,6 +60,8 @@ SAFETY_FACTOR = 2.0
 #: `auto_cutoff`: the cutoff is clamped to [MIN_CUTOFF_HZ, MAX_NYQUIST_FRACTION Nyquist].
 MIN_CUTOFF_HZ = 1.0
 MAX_NYQUIST_FRACTION = 0.4
+#: `CleaningOptions.interpolation` values.
+INTERPOLATIONS = ('linear', 'nearest')
 
 
 @dataclass(frozen=True)
@@ -84,6 +86,11 @@ class CleaningOptions:
         interpolated across it, s. None: max(5 median periods, 50 ms).
     min_samples : fewest samples acceptable in a piece after dropping; shorter pieces are
         dropped (and counted in the report).
+    interpolation : how uneven stamps are resampled onto the even grid: ``'linear'`` (the
+        default: the training samples) or ``'nearest'``, every grid point takes the
+        recorded sample nearest in time (what rest detection reads, see `clean_pieces`).
+        Only a grid no finer than the recording (``dt`` at least its median period) is
+        read this way; a finer one, where the nearest sample would repeat, is linear.
 
     """
 
@@ -94,6 +101,7 @@ class CleaningOptions:
     max_backward_s: float = 0.1
     max_gap: Optional[float] = None
     min_samples: int = 20
+    interpolation: str = INTERPOLATIONS[0]
 
     def __post_init__(self) -> None:
         if self.dt is not None:
@@ -117,6 +125,9 @@ class CleaningOptions:
             raise ValueError(f'max_backward_s must be >= 0, got {self.max_backward_s!r}')
         if int(self.min_samples) != self.min_samples or self.min_samples < 3:
             raise ValueError(f'min_samples must be an integer >= 3, got {self.min_samples!r}')
+        if self.interpolation not in INTERPOLATIONS:
+            raise ValueError(f'interpolation must be one of {list(INTERPOLATIONS)}, '
+                             f'got {self.interpolation!r}')
 
 
 def default_max_gap(period: float) -> float:
@@ -206,6 +217,13 @@ def _interp_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.
     return values[idx] * (1.0 - w) + values[idx + 1] * w
 
 
+def _nearest_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """Return the rows of values (N, K) at the sorted times (N,) nearest each of grid (M,)."""
+    idx = np.clip(np.searchsorted(times, grid, side='right') - 1, 0, times.size - 2)
+    later = (grid - times[idx]) > (times[idx + 1] - grid)
+    return values[idx + later.astype(int)]
+
+
 def _even_grid(t0: float, t1: float, dt: float) -> np.ndarray:
     # Integer steps times dt, not float arange (which may overshoot t1 by rounding); the
     # tolerance keeps the last stamp when dt is the median period with rounding noise.
@@ -279,6 +297,13 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     first and last stamp) by linear interpolation inside the piece; low-pass
     filter at ``cutoff_hz`` (``'auto'``: `auto_cutoff` of each piece, which leaves a
     noise-free piece as it is); differentiate.
+
+    With ``interpolation='nearest'`` every grid point takes the recorded sample nearest in
+    time instead (same grid, same pieces). That is what rest detection reads: between the
+    last recorded sample at rest and the first one moved, linear interpolation moves every
+    grid point in between off the rest, as if the movement had started at the earlier
+    stamp, so with jittered stamps a segment would start up to a period before the grid
+    point at the onset; the nearest sample puts the onset halfway between the two stamps.
 
     Parameters
     ----------
@@ -442,6 +467,12 @@ def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
         # jitter): the samples are kept as recorded, on the even grid through their stamps.
         dt = period = (t[-1] - t[0]) / (t.size - 1)
         grid, values = t[0] + dt * np.arange(t.size), v
+    elif options.interpolation == 'nearest' and dt >= period:
+        # A grid no finer than the recording: every grid point reads one recorded sample
+        # (the grid is that of the linear case below after its downsampling).
+        grid = _even_grid(t[0], t[-1], dt)
+        values = _nearest_rows(t, v, grid)
+        period = dt
     else:
         # Filter on a grid at least as fine as the raw data so that downsampling to dt comes
         # after the low-pass and does not alias sensor noise into the band we keep.

@@ -106,13 +106,16 @@ def _runs(mask: np.ndarray) -> List[Tuple[int, int]]:
 
 PULL_WIDTH = 3
 PULL_FACTOR = 1.5
+#: The noise floor at rest is at least this fraction of the peak speed (`_rest_floor`): a
+#: step slower than that is no movement at all (`_settle`).
+MIN_FLOOR_FRACTION = 1e-6
 
 
 def _rest_floor(speed: np.ndarray, threshold: float) -> float:
     """Speed of the noise at rest: twice the median speed of the samples below threshold."""
     rest = speed[speed <= threshold]
     floor = 2.0 * float(np.median(rest)) if rest.size else 0.0
-    return max(floor, 1e-6 * float(speed.max(initial=0.0)))
+    return max(floor, MIN_FLOOR_FRACTION * float(speed.max(initial=0.0)))
 
 
 def rest_threshold(trajectory: Trajectory, options: SegmentationOptions) -> float:
@@ -204,8 +207,44 @@ def _at_rest(trajectory: Trajectory, floor: float, threshold: float) -> np.ndarr
     return (raw <= floor) | (near <= PULL_FACTOR * _rest_floor(near, threshold))
 
 
-def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
-                ) -> np.ndarray:
+def _still_steps(recorded: Trajectory) -> np.ndarray:
+    """
+    Return (N-1,) bool: the steps between consecutive samples in which nothing moves at all.
+
+    Both the position and the orientation step (as speeds) are at most `MIN_FLOOR_FRACTION`
+    of their fastest step: exact on noise-free samples, never true between two noisy ones.
+    """
+    dt = np.diff(recorded.times)
+    linear = np.linalg.norm(np.diff(recorded.positions, axis=0), axis=1) / dt
+    still = linear <= MIN_FLOOR_FRACTION * float(linear.max(initial=0.0))
+    q = recorded.orientations
+    if q is not None:
+        angular = np.linalg.norm(rotation_vector(multiply(q[1:], conjugate(q[:-1]))),
+                                 axis=1) / dt
+        still &= angular <= MIN_FLOOR_FRACTION * float(angular.max(initial=0.0))
+    return still
+
+
+def _settle(moving: np.ndarray, still: np.ndarray) -> None:
+    """Drop the end samples of every run of ``moving`` from which a ``still`` step leads in."""
+    for a, b in _runs(moving):
+        lo, hi = a, b
+        while lo < hi and still[lo]:
+            lo += 1
+        while hi > lo and still[hi - 1]:
+            hi -= 1
+        moving[a:lo] = False
+        moving[hi + 1:b + 1] = False
+
+
+def _check_recorded(trajectory: Trajectory, recorded: Optional[Trajectory]) -> None:
+    if recorded is not None and recorded.times.shape != trajectory.times.shape:
+        raise ValueError(f'recorded has {recorded.n_samples} samples, the trajectory '
+                         f'{trajectory.n_samples}: they must share one time grid')
+
+
+def moving_mask(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions(),
+                recorded: Optional[Trajectory] = None) -> np.ndarray:
     """
     Return (N,) bool: where the demonstrator moves.
 
@@ -219,7 +258,17 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     are given back to the rest. On noise-free data a boundary is thus the last sample still at the
     start and the first already at the goal. A pose also moves where its orientation does
     (`_angular_moving`).
+
+    ``recorded``: the same grid read from the recorded sample nearest each grid point
+    (`core.preprocessing.CleaningOptions` ``interpolation='nearest'``) when ``trajectory``
+    was resampled from uneven stamps. Between the last recorded sample at rest and the first
+    moved one, interpolation moves every grid point off the rest, as if the movement had
+    started at the earlier stamp; so each end of a movement is then moved inward past the
+    grid steps in which the recorded samples do not move at all (`_still_steps`: only on
+    noise-free samples): the onset falls halfway between the two stamps, where the nearest
+    sample changes.
     """
+    _check_recorded(trajectory, recorded)
     speed = detection_speed(trajectory, options)
     threshold = rest_threshold(trajectory, options)
     floor = min(_rest_floor(speed, threshold), threshold)
@@ -228,7 +277,10 @@ def moving_mask(trajectory: Trajectory, options: SegmentationOptions = Segmentat
     k = _smoothing_half_width(trajectory, options)
     if k:
         _pull_in(moving, _at_rest(trajectory, floor, threshold), k)
-    return moving | _angular_moving(trajectory, options)
+    moving |= _angular_moving(trajectory, options)
+    if recorded is not None and recorded.n_samples > 1:
+        _settle(moving, _still_steps(recorded))
+    return moving
 
 
 def _angular_speed(trajectory: Trajectory) -> np.ndarray:
@@ -262,20 +314,23 @@ def _angular_moving(trajectory: Trajectory, options: SegmentationOptions) -> np.
     return moving
 
 
-def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions()
-                  ) -> List[Segment]:
+def find_segments(trajectory: Trajectory, options: SegmentationOptions = SegmentationOptions(),
+                  recorded: Optional[Trajectory] = None) -> List[Segment]:
     """
     Demonstrations found in ``trajectory`` (see `SegmentationOptions` and `moving_mask`).
+
+    ``recorded`` (optional): the nearest recorded samples on the same grid, see `moving_mask`.
 
     Raises
     ------
     ValueError
-        If a window lies outside the trajectory or holds fewer than 2 samples.
+        If a window lies outside the trajectory or holds fewer than 2 samples, or
+        ``recorded`` has another number of samples.
 
     """
     t = trajectory.times
     n = t.size
-    moving = moving_mask(trajectory, options)
+    moving = moving_mask(trajectory, options, recorded)
     spans: List[Tuple[int, int]] = []
     if options.windows:
         for i, (a, b) in enumerate(options.windows):

@@ -22,6 +22,8 @@
 """Cleaning, segmentation and alignment on synthetic data with known answers (no ROS)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 from dmp_glde_ros.core.preprocessing import align, clean, CleaningOptions, dtw_path
 from dmp_glde_ros.core.segmentation import (detection_speed, find_segments, SegmentationOptions,
                                             split)
@@ -80,6 +82,7 @@ def test_clean_rejects_what_it_must():
     ({'non_finite': 'keep'}, "non_finite must be 'drop' or 'reject'"),
     ({'filter_order': 2.5}, 'filter_order'),
     ({'min_samples': 1}, 'min_samples'),
+    ({'interpolation': 'cubic'}, "interpolation must be one of \\['linear', 'nearest'\\]"),
 ])
 def test_cleaning_options_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -185,6 +188,70 @@ def test_detection_smoothing_leaves_samples_and_clean_boundaries_alone():
                                       traj.positions[seg.start_index:seg.end_index + 1])
     with pytest.raises(ValueError, match='smoothing_s'):
         SegmentationOptions(smoothing_s=-0.01)
+
+
+def _jittered(noise=0.0, seed=3):
+    """
+    Sample `_recording` at stamps jittered by sigma 1 ms (clipped at 2.4 ms), the first exact.
+
+    Returns stamps, samples, plan and the nominal 200 Hz times (the ticks), on which every
+    onset and end of the plan lies. The stamp of each onset's tick is before the tick and
+    that of each end's tick after it, so interpolating onto the ticks moves both off the rest.
+    """
+    t, _, plan = _recording(noise=0.0)
+    rng = np.random.default_rng(seed)
+    jitter = np.clip(rng.normal(0.0, 1e-3, t.size), -2.4e-3, 2.4e-3)
+    jitter[0] = 0.0
+    for t0, d, _, _ in plan:
+        jitter[int(round(t0 * 200))] = -max(abs(jitter[int(round(t0 * 200))]), 5e-4)
+        jitter[int(round((t0 + d) * 200))] = max(abs(jitter[int(round((t0 + d) * 200))]), 5e-4)
+    stamps = t + jitter
+    y = np.zeros((t.size, 2))
+    for t0, d, a, b in plan:
+        y = np.where((stamps >= t0)[:, None], min_jerk(stamps, t0, d, a, b), y)
+    return stamps, y + rng.normal(0, noise, y.shape), plan, t
+
+
+def test_nearest_interpolation_reads_the_recorded_samples():
+    stamps, y, _, _ = _jittered(noise=1e-3)
+    linear, _ = clean(stamps, y, options=CleaningOptions(cutoff_hz=None))
+    nearest, _ = clean(stamps, y, options=CleaningOptions(cutoff_hz=None,
+                                                          interpolation='nearest'))
+    np.testing.assert_array_equal(nearest.times, linear.times)
+    closest = np.argmin(np.abs(stamps[None, :] - nearest.times[:, None]), axis=1)
+    np.testing.assert_array_equal(nearest.positions, y[closest])
+    # A grid finer than the recording would repeat samples: it is interpolated linearly.
+    fine = CleaningOptions(dt=0.002, cutoff_hz=None)
+    np.testing.assert_array_equal(
+        clean(stamps, y, options=replace(fine, interpolation='nearest'))[0].positions,
+        clean(stamps, y, options=fine)[0].positions)
+
+
+def _on_ticks(stamps, y, ticks):
+    """Return the samples interpolated onto ``ticks``, and the nearest recorded ones."""
+    linear = np.column_stack([np.interp(ticks, stamps, column) for column in y.T])
+    nearest = y[np.argmin(np.abs(stamps[None, :] - ticks[:, None]), axis=1)]
+    return Trajectory.from_positions(ticks, linear), Trajectory.from_positions(ticks, nearest)
+
+
+def test_recorded_samples_keep_a_jittered_onset_on_its_tick():
+    """Interpolation moves the tick at an onset off the rest: the segment starts a tick early."""
+    stamps, y, plan, ticks = _jittered()
+    traj, recorded = _on_ticks(stamps, y, ticks)
+    onsets = [(int(round(t0 * 200)), int(round((t0 + d) * 200))) for t0, d, _, _ in plan]
+    found = find_segments(traj)
+    assert [s.start_index for s in found] == [a - 1 for a, _ in onsets]
+    assert all(s.end_index in (b, b + 1) for s, (_, b) in zip(found, onsets))
+    found = find_segments(traj, recorded=recorded)
+    assert [(s.start_index, s.end_index) for s in found] == onsets
+    with pytest.raises(ValueError, match='share one time grid'):
+        find_segments(traj, recorded=split(recorded, found[:1])[0])
+
+
+def test_recorded_samples_leave_noisy_boundaries_alone():
+    stamps, y, _, ticks = _jittered(noise=2e-4)
+    traj, recorded = _on_ticks(stamps, y, ticks)
+    assert find_segments(traj, recorded=recorded) == find_segments(traj)
 
 
 def test_dtw_recovers_a_known_warp():
