@@ -271,14 +271,20 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
         cutoffs.extend(report.piece_cutoffs_hz)
         # Rest detection reads the unfiltered samples (it smooths its own speed and measures
         # the noise at rest), so the filter never moves a boundary: same grid, same pieces.
+        # It also gets the recorded sample nearest each grid point, so that interpolating
+        # uneven stamps does not move a boundary either (core.segmentation.moving_mask).
         raw = pieces
         if any(c is not None for c in report.piece_cutoffs_hz):
             raw, _ = clean_pieces(s.times + shift, s.positions, s.orientations, s.names,
                                   s.frame_id, replace(cleaning, cutoff_hz=None))
-        for k, (traj, unfiltered) in enumerate(zip(pieces, raw)):
-            found = find_segments(unfiltered, segmentation)
+        nearest, _ = clean_pieces(s.times + shift, s.positions, s.orientations, s.names,
+                                  s.frame_id, replace(cleaning, cutoff_hz=None,
+                                                      interpolation='nearest'))
+        for k, (traj, unfiltered, recorded) in enumerate(zip(pieces, raw, nearest)):
+            found = find_segments(unfiltered, segmentation, recorded)
             if not segmentation.windows and len(pieces) > 1:
-                found = _complete(unfiltered, found, segmentation, k, len(pieces), notes)
+                found = _complete(unfiltered, found, segmentation, k, len(pieces), notes,
+                                  recorded)
             segments.extend(found)
             owners.extend([len(recordings)] * len(found))
             recordings.append(traj)
@@ -294,9 +300,10 @@ def read_bag_demonstrations(path: str, options: DemoOptions = DemoOptions()
 
 
 def _complete(traj: Trajectory, found: Sequence[Segment], options: SegmentationOptions,
-              piece: int, n_pieces: int, notes: List[str]) -> List[Segment]:
+              piece: int, n_pieces: int, notes: List[str], recorded: Trajectory
+              ) -> List[Segment]:
     """Drop the movements a gap or time jump cuts (moving at a piece's inner boundary)."""
-    moving = moving_mask(traj, options)
+    moving = moving_mask(traj, options, recorded)
     last = traj.n_samples - 1
     kept = []
     for seg in found:

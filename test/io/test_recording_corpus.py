@@ -263,11 +263,7 @@ def _rmse(model: Path, reference: Path) -> float:
 FIT_CASES = [
     ('fast_reach_pose', 0),
     ('slow_reach_joints', 0),
-    pytest.param('jittered_pose', 0, marks=pytest.mark.xfail(strict=True, reason=(
-        'issue 13, open: stamps jittered by up to 2.4 ms are resampled by interpolation, '
-        'which moves the grid sample just after the onset off the rest position; the '
-        'segment starts one period (5 ms) early and the bag model is 1.0 mm RMSE from the '
-        'reference, the array model 0.07 mm'))),
+    ('jittered_pose', 0),
     ('jittered_pose', 1),
     ('sim_time_pose', 0),
     ('tf_chain', 0),
