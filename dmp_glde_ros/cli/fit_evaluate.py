@@ -37,7 +37,7 @@ from dmp_glde_ros.core.model_io import Model, Space
 from dmp_glde_ros.core.plausibility import demonstration_peaks, PEAKS_KEY
 from dmp_glde_ros.core.trajectory import Trajectory
 from dmp_glde_ros.io import model_files
-from dmp_glde_ros.io.demos import load_one_demonstration
+from dmp_glde_ros.io.demos import cleaning_record, load_one_demonstration, load_one_with_source
 from dmp_glde_ros.io.training_job import TrainingConfig
 import numpy as np
 
@@ -76,8 +76,19 @@ def _optimization_settings(args: argparse.Namespace) -> OptimizationSettings:
                                 integrator=Integrator(args.integrator))
 
 
+def _demo_record(path: str, demo: Trajectory, source: dict) -> dict:
+    """Return what the model's training record keeps about its demonstration."""
+    record = {'source': path, 'duration': demo.duration, 'n_samples': demo.n_samples,
+              'dt': float(demo.times[1] - demo.times[0])}
+    if 'bag' in source:
+        record.update({k: source[k] for k in ('topic', 'segment', 'start_time', 'end_time',
+                                              'cutoff_hz')})
+    return record
+
+
 def run_fit(args: argparse.Namespace) -> int:
-    demo = _one_demo(args.demo, args)
+    options = demo_options(args)
+    demo, source = load_one_with_source(args.demo, options)
     formulation = Formulation.parse(args.formulation)
     if args.n_basis < 0:
         raise ValueError(f'--n-basis must be >= 0, got {args.n_basis}')
@@ -90,11 +101,11 @@ def run_fit(args: argparse.Namespace) -> int:
             raise ValueError('--decoupled selects per-dimension LDS optimization; it needs '
                              '--optimize')
         dmp = fit_dmp(formulation, demo, n_basis=args.n_basis)
-    training = {'demonstrations': [{'source': args.demo, 'duration': demo.duration,
-                                    'n_samples': demo.n_samples,
-                                    'dt': float(demo.times[1] - demo.times[0])}],
+    training = {'demonstrations': [_demo_record(args.demo, demo, source)],
                 'n_basis': args.n_basis, 'decoupled': bool(args.decoupled),
                 'optimized': fit is not None, PEAKS_KEY: demonstration_peaks([demo])}
+    if 'bag' in source:
+        training['cleaning'] = cleaning_record(options, [source])
     if fit is not None:
         training['optimization'] = fit.as_record()
     model = Model(dmp, _space_of(demo), demo.names, demo.frame_id,

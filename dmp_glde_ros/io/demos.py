@@ -346,13 +346,62 @@ def load_one_demonstration(path: str, options: DemoOptions = DemoOptions()) -> T
         more than one) is selected: the sentence lists them with their times.
 
     """
+    return load_one_with_source(path, options)[0]
+
+
+def load_one_with_source(path: str, options: DemoOptions = DemoOptions()
+                         ) -> Tuple[Trajectory, Dict[str, Any]]:
+    """
+    Return `load_one_demonstration` and where it came from.
+
+    For a bag the source has the keys of `load_bags`'s sources (``bag, topic, msgtype,
+    segment, start_time, end_time, duration, n_samples, dt, cutoff_hz``; ``cutoff_hz`` is
+    the low-pass cutoff its cleaning chose, Hz, 0 for none); for a text file it is
+    ``{'file': path}``.
+
+    Raises
+    ------
+    ValueError
+        As `load_one_demonstration`.
+
+    """
     demos, bag = _load(path, options)
-    if len(demos) == 1:
-        return demos[0]
-    listing = ', '.join(f'{i}: {s.start_time:.3f}-{s.end_time:.3f} s'
-                        for i, s in enumerate(bag.segments)) if bag else ''
-    raise ValueError(f'{path!r} holds {len(demos)} demonstrations ({listing}); choose one '
-                     'with --segment N')
+    if len(demos) != 1:
+        listing = ', '.join(f'{i}: {s.start_time:.3f}-{s.end_time:.3f} s'
+                            for i, s in enumerate(bag.segments)) if bag else ''
+        raise ValueError(f'{path!r} holds {len(demos)} demonstrations ({listing}); choose '
+                         'one with --segment N')
+    if bag is None:
+        return demos[0], {'file': path}
+    index = options.segments[0] if options.segments else 0
+    return demos[0], _bag_source(path, bag, index, demos[0])
+
+
+def _bag_source(path: str, bag: BagDemonstrations, i: int, traj: Trajectory
+                ) -> Dict[str, Any]:
+    """Return the source record of demonstration ``i`` of ``bag`` (see `load_bags`)."""
+    seg = bag.segments[i]
+    return {'bag': path, 'topic': bag.topic, 'msgtype': bag.msgtype, 'segment': i,
+            'start_time': seg.start_time, 'end_time': seg.end_time,
+            'duration': traj.duration, 'n_samples': traj.n_samples,
+            'dt': float(traj.times[1] - traj.times[0]),
+            'cutoff_hz': cutoff_choice(bag.cutoffs_hz[bag.owners[i]])}
+
+
+def cleaning_record(options: DemoOptions, sources: Sequence[Mapping[str, Any]]
+                    ) -> Dict[str, Any]:
+    """
+    Return what a model's training record keeps about the cleaning of its bag sources.
+
+    ``dt``: the sample periods used (or the option when there is no bag source),
+    ``native_rate``, the options ``cutoff_hz`` (-1: auto), ``max_gap`` and ``time_base``,
+    and ``cutoffs_hz``: the cutoffs the cleaning chose, Hz (0: none).
+    """
+    return {'dt': sorted({src['dt'] for src in sources if 'dt' in src}) or options.dt,
+            'native_rate': not options.dt, 'cutoff_hz': options.cutoff_hz,
+            'max_gap': options.max_gap,
+            'cutoffs_hz': sorted({src['cutoff_hz'] for src in sources if 'cutoff_hz' in src}),
+            'time_base': options.time_base}
 
 
 def _load(path: str, options: DemoOptions):
@@ -427,13 +476,8 @@ def load_bags(bag_paths: Sequence[str], options: DemoOptions = DemoOptions()
     for path in bag_paths:
         bag = read_bag_demonstrations(path, options)
         spaces.add(_space(bag.msgtype))
-        for i, (traj, seg) in enumerate(zip(bag.trajectories(), bag.segments)):
-            sources.append({'bag': path, 'topic': bag.topic, 'msgtype': bag.msgtype,
-                            'segment': i, 'start_time': seg.start_time,
-                            'end_time': seg.end_time, 'duration': traj.duration,
-                            'n_samples': traj.n_samples,
-                            'dt': float(traj.times[1] - traj.times[0]),
-                            'cutoff_hz': cutoff_choice(bag.cutoffs_hz[bag.owners[i]])})
+        for i, traj in enumerate(bag.trajectories()):
+            sources.append(_bag_source(path, bag, i, traj))
             found.append(traj)
         notes.extend(describe_breaks(bag, path))
     if len(spaces) > 1:

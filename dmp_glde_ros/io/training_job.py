@@ -56,7 +56,7 @@ from dmp_glde_ros.core.orientation_model import train_orientation
 from dmp_glde_ros.core.plausibility import demonstration_peaks, PEAKS_KEY
 from dmp_glde_ros.core.preprocessing import align
 from dmp_glde_ros.core.trajectory import Trajectory
-from dmp_glde_ros.io.demos import DemoOptions, load_bags
+from dmp_glde_ros.io.demos import cleaning_record, DemoOptions, load_bags
 from dmp_glde_ros.io.model_files import save
 import numpy as np
 
@@ -313,12 +313,7 @@ def train(config: TrainingConfig, demos: Sequence[Trajectory], space: Space = Sp
         'formulation': formulation.value, 'n_basis': config.n_basis,
         'forcing_scaling': {'enabled': config.forcing_scaling, 'start': start.tolist(),
                             'goal': goal.tolist()},
-        'cleaning': {'dt': sorted({src['dt'] for src in sources if 'dt' in src})
-                     or config.demo.dt, 'native_rate': not config.demo.dt,
-                     'cutoff_hz': config.demo.cutoff_hz, 'max_gap': config.demo.max_gap,
-                     'cutoffs_hz': sorted({src['cutoff_hz'] for src in sources
-                                          if 'cutoff_hz' in src}),
-                     'time_base': config.demo.time_base},
+        'cleaning': cleaning_record(config.demo, sources),
         'align': config.align,
         'optimization': record,
         'position_rmse': list(rmse),

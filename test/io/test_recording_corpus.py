@@ -333,6 +333,14 @@ def test_auto_cutoff_restores_the_fit_on_the_noisy_sample_bag(tmp_path):
     off = _fit_rmse(bag, '--segment', '0', '--cutoff-hz', '0', '--out', tmp_path / 'off.json')
     assert auto <= 0.9e-3, auto
     assert off > 3e-3, off  # what the unfiltered default gave
+    # The model records the cutoff chosen (Hz, 0: none) and the option asked for (-1: auto).
+    for name, option in (('auto.json', -1.0), ('off.json', 0.0)):
+        training = json.loads((tmp_path / name).read_text())['training']
+        (demo,) = training['demonstrations']
+        assert training['cleaning']['cutoff_hz'] == option
+        assert training['cleaning']['cutoffs_hz'] == [demo['cutoff_hz']]
+        assert (1.0 <= demo['cutoff_hz'] <= 20.0) if option else demo['cutoff_hz'] == 0.0
+        assert (demo['segment'], demo['topic']) == (0, '/joint_states')
 
 
 def test_auto_cutoff_does_not_smear_a_fast_noisy_reach(corpus, tmp_path):
