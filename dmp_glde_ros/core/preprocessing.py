@@ -412,7 +412,17 @@ def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
     floor; the column's cutoff is `SAFETY_FACTOR` times that, clamped to
     [`MIN_CUTOFF_HZ`, `MAX_NYQUIST_FRACTION` Nyquist]. The result is the highest cutoff of
     the noisy columns (no column's movement is smeared), None when every column is clean or
-    the piece is too short (< 32 samples) to tell.
+    the piece is too short (< 32 samples) to tell. The running median mirrors the spectrum
+    at its ends (as the spectrum itself is mirrored at 0 and Nyquist), so a lone spike in
+    the last bin does not count either.
+
+    The floor is only that of the band below if the noise is white. Samples interpolated
+    onto a grid that slides against the sensor's own clock are not: where the grid falls
+    midway between stamps, interpolation averages two samples, a low-pass that lowers the
+    noise at the top of the band. Jittered stamps whose median step is 0.1-0.2 % off the
+    sensor's period (``bags/cartesian_demos``: the grid slides 7-16 ms over 8.5 s) thus get
+    a floor below the noise of the band, the edge lands on noise at 20-43 Hz and the cutoff
+    on the `MAX_NYQUIST_FRACTION` clamp (README, "Filter rule").
 
     Parameters
     ----------
@@ -446,7 +456,7 @@ def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
         sigma = np.sqrt(floor / np.log(2.0) / n)
         if span <= 0.0 or sigma < NEGLIGIBLE_NOISE * span:
             continue
-        smooth = median_filter(power, size=width, mode='nearest')
+        smooth = median_filter(power, size=width, mode='mirror')
         above = np.flatnonzero(smooth[1:] > FLOOR_MARGIN * floor)
         edge = float(freqs[1 + above[-1]]) if above.size else 0.0
         cutoff = float(np.clip(SAFETY_FACTOR * edge, MIN_CUTOFF_HZ,

@@ -24,7 +24,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from dmp_glde_ros.core.preprocessing import align, clean, CleaningOptions, dtw_path
+from dmp_glde_ros.core.preprocessing import (align, auto_cutoff, clean, CleaningOptions,
+                                             dtw_path)
 from dmp_glde_ros.core.segmentation import (detection_speed, find_segments, SegmentationOptions,
                                             split)
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -297,6 +298,15 @@ def test_auto_cutoff_filters_noise_above_the_movement():
     err_raw = np.sqrt(np.mean((raw.accelerations[inner] - truth[inner]) ** 2))
     assert err < 0.1 * err_raw, (err, err_raw)
     np.testing.assert_allclose(traj.positions, y, atol=5 * 2e-4)
+
+
+def test_auto_cutoff_is_blind_to_a_lone_spike_at_the_end_of_the_band():
+    """The running median mirrors the spectrum at Nyquist: a spike there is no movement."""
+    _, y, _ = _recording()
+    y = y[:-1].copy()  # an even number of steps: the alternation below is one bin, Nyquist's
+    plain = auto_cutoff(y, 0.005)
+    y[:, 0] += 2e-4 * (-1.0) ** np.arange(y.shape[0])
+    assert plain is not None and auto_cutoff(y, 0.005) == plain < 0.2 * 100.0
 
 
 def test_auto_cutoff_leaves_a_clean_recording_as_recorded():
