@@ -263,11 +263,7 @@ def _rmse(model: Path, reference: Path) -> float:
 FIT_CASES = [
     ('fast_reach_pose', 0),
     ('slow_reach_joints', 0),
-    pytest.param('jittered_pose', 0, marks=pytest.mark.xfail(strict=True, reason=(
-        'issue 13, open: stamps jittered by up to 2.4 ms are resampled by interpolation, '
-        'which moves the grid sample just after the onset off the rest position; the '
-        'segment starts one period (5 ms) early and the bag model is 1.0 mm RMSE from the '
-        'reference, the array model 0.07 mm'))),
+    ('jittered_pose', 0),
     ('jittered_pose', 1),
     ('sim_time_pose', 0),
     ('tf_chain', 0),
@@ -337,6 +333,14 @@ def test_auto_cutoff_restores_the_fit_on_the_noisy_sample_bag(tmp_path):
     off = _fit_rmse(bag, '--segment', '0', '--cutoff-hz', '0', '--out', tmp_path / 'off.json')
     assert auto <= 0.9e-3, auto
     assert off > 3e-3, off  # what the unfiltered default gave
+    # The model records the cutoff chosen (Hz, 0: none) and the option asked for (-1: auto).
+    for name, option in (('auto.json', -1.0), ('off.json', 0.0)):
+        training = json.loads((tmp_path / name).read_text())['training']
+        (demo,) = training['demonstrations']
+        assert training['cleaning']['cutoff_hz'] == option
+        assert training['cleaning']['cutoffs_hz'] == [demo['cutoff_hz']]
+        assert (1.0 <= demo['cutoff_hz'] <= 20.0) if option else demo['cutoff_hz'] == 0.0
+        assert (demo['segment'], demo['topic']) == (0, '/joint_states')
 
 
 def test_auto_cutoff_does_not_smear_a_fast_noisy_reach(corpus, tmp_path):
