@@ -35,7 +35,7 @@ import re
 import signal
 import subprocess
 import time
-from typing import Any, Callable
+from typing import Any, Callable, List, Optional, Sequence
 
 from builtin_interfaces.msg import Duration
 from dmp_glde_ros.nodes.mock_robot import SCHEMA
@@ -84,8 +84,12 @@ def graph_factory():
 
 
 def stream(g: RobotGraph, duration: float, make_msg: Callable[[float], Any],
-           period: float = 0.01) -> float:
-    """Publish ``make_msg(t)`` (t: ROS time, s) every ``period`` for ``duration``; return t0."""
+           period: float = 0.01, sent: Optional[List[float]] = None) -> float:
+    """
+    Publish ``make_msg(t)`` (t: ROS time, s) every ``period`` for ``duration``; return t0.
+
+    The ROS times of the publications are appended to ``sent``, if given.
+    """
     t0 = g.now()
     tick = 0
     start = time.monotonic()
@@ -98,6 +102,26 @@ def stream(g: RobotGraph, duration: float, make_msg: Callable[[float], Any],
         if t - t0 > duration:
             return t0
         g.command_pub.publish(make_msg(t))
+        if sent is not None:
+            sent.append(t)
+
+
+def steady(stamps: np.ndarray, events: Sequence[np.ndarray], longest: Sequence[float],
+           settle: float) -> np.ndarray:
+    """
+    Return which ``stamps`` (K,) come after no stall: a boolean mask.
+
+    A stall is a gap between consecutive times of ``events[i]`` longer than ``longest[i]``
+    (a publisher or the robot's own loop held up by a loaded machine); the states from its
+    start to ``settle`` s after its end are not judged (the lag's transient after it).
+    """
+    mask = np.ones(len(stamps), dtype=bool)
+    for times, limit in zip(events, longest):
+        times = np.sort(np.asarray(times, dtype=float))
+        gaps = np.flatnonzero(np.diff(times) > limit)
+        for i in gaps:
+            mask &= ~((stamps >= times[i]) & (stamps <= times[i + 1] + settle))
+    return mask
 
 
 def accelerations(stamps: np.ndarray, velocities: np.ndarray) -> np.ndarray:
@@ -125,19 +149,25 @@ def test_streamed_sine_is_followed_within_lag_and_limits(graph_factory):
         v = amplitude * omega * math.cos(omega * s)
         return trajectory(['b', 'a'], [point([y, y], [v, v])])
 
-    stream(g, 3.0, sine_point)
+    sent: List[float] = []
+    stream(g, 3.0, sine_point, sent=sent)
+    all_stamps = g.recorded()[0]
     stamps, y, v = g.recorded(t0 + 1.0, t0 + 2.95)
     assert len(stamps) > 200
-    # Joint a: the steady-state response of a first-order lag to the sine.
+    # Joint a: the steady-state response of a first-order lag to the sine, judged where the
+    # stream was steady: a stalled publisher leaves the reference at its last point, and a
+    # stalled robot loop jumps its reference on (a loaded machine does both); 5 lags after
+    # either, the transient is under 1 % of the jump.
+    keep = steady(stamps, [sent, all_stamps], [2.5 * 0.01, 2.5 * 0.005], 5 * lag)
     gain, phase = 1.0 / math.hypot(1.0, omega * lag), math.atan(omega * lag)
     expected = amplitude * gain * np.sin(omega * (stamps - t0) - phase)
     error = np.abs(y[:, 0] - expected)
     print(f'sine tracking error (lag {lag} s): median {np.median(error):.2e}, p95 '
-          f'{np.percentile(error, 95):.2e}, max {error.max():.2e} rad over {len(stamps)} states')
-    # A stalled publisher (a loaded machine) leaves the reference at its last point for a
-    # while: judge the bulk, not the worst state.
+          f'{np.percentile(error, 95):.2e}, max {error.max():.2e} rad over {len(stamps)} states; '
+          f'after no stall: max {error[keep].max():.2e} rad over {keep.sum()} states')
+    assert keep.sum() > 100
     assert np.median(error) < 0.005
-    assert np.percentile(error, 95) < 0.02
+    assert error[keep].max() < 0.01
     # Joint b: the sine needs 0.94 rad/s; the robot never exceeds 0.6 and does reach it.
     stamps, y, v = g.recorded()
     assert np.abs(v[:, 1]).max() <= v_max[1] + 1e-9

@@ -70,6 +70,7 @@ class Run:
     executor: dict            # the executor's status at the end
     tracking: np.ndarray      # |robot - command due at its stamp|, (M,)
     jump: float               # |latest command - robot| when released (0 without hold)
+    dmp_time_held: float = 0.0  # how far the DMP's time advanced while the hold lasted, s
 
 
 def tracking_errors(stamps, robot, sent_at, sent, delay=LAG, period=1.0 / RATE):
@@ -109,15 +110,17 @@ def play(model_path: str, start, robot_params: dict, held: str = '', gain: float
         wait_for(lambda: ex.measured is not None, 10.0, "the executor's robot state")
         reply = g.client_trigger('/executor/execute')
         assert reply.success and 'measured state' in reply.message, reply.message
-        window = ()
+        window, dmp_time_held = (), 0.0
         if held:
             tau = ex.stepper.dmp.tau
             wait_for(lambda: ex.state != 'executing' or ex.stepper.time >= HOLD_AT * tau, 20.0,
                      'the middle of the movement')
             assert g.set_held([held]).successful
+            dmp_time_at_hold = ex.stepper.time
             applied = (g.robot.held_changed_ns - g.base_ns) * 1e-9
             g.wait_stamp(applied + HOLD)
             assert g.set_held([]).successful
+            dmp_time_held = ex.stepper.time - dmp_time_at_hold
             window = (applied, (g.robot.held_changed_ns - g.base_ns) * 1e-9)
         wait_for(lambda: ex.state not in ('executing', 'idle'), 30.0, 'the end of the movement')
         assert ex.state == expect, ex.message
@@ -137,7 +140,7 @@ def play(model_path: str, start, robot_params: dict, held: str = '', gain: float
         last = np.searchsorted(sent_at, window[1], side='right') - 1
         jump = float(np.linalg.norm(sent[last] - robot[before][-1]))
     return Run(stamps, robot, sent_at, sent, window, status,
-               tracking_errors(stamps, robot, sent_at, sent), jump)
+               tracking_errors(stamps, robot, sent_at, sent), jump, dmp_time_held)
 
 
 def moving(run: Run) -> np.ndarray:
@@ -210,9 +213,14 @@ def judge(name: str, free: Run, blind: Run, stopping: Run, goal: np.ndarray, uni
     assert paths['with'] <= paths['without'] / 5 + allowance
     # The commanded movement is the unobstructed one, stretched: the same path.
     assert commanded < 2e-3
-    # It waited: the movement took about the hold longer.
-    assert (stopping.sent_at[-1] - stopping.sent_at[0]) > (free.sent_at[-1] - free.sent_at[0]
-                                                           + 0.5 * HOLD)
+    # It waited: the DMP's time stood (nearly) still while the robot was held, where without
+    # phase stopping it ran on. Judged in DMP time: the wall-clock length of a movement also
+    # stretches with the load (late ticks slow it down), which differs from run to run. Stale
+    # feedback lets it run on at most that much longer before kappa reacts.
+    print(f'[{name}] DMP time during the {HOLD} s hold: without {blind.dmp_time_held:.3f} s, '
+          f'with {stopping.dmp_time_held:.3f} s')
+    stale = max(0.0, stopping.executor['feedback_age_max_ms'] * 1e-3 - NOMINAL_AGE)
+    assert stopping.dmp_time_held <= 0.5 * HOLD + stale
 
 
 @pytest.fixture(scope='module')
