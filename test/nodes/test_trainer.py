@@ -41,7 +41,7 @@ from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes.trainer import TrainerNode
 from dmp_glde_ros.nodes.trainer_params import SCHEMA
 from harness.data import CART_BAG, JOINT_BAG, JOINTS, REPO
-from harness.ros import Graph, typed, wait_future
+from harness.ros import Graph, typed, wait_for, wait_future
 import numpy as np
 import pytest
 import rclpy
@@ -200,7 +200,8 @@ def test_second_train_while_one_runs_is_refused(graph):
     events = []
     graph.client.create_subscription(String, '/trainer/progress',
                                      lambda m: events.append(json.loads(m.data)), RELIABLE)
-    time.sleep(0.3)  # let the progress subscription match
+    wait_for(lambda: graph.trainer._progress_pub.get_subscription_count() > 0, 10.0,
+             'the progress subscription to match')
     first = graph.call_async('train')
     deadline = time.monotonic() + 10.0
     while not events and time.monotonic() < deadline:
@@ -212,7 +213,7 @@ def test_second_train_while_one_runs_is_refused(graph):
     assert not first.done()
     reply = wait_future(first)
     assert reply.success, reply.message
-    time.sleep(0.2)
+    wait_for(lambda: events[-1].get('stage') == 'done', 10.0, "the 'done' event")
     stages = [e.get('stage') for e in events]
     assert stages[0] == 'loading' and stages[-1] == 'done'
     updates = [e for e in events if 'update' in e]
@@ -246,7 +247,16 @@ def test_record_start_stop_adds_a_bag_to_the_training_set(graph, tmp_path):
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 10**9)
         publisher.publish(msg)
         time.sleep(0.002)
-    time.sleep(0.5)
+    # Every message in, or (best effort may drop one) none for a second.
+    seen = [-1, time.monotonic()]
+
+    def settled() -> bool:
+        count = graph.trainer._recording.count
+        if count != seen[0]:
+            seen[:] = [count, time.monotonic()]
+        return count == len(times) or time.monotonic() - seen[1] > 1.0
+
+    wait_for(settled, 20.0, 'the recorder to receive the messages')
     reply = graph.call('record_stop')
     assert reply.success, reply.message
     assert '1 demonstration(s)' in reply.message
