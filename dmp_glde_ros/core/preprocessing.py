@@ -62,6 +62,12 @@ MIN_CUTOFF_HZ = 1.0
 MAX_NYQUIST_FRACTION = 0.4
 #: `CleaningOptions.interpolation` values.
 INTERPOLATIONS = ('linear', 'nearest')
+#: `sensor_clock`: the stamps' phases against the fitted period must cluster at least this
+#: much (their resultant length: 1 all on the clock's ticks, 0.45 for a jitter of 0.2
+#: periods, about 0 for stamps on no clock).
+MIN_CLOCK_COHERENCE = 0.3
+#: `sensor_clock` reads at most this many stamps (every k-th of a longer piece).
+MAX_CLOCK_STAMPS = 20000
 
 
 @dataclass(frozen=True)
@@ -71,7 +77,8 @@ class CleaningOptions:
 
     Attributes
     ----------
-    dt : output time step, s; None: the stream's own median sample period (native rate).
+    dt : output time step, s; None: the stream's own sample period (native rate): that of
+        the clock its stamps follow (`sensor_clock`), else their median step.
     cutoff_hz : low-pass cutoff, Hz (below 1/(2 dt)); None leaves the samples unfiltered;
         ``'auto'`` (the default) chooses one per piece from its spectrum (`auto_cutoff`):
         none for a noise-free piece, so a clean recording keeps its samples as recorded.
@@ -89,8 +96,9 @@ class CleaningOptions:
     interpolation : how uneven stamps are resampled onto the even grid: ``'linear'`` (the
         default: the training samples) or ``'nearest'``, every grid point takes the
         recorded sample nearest in time (what rest detection reads, see `clean_pieces`).
-        Only a grid no finer than the recording (``dt`` at least its median period) is
-        read this way; a finer one, where the nearest sample would repeat, is linear.
+        Only a grid no finer than the recording (the native rate, or ``dt`` at least the
+        median step) is read this way; a finer one, where the nearest sample would repeat,
+        is linear.
 
     """
 
@@ -190,6 +198,7 @@ class CleaningReport:
     n_pieces: int = 1
     n_dropped_pieces: int = 0
     piece_cutoffs_hz: Tuple[Optional[float], ...] = ()
+    clock: bool = False
 
     def summary(self) -> str:
         """One line for logs and service replies."""
@@ -199,7 +208,9 @@ class CleaningReport:
             cutoff = f'auto ({chosen or "no piece"})'
         else:
             cutoff = 'off' if self.cutoff_hz is None else f'{self.cutoff_hz:g} Hz'
-        rate = ' (median sample period)' if self.native_dt else ''
+        rate = ''
+        if self.native_dt:
+            rate = ' (sensor clock)' if self.clock else ' (median sample period)'
         text = (f'{self.n_input} samples in, {self.n_non_finite} non-finite and '
                 f'{self.n_duplicates} duplicate stamps dropped, {self.n_out_of_order} '
                 f'reordered, largest step {self.max_gap_s:.3g} s; {len(self.gaps)} gap(s) '
@@ -222,6 +233,56 @@ def _nearest_rows(times: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np
     idx = np.clip(np.searchsorted(times, grid, side='right') - 1, 0, times.size - 2)
     later = (grid - times[idx]) > (times[idx + 1] - grid)
     return values[idx + later.astype(int)]
+
+
+def sensor_clock(times: np.ndarray, period: float) -> Optional[float]:
+    """
+    Return the period of the clock that stamps ``times`` were taken on, s; None: no clock.
+
+    A sensor samples on a clock, and jittered stamps scatter around its ticks. Its period is
+    the one the stamps' phases cluster on best: the maximum of their resultant length
+    ``|mean(exp(2 pi i t / P))|``, which needs no sample indices (dropped or reordered
+    samples do not matter). It is searched within 5 % of ``period`` (the median step) over
+    the first 64 periods of stamps, then within 1/8 of that range over 4 times as long a
+    stretch, up to all of them (and twice more over all). The median of jittered steps is
+    off by up to a few 0.1 % (0.19 % on ``bags/cartesian_demos``), so a grid at the median
+    step slides through several periods against the samples over a recording; the fitted
+    period is good to about 1e-6 of it. A stretch of more than `MAX_CLOCK_STAMPS` stamps is
+    read every k-th stamp (by then the search range is far narrower than 1/k, where that
+    would alias). None with fewer than 32 stamps or when the resultant length at the best
+    period is below `MIN_CLOCK_COHERENCE`.
+
+    Parameters
+    ----------
+    times
+        (N,) stamps, s, sorted.
+    period
+        the median step of the stamps, s.
+
+    """
+    t = np.asarray(times, dtype=float)
+    t = t - t[0]
+    if t.size < 32 or not period > 0.0 or not t[-1] > 0.0:
+        return None
+    best, rel, window, at_full = float(period), 0.05, 64.0 * period, 0
+    while at_full < 3:
+        part = t[t <= window]
+        part = part[::-(-part.size // MAX_CLOCK_STAMPS)]  # every k-th: on the same clock
+        candidates = best * (1.0 + rel * np.linspace(-1.0, 1.0, 65))
+        length = [abs(np.exp(2j * np.pi / c * part).sum()) for c in candidates]
+        best = float(candidates[int(np.argmax(length))])
+        at_full += window >= t[-1]
+        rel, window = rel / 8.0, window * 4.0
+    coherence = abs(np.exp(2j * np.pi / best * part).mean())
+    return best if coherence >= MIN_CLOCK_COHERENCE else None
+
+
+def _clock_grid(t: np.ndarray, period: float) -> np.ndarray:
+    """Return the clock's ticks inside [t[0], t[-1]], its phase the stamps' circular mean."""
+    phase = np.angle(np.exp(2j * np.pi / period * (t - t[0])).sum())
+    first = t[0] + (phase / (2.0 * np.pi) * period) % period
+    n = int(np.floor((t[-1] - first) / period)) + 1
+    return first + period * np.arange(max(n, 0))
 
 
 def _even_grid(t0: float, t1: float, dt: float) -> np.ndarray:
@@ -359,22 +420,26 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
         raise ValueError(f'too few samples: {times.size} usable of {n_input} '
                          f'(need at least {options.min_samples})')
     period = float(np.median(steps))
-    dt = period if options.dt is None else float(options.dt)
     max_gap = default_max_gap(period) if options.max_gap is None else float(options.max_gap)
     fixed = None if options.cutoff_hz == AUTO else options.cutoff_hz
-    if fixed is not None and fixed >= 0.5 / min(dt, period):
+    if fixed is not None and fixed >= 0.5 / min(options.dt or period, period):
         raise ValueError(f'cutoff_hz={options.cutoff_hz:g} must be below the Nyquist '
-                         f'frequency of the data, {0.5 / min(dt, period):g} Hz')
+                         f'frequency of the data, {0.5 / min(options.dt or period, period):g} '
+                         'Hz')
     gaps, pieces = [], []
     for t, v in sorted_runs:
         cuts = np.flatnonzero(np.diff(t) > max_gap)
         gaps.extend(Gap(float(t[c]), float(t[c + 1])) for c in cuts)
         bounds = [0] + list(cuts + 1) + [t.size]
         pieces.extend((t[a:b], v[a:b]) for a, b in zip(bounds[:-1], bounds[1:]))
+    clock = None
+    if options.dt is None and not all(t.size < 3 or _evenly_spaced(t) for t, _ in pieces):
+        clock = sensor_clock(max((t for t, _ in pieces), key=len), period)
+    dt = (clock or period) if options.dt is None else float(options.dt)
     out, cutoffs, dropped = [], [], 0
     for t, v in pieces:
         result = _resample(t, v, d, orientations is not None, dt, period, options, names,
-                           frame_id)
+                           frame_id, clock is not None)
         if result is None:
             dropped += 1
         else:
@@ -387,7 +452,7 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     report = CleaningReport(n_input, n_non_finite, n_out_of_order, n_duplicates,
                             sum(p.n_samples for p in out), float(steps.max()), dt,
                             options.cutoff_hz, options.dt is None, max_gap, tuple(gaps),
-                            tuple(jumps), len(out), dropped, tuple(cutoffs))
+                            tuple(jumps), len(out), dropped, tuple(cutoffs), clock is not None)
     return out, report
 
 
@@ -422,7 +487,8 @@ def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
     noise at the top of the band. Jittered stamps whose median step is 0.1-0.2 % off the
     sensor's period (``bags/cartesian_demos``: the grid slides 7-16 ms over 8.5 s) thus get
     a floor below the noise of the band, the edge lands on noise at 20-43 Hz and the cutoff
-    on the `MAX_NYQUIST_FRACTION` clamp (README, "Filter rule").
+    on the `MAX_NYQUIST_FRACTION` clamp. On the grid of `sensor_clock` (the native rate)
+    they get 6.4 and 8.3 Hz.
 
     Parameters
     ----------
@@ -465,7 +531,7 @@ def auto_cutoff(values: np.ndarray, dt: float) -> Optional[float]:
     return best
 
 
-def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
+def _resample(t, v, d, has_quats, dt, period, options, names, frame_id, on_clock=False
               ) -> Optional[Tuple[Trajectory, Optional[float]]]:
     if t.size < 2 or t.size < min(options.min_samples, 3):
         return None
@@ -477,6 +543,15 @@ def _resample(t, v, d, has_quats, dt, period, options, names, frame_id
         # jitter): the samples are kept as recorded, on the even grid through their stamps.
         dt = period = (t[-1] - t[0]) / (t.size - 1)
         grid, values = t[0] + dt * np.arange(t.size), v
+    elif on_clock:
+        # Native rate on the sensor's clock (sensor_clock): the grid is its ticks, so every
+        # grid point lies within the stamps' jitter of a recorded sample.
+        period = dt
+        grid = _clock_grid(t, dt)
+        if grid.size < 2:
+            return None
+        read = _nearest_rows if options.interpolation == 'nearest' else _interp_rows
+        values = read(t, v, grid)
     elif options.interpolation == 'nearest' and dt >= period:
         # A grid no finer than the recording: every grid point reads one recorded sample
         # (the grid is that of the linear case below after its downsampling).

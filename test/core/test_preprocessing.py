@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from dmp_glde_ros.core.preprocessing import (align, auto_cutoff, clean, CleaningOptions,
-                                             dtw_path)
+                                             dtw_path, sensor_clock)
 from dmp_glde_ros.core.segmentation import (detection_speed, find_segments, SegmentationOptions,
                                             split)
 from dmp_glde_ros.core.trajectory import Trajectory
@@ -307,6 +307,19 @@ def test_auto_cutoff_is_blind_to_a_lone_spike_at_the_end_of_the_band():
     plain = auto_cutoff(y, 0.005)
     y[:, 0] += 2e-4 * (-1.0) ** np.arange(y.shape[0])
     assert plain is not None and auto_cutoff(y, 0.005) == plain < 0.2 * 100.0
+
+
+def test_sensor_clock_from_jittered_stamps_with_drops():
+    rng = np.random.default_rng(4)
+    stamps = np.arange(5000) * 0.005 + np.clip(rng.normal(0, 1e-3, 5000), -2.4e-3, 2.4e-3)
+    stamps = np.sort(stamps[rng.random(5000) > 0.1])  # 10 % dropped
+    median = float(np.median(np.diff(stamps)))
+    assert abs(median / 0.005 - 1.0) > 0.01
+    assert abs(sensor_clock(stamps, median) / 0.005 - 1.0) < 1e-5
+    assert sensor_clock(np.sort(rng.uniform(0.0, 10.0, 2000)), 0.005) is None
+    traj, report = clean(stamps, np.zeros((stamps.size, 1)))
+    assert report.clock and '(sensor clock)' in report.summary()
+    assert np.max(np.abs(np.diff(traj.times) - 0.005)) < 1e-7
 
 
 def test_auto_cutoff_leaves_a_clean_recording_as_recorded():
