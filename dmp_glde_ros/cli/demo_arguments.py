@@ -87,7 +87,8 @@ def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
                    help='header stamps (receive time where they are zero) or bag receive '
                    'time (default: %(default)s)')
     g.add_argument('--dt', type=float, default=_DEFAULTS.dt,
-                   help="resampling step, s (default: 0, the topic's median sample period)")
+                   help="resampling step, s (default: 0, the topic's native rate: the period "
+                   "of its sensor's clock fitted to the stamps)")
     g.add_argument('--cutoff-hz', type=cutoff_argument, default=_DEFAULTS.cutoff_hz,
                    metavar='HZ|auto',
                    help='low-pass cutoff (Butterworth 3rd order, zero-phase), Hz; 0: no '

@@ -236,8 +236,9 @@ def _goal_weight_text(weight, cost: str) -> str:
     return f'{weight:g}'
 
 
-def _period_text(value: float) -> str:
-    return "0: the topic's median sample period" if not value else f'{value:g} s'
+def _period_text(value: float, zero: str = "the topic's native rate (its sensor's clock)"
+                 ) -> str:
+    return f'0: {zero}' if not value else f'{value:g} s'
 
 
 def _cutoff_text(value: float) -> str:
@@ -275,10 +276,9 @@ _DEFAULT_ROWS: Tuple[_Row, ...] = (
      lambda c: _period_text(c.demo.dt), 'same (both read `DemoOptions`)'),
     ('low-pass cutoff (`--cutoff-hz` / `cutoff_hz`)', lambda a: _cutoff_text(a.cutoff_hz),
      lambda c: _cutoff_text(c.demo.cutoff_hz), 'same (both read `DemoOptions`)'),
-    ('gap threshold (`--max-gap` / `max_gap`)', lambda a: _period_text(a.max_gap).replace(
-        "the topic's median sample period", 'max(5 periods, 50 ms)'),
-     lambda c: _period_text(c.demo.max_gap).replace(
-        "the topic's median sample period", 'max(5 periods, 50 ms)'),
+    ('gap threshold (`--max-gap` / `max_gap`)',
+     lambda a: _period_text(a.max_gap, 'max(5 periods, 50 ms)'),
+     lambda c: _period_text(c.demo.max_gap, 'max(5 periods, 50 ms)'),
      'same (both read `DemoOptions`)'),
     ('rest detection (`--min-rest`, `--min-duration`)',
      lambda a: f'{a.min_rest:g} s, {a.min_duration:g} s',

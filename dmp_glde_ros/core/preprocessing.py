@@ -352,10 +352,11 @@ def clean_pieces(times: np.ndarray, positions: np.ndarray,
     Order of work: drop (or reject) non-finite samples; split the arrival order where the
     stamps go back by more than ``max_backward_s`` (never sorted across such a jump); sort
     each run and drop duplicate stamps; split where consecutive stamps are more than
-    ``max_gap`` apart; resample every piece on its own even grid (step ``dt``, or the
-    median sample period of the stream; at the native rate a piece whose stamps are already
-    even within 1 % of a period keeps its samples as recorded, on the even grid through its
-    first and last stamp) by linear interpolation inside the piece; low-pass
+    ``max_gap`` apart; resample every piece on its own even grid (step ``dt``; at the native
+    rate, the ticks of the sensor's clock fitted to the stamps, `sensor_clock`, or from the
+    first stamp at their median step when they follow no clock; a piece whose stamps are
+    already even within 1 % of a period keeps its samples as recorded, on the even grid
+    through its first and last stamp) by linear interpolation inside the piece; low-pass
     filter at ``cutoff_hz`` (``'auto'``: `auto_cutoff` of each piece, which leaves a
     noise-free piece as it is); differentiate.
 

@@ -74,7 +74,9 @@ class DemoOptions:
     joint_names : joints to keep, in this order; empty: all, in the order of the first message.
     parent_frame, child_frame : TF: the frame pair of the demonstrated pose (both or none).
     time_base : ``'header'`` stamps (receive time where they are zero) or ``'receive'``.
-    dt : resampling step, s; 0: the topic's median sample period (native rate).
+    dt : resampling step, s; 0: the topic's native rate, the period of its sensor's clock
+        fitted to the stamps (`core.preprocessing.sensor_clock`; their median step when they
+        follow no clock).
     cutoff_hz : low-pass cutoff, Hz; `AUTO_CUTOFF_HZ` (-1, the default): chosen per piece
         from its spectrum, none for a noise-free recording (`core.preprocessing.auto_cutoff`);
         0: no filtering, the samples as recorded.

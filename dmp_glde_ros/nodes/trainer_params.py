@@ -61,8 +61,8 @@ SCHEMA = (
               '/tf: frame whose pose is demonstrated'),
     ParamSpec('time_base', Kind.STRING, _DEMO.time_base, 'header stamps (receive time where zero) '
               'or bag receive time', choices=TIME_BASES),
-    ParamSpec('dt', Kind.DOUBLE, _DEMO.dt, "resampling step, s (0: the topic's median sample "
-              'period, its native rate)', minimum=0.0, maximum=1.0),
+    ParamSpec('dt', Kind.DOUBLE, _DEMO.dt, "resampling step, s (0: the topic's native rate, the "
+              "period of its sensor's clock fitted to the stamps)", minimum=0.0, maximum=1.0),
     ParamSpec('cutoff_hz', Kind.DOUBLE, _DEMO.cutoff_hz, 'low-pass cutoff (Butterworth 3rd order, '
               'zero-phase), Hz (-1: auto, chosen per piece from its spectrum, none for a '
               'noise-free recording; 0: no filtering, the samples as recorded)',

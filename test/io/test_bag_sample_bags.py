@@ -49,8 +49,8 @@ def _check_joint(path):
         assert traj.times[0] == 0.0
         np.testing.assert_allclose(traj.start, GEN.JOINT_WAYPOINTS[k], atol=0.01)
         np.testing.assert_allclose(traj.goal, GEN.JOINT_WAYPOINTS[k + 1], atol=0.01)
-        # Native rate: evenly sampled at the stream's median period (the jittered stamps'
-        # clock runs 0.0064 % slow), not at a fixed 10 ms.
+        # Native rate: evenly sampled on the sensor's clock fitted to the jittered stamps
+        # (within 0.1 % of their median step), not at a fixed 10 ms.
         steps = np.diff(traj.times)
         np.testing.assert_allclose(steps, steps[0], rtol=1e-9)
         assert abs(steps[0] - 1.0 / GEN.JOINT_RATE_HZ) <= 0.01 / GEN.JOINT_RATE_HZ
