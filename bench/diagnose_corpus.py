@@ -70,7 +70,7 @@ def _segments(bag, e, *extra):
     if rc:
         return {'error': err}
     return [{k: r[k] for k in ('start_time', 'end_time', 'duration', 'n_samples')}
-            for r in json.loads(out)]
+            for r in json.loads(out)['segments']]
 
 
 def _rmse(model, reference):
