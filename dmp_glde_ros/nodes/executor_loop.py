@@ -396,9 +396,11 @@ class ExecutorNode(ExecutorModels, ExecutorTracking, ExecutorInputs, ExecutorOut
 
     def _finish(self, state: str, message: str) -> None:
         self._timer.cancel()
-        self.state = state
-        self.message = message
+        # The outcome's figures first, the state last: whoever sees the new state (another
+        # thread, a status reader) sees them with it.
         self.final_error = float(np.linalg.norm(self._limits.sent_position - self.stepper.goal))
+        self.message = message
+        self.state = state
         # Kept apart from `message`, which a queued model installed just below replaces.
         self.last_movement = {'state': state, 'message': message, 'time': self.stepper.time,
                               'final_error': self.final_error,
