@@ -421,8 +421,8 @@ class ExecutorNode(ExecutorModels, ExecutorTracking, ExecutorInputs, ExecutorOut
             self._timer.cancel()
         except Exception:  # noqa: B902 - faulting must not fault
             pass
-        self.state = 'fault'
         self.message = f'{reason}; holding the last safe setpoint' if was_moving else reason
+        self.state = 'fault'  # after the message, as in _finish
         self.get_logger().error(self.message + (f'\n{details}' if details else ''))
         try:
             if was_moving:
