@@ -312,6 +312,10 @@ class ExecutorNode(ExecutorModels, ExecutorTracking, ExecutorInputs, ExecutorOut
             return
         schedule = self.schedule
         steps = schedule.due(time.monotonic_ns())
+        # Beyond max_tracking_error: hold and end the movement at this tick, even an early one
+        # that takes no step (it used to wait for the next tick with a step: two ticks late).
+        if self._tracking_watchdog():
+            return
         if steps == 0:
             return
         if schedule.last_gap_ns > schedule.stall_ns and \
@@ -322,8 +326,6 @@ class ExecutorNode(ExecutorModels, ExecutorTracking, ExecutorInputs, ExecutorOut
                 f'({schedule.stalls} stalls this movement); '
                 + ('the movement slowed down' if schedule.policy.value == 'slow_down'
                    else 'catching up'))
-        if self._tracking_watchdog():  # beyond max_tracking_error: held, tracking_error
-            return
         stepper = self.stepper
         orientation = self.orientation
         if self._tracking['gain'] > 0.0:  # phase stopping: the DMP's time runs at kappa
