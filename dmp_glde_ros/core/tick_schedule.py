@@ -125,6 +125,7 @@ class TickSchedule:
         self.last_gap_ns = 0
         self._histogram[:] = 0
         self._errors_seen = 0
+        self.largest_error_ns = 0
 
     def due(self, now_ns: int) -> int:
         """
@@ -164,6 +165,8 @@ class TickSchedule:
         k = 0 if error_ns < _E0_NS else int(math.log(error_ns / _E0_NS) / self._log_ratio) + 1
         self._histogram[min(k, _BINS - 1)] += 1
         self._errors_seen += 1
+        if error_ns > self.largest_error_ns:
+            self.largest_error_ns = error_ns
 
     def _percentile_us(self, q: float) -> float:
         """Upper edge (us) of the histogram bin holding the q-quantile of the lateness."""
@@ -177,7 +180,9 @@ class TickSchedule:
         Return the movement's timing statistics, in O(1).
 
         ``delivered`` is the share of the control periods elapsed that got a tick with a step;
-        ``tick_error_p50_us``/``p99_us`` are percentiles of the true lateness (5 % bins);
+        ``tick_error_p50_us``/``p99_us`` are percentiles of the true lateness (5 % bins),
+        ``tick_error_max_us`` its largest value (exact: a few stalls among thousands of ticks
+        stay below the p99);
         ``slowed_s`` is how much later the movement ends than its schedule (SLOW_DOWN).
         """
         elapsed = (self.last_tick_ns - self.started_ns) * 1e-9
@@ -192,6 +197,7 @@ class TickSchedule:
             'delivered': min(1.0, stepped / periods) if periods > 0 else 1.0,
             'tick_error_p50_us': self._percentile_us(0.5),
             'tick_error_p99_us': self._percentile_us(0.99),
+            'tick_error_max_us': self.largest_error_ns * 1e-3,
         }
 
 

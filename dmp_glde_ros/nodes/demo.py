@@ -55,7 +55,7 @@ from dmp_glde_ros.report import demo_plot
 import numpy as np
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -177,8 +177,7 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
                                           reliability=ReliabilityPolicy.BEST_EFFORT))
     # Each node on its own executor thread, as if in its own process: the executor's ticks
     # never wait behind training or recording callbacks.
-    spinners = [SingleThreadedExecutor(context=ctx), SingleThreadedExecutor(context=ctx),
-                MultiThreadedExecutor(num_threads=2, context=ctx)]
+    spinners = [SingleThreadedExecutor(context=ctx) for _ in range(3)]
     for spinner, node in zip(spinners, (executor, client, trainer)):
         spinner.add_node(node)
     threads = [threading.Thread(target=x.spin, daemon=True) for x in spinners]

@@ -37,7 +37,7 @@ import sys
 from dmp_glde_ros.nodes.executor_loop import ExecutorNode
 from dmp_glde_ros.nodes.executor_params import EXECUTOR_TYPES, SCHEMA
 from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
-from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 
 __all__ = ['ExecutorNode', 'SCHEMA', 'main', 'make_executor']
 
@@ -58,8 +58,6 @@ def make_executor(kind: str, context=None):
         from rclpy.experimental import EventsExecutor
 
         return EventsExecutor(context=context)
-    if kind == 'multi_threaded':
-        return MultiThreadedExecutor(context=context)
     raise ValueError(f'executor_type must be one of {list(EXECUTOR_TYPES)}, got {kind!r}')
 
 

@@ -24,7 +24,13 @@ from __future__ import annotations
 
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
 
-EXECUTOR_TYPES = ('single_threaded', 'events', 'multi_threaded')
+EXECUTOR_TYPES = ('single_threaded', 'events')
+# rclpy 7.1's MultiThreadedExecutor re-queues callbacks that have not started yet: with the
+# robot's 500 Hz states coming in it ran 4 ticks/s and took 9 states/s
+# (bench/rclpy_executors.py; ros2/rclpy#1452, fixed upstream after 7.1).
+REFUSED_EXECUTOR_TYPES = (('multi_threaded', "rclpy 7.1's MultiThreadedExecutor starves the "
+                           'control timer and the robot state subscription (4 ticks/s and 9 '
+                           'states/s of 500 measured; see the README, "MultiThreadedExecutor")'),)
 JOINT_OUTPUT_TOPIC = '/joint_trajectory_controller/joint_trajectory'
 POSE_OUTPUT_TOPIC = '~/pose_setpoint'
 JOINT_STATE_TOPIC = '/joint_states'
@@ -105,7 +111,8 @@ SCHEMA = (
     ParamSpec('status_rate_hz', Kind.DOUBLE, 10.0, 'how often ~/status is published while '
               'executing, Hz', 0.1, 1000.0, read_only=True),
     ParamSpec('executor_type', Kind.STRING, 'single_threaded', 'rclpy executor that spins the '
-              'node', choices=EXECUTOR_TYPES, read_only=True),
+              'node (multi_threaded is refused: it starves the timer on rclpy 7.1)',
+              choices=EXECUTOR_TYPES, read_only=True, refused=REFUSED_EXECUTOR_TYPES),
     ParamSpec('task_parameter', Kind.DOUBLE_ARRAY, [], 'parametric models: task parameter '
               'the DMP is generated for at ~/execute (a message on task_parameter_topic '
               "overrides it); empty: the model's stored DMP"),

@@ -59,7 +59,9 @@ class ParamSpec:
     One parameter: name, type, default, description and constraints.
 
     ``minimum``/``maximum`` bound numbers (and every element of numeric arrays);
-    ``choices`` restricts strings; ``read_only`` parameters can only be set at start-up.
+    ``choices`` restricts strings; ``refused`` maps values that are not choices any more to
+    the reason they are refused (said instead of the list of choices); ``read_only``
+    parameters can only be set at start-up.
     """
 
     name: str
@@ -70,6 +72,7 @@ class ParamSpec:
     maximum: Optional[float] = None
     choices: Tuple[str, ...] = ()
     read_only: bool = False
+    refused: Tuple[Tuple[str, str], ...] = ()
 
     def descriptor(self) -> ParameterDescriptor:
         text = self.description
@@ -111,6 +114,10 @@ class ParamSpec:
         if kind is Kind.STRING:
             if not isinstance(value, str):
                 raise ValueError(f'parameter {name!r} must be a string, got {value!r}')
+            reason = dict(self.refused).get(value)
+            if reason is not None:
+                raise ValueError(f'parameter {name!r}: {value!r} is refused: {reason}; use one '
+                                 f'of {list(self.choices)}')
             if self.choices and value not in self.choices:
                 raise ValueError(f'parameter {name!r} must be one of {list(self.choices)}, '
                                  f'got {value!r}')

@@ -31,10 +31,12 @@ Topics: ``~/model`` (``std_msgs/String``, model JSON, latched), ``~/progress``
 (``std_msgs/String``, one JSON object per event, e.g. each optimizer update's cost).
 
 The pipeline itself is ROS-free (`dmp_glde_ros.io.training_job`); this node converts
-parameters into a `TrainingConfig`, runs it off the executor's other callbacks and
-publishes the model as soon as it is saved, before the optional report. Recordings go
-through a `RecordingJournal` (a kill -9 loses at most the last second; the next start
-recovers them, see `TrainerNode.destroy_node` for a clean shutdown). The README's trainer
+parameters into a `TrainingConfig`, runs it on a thread of its own (the node's callbacks,
+recording among them, go on) and publishes the model as soon as it is saved, before the
+optional report. The node spins on a ``SingleThreadedExecutor``: rclpy 7.1's
+``MultiThreadedExecutor`` starves subscriptions (a recording kept 31 of ~2500 messages).
+Recordings go through a `RecordingJournal` (a kill -9 loses at most the last second; the next
+start recovers them, see `TrainerNode.destroy_node` for a clean shutdown). The README's trainer
 section documents all of it.
 """
 from __future__ import annotations
@@ -62,10 +64,11 @@ from dmp_glde_ros.nodes.qos import LATCHED, RELIABLE
 from dmp_glde_ros.nodes.runner import run_node, spin_until_shutdown
 from dmp_glde_ros.nodes.trainer_params import SCHEMA
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.task import Future
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -229,6 +232,10 @@ class TrainerNode(Node):
         self._recording: Optional[_Recording] = None
         self._startup_notes = self._recover_recordings()
         train_group = ReentrantCallbackGroup()  # a second request must run, to be refused
+        # Triggered by the training thread when it is done: wakes the executor, which then
+        # resumes the awaiting ~/train callback and sends the reply.
+        self._training_done = self.create_guard_condition(lambda: None,
+                                                          callback_group=train_group)
         self._record_group = MutuallyExclusiveCallbackGroup()
         self._progress_pub = self.create_publisher(String, '~/progress', RELIABLE)
         self._model_pub = self.create_publisher(String, '~/model', LATCHED)
@@ -291,8 +298,8 @@ class TrainerNode(Node):
             self.get_logger().info(f'training: {event["stage"]}')
         self.publish_progress(event)
 
-    def _on_train(self, request: Trigger.Request, response: Trigger.Response
-                  ) -> Trigger.Response:
+    async def _on_train(self, request: Trigger.Request, response: Trigger.Response
+                        ) -> Trigger.Response:
         if not self._train_lock.acquire(blocking=False):
             response.success = False
             response.message = (f'refused: a training started '
@@ -302,10 +309,22 @@ class TrainerNode(Node):
             return response
         self._training_since = time.monotonic()
         notes, self._startup_notes = self._startup_notes, []
-        try:
-            self._train(response)
-        finally:
-            self._train_lock.release()
+        done = Future()
+
+        def work() -> None:
+            try:
+                self._train(response)
+            finally:
+                done.set_result(None)
+                try:
+                    self._training_done.trigger()
+                except Exception:  # the node is being destroyed: nobody waits for a reply
+                    pass
+                self._train_lock.release()
+
+        # Off the executor's thread: recording and the other services keep being served.
+        threading.Thread(target=work, name='trainer_training', daemon=True).start()
+        await done
         if notes:
             response.message += ''.join(f'; at start-up: {n}' for n in notes)
         return response
@@ -474,7 +493,7 @@ class TrainerNode(Node):
 
 
 def _spin(node: Node) -> None:
-    executor = MultiThreadedExecutor(num_threads=4)
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     spin_until_shutdown(executor)
 

@@ -67,6 +67,7 @@ def test_stalls_largest_gap_and_true_lateness_are_reported():
     assert stats['largest_gap_ms'] == pytest.approx(300.0)
     # The stalled tick was ~300 ms late: the p99 of 101 ticks is not capped at half a period.
     assert s._percentile_us(1.0) >= 0.95 * 298_000
+    assert stats['tick_error_max_us'] == pytest.approx(298_000.0)
     assert stats['tick_error_p50_us'] <= 1.0 + 1e-9
     assert stats['slowed_s'] == pytest.approx(0.298)
 

@@ -49,7 +49,7 @@ from nav_msgs.msg import Path as PathMsg
 import numpy as np
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -58,7 +58,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 
 class ExecutorGraph:
-    """Executor node + client node spinning on a background MultiThreadedExecutor."""
+    """Executor node, client node (and a trainer), each spinning on its own thread."""
 
     def __init__(self, bag_path: Optional[Path] = None, output_type=JointTrajectory,
                  output_topic: str = OUTPUT, trainer: Optional[dict] = None,
@@ -117,7 +117,7 @@ class ExecutorGraph:
         self.executors[0].add_node(self.node)
         self.executors[1].add_node(self.client)
         if self.trainer is not None:
-            self.executors.append(MultiThreadedExecutor(num_threads=2, context=self.ctx))
+            self.executors.append(SingleThreadedExecutor(context=self.ctx))
             self.executors[2].add_node(self.trainer)
         self.threads = [threading.Thread(target=ex.spin, daemon=True) for ex in self.executors]
         for thread in self.threads:

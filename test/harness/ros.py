@@ -33,7 +33,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
 from dmp_glde_ros.nodes.params import ParamSpec
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from std_srvs.srv import Trigger
 
@@ -70,28 +70,46 @@ def typed(schema: Sequence[ParamSpec], values: Mapping[str, Any]) -> List[Parame
 
 
 class Graph:
-    """A client node plus the nodes added, spinning on one background MultiThreadedExecutor."""
+    """
+    A client node plus the nodes added, each spinning on its own background thread.
+
+    One SingleThreadedExecutor per node, as if each were its own process. Not rclpy 7.1's
+    MultiThreadedExecutor: it re-queues callbacks that have not started yet and starves
+    subscriptions (about 20 of 500 messages/s here; see the README, "MultiThreadedExecutor").
+    """
 
     def __init__(self, client_name: str = 'test_client') -> None:
         self.ctx = Context()
         rclpy.init(context=self.ctx)
         self.client = rclpy.create_node(client_name, context=self.ctx)
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.ctx)
-        self.executor.add_node(self.client)
         self.nodes: List[Any] = []
-        self.thread: Optional[threading.Thread] = None
+        self.executors: List[SingleThreadedExecutor] = []
+        self.threads: List[threading.Thread] = []
         self._triggers: Dict[str, Any] = {}
+        self._spin(self.client)
+
+    def _spin(self, node) -> None:
+        executor = SingleThreadedExecutor(context=self.ctx)
+        executor.add_node(node)
+        self.executors.append(executor)
+        if self.threads:  # already started: spin the new node at once
+            self._start(executor)
+
+    def _start(self, executor) -> None:
+        thread = threading.Thread(target=executor.spin, daemon=True)
+        thread.start()
+        self.threads.append(thread)
 
     def add(self, node):
-        """Spin ``node`` with the others; returns it."""
+        """Spin ``node`` on a thread of its own (from `start`, or at once if started)."""
         self.nodes.append(node)
-        self.executor.add_node(node)
+        self._spin(node)
         return node
 
     def start(self) -> None:
-        """Start spinning on a background thread."""
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        """Start spinning on background threads."""
+        for executor in self.executors[len(self.threads):]:
+            self._start(executor)
 
     def trigger_async(self, service: str):
         """Call the ``std_srvs/Trigger`` service ``service``; returns the future."""
@@ -107,9 +125,10 @@ class Graph:
 
     def close(self) -> None:
         """Stop spinning, destroy every node, shut the Context down."""
-        self.executor.shutdown()
-        if self.thread is not None:
-            self.thread.join(timeout=5.0)
+        for executor in self.executors:
+            executor.shutdown(timeout_sec=2.0)
+        for thread in self.threads:
+            thread.join(timeout=5.0)
         for node in self.nodes:
             node.destroy_node()
         self.client.destroy_node()

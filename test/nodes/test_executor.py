@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 import signal
+import subprocess
 import sys
 
 from dmp_glde_ros.core import model_io
@@ -305,8 +306,6 @@ def test_trajectory_serializer_equals_the_message_built_point_by_point():
 
 
 def test_config_errors_exit_non_zero(tmp_path):
-    import subprocess
-
     exe = Path(sys.executable).with_name('executor')
     if not exe.exists():
         pytest.skip('console script executor not installed in this environment')
@@ -320,7 +319,21 @@ def test_config_errors_exit_non_zero(tmp_path):
         assert 'rate_hz' in result.stderr or 'limit_action' in result.stderr, result.stderr
 
 
-@pytest.mark.parametrize('executor_type', ['events', 'multi_threaded'])
+def test_installed_executor_refuses_the_multi_threaded_executor(model_file, tmp_path):
+    """rclpy 7.1's MultiThreadedExecutor ran the control timer at 4 of 500 ticks/s."""
+    result = subprocess.run([str(installed('executor')), '--ros-args',
+                             '-p', 'executor_type:=multi_threaded',
+                             '-p', f'model_path:={model_file}'],
+                            capture_output=True, text=True, timeout=30, cwd=tmp_path)
+    assert result.returncode == 1, result.stderr
+    assert 'Traceback' not in result.stderr, result.stderr
+    fatal = [line for line in result.stderr.splitlines() if '[FATAL]' in line]
+    assert len(fatal) == 1, result.stderr
+    assert "'multi_threaded' is refused" in fatal[0] and 'starves' in fatal[0], fatal[0]
+    assert "['single_threaded', 'events']" in fatal[0], fatal[0]
+
+
+@pytest.mark.parametrize('executor_type', ['single_threaded', 'events'])
 def test_installed_executor_runs_with_each_executor_type(executor_type, model_file, tmp_path):
     """
     The console script spins with the chosen rclpy executor and answers ~/execute.

@@ -68,7 +68,10 @@ def test_a_stalled_tick_never_asks_for_more_than_its_interval(graph_factory, tmp
     status = g.wait_state('finished', timeout=30.0)
     g.wait_setpoints(status['steps'] // 2)
     assert status['stalls'] >= 2 and status['largest_gap_ms'] >= 140.0
-    assert status['tick_error_p99_us'] > 1000.0  # true lateness, not capped at a period
+    # True lateness, not capped at a period: the worst tick was late by about a stall. (The
+    # p99 need not show it: 4 stalled ticks of ~700 are under 1 %.)
+    assert status['tick_error_max_us'] >= 0.9 * status['largest_gap_ms'] * 1e3 - 2000.0
+    assert status['tick_error_p99_us'] <= status['tick_error_max_us'] * 1.05 + 1e-6
     assert status['slowed_s'] > 0.2
     msgs = g.setpoints
     y = np.array([list(m.points[0].positions) for m in msgs])

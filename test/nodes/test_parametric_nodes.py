@@ -22,7 +22,7 @@
 """
 Parametric mode of the trainer and task-parameter input of the executor, with real rclpy.
 
-Each test owns a Context; nodes spin on a MultiThreadedExecutor in a background thread.
+Each test owns a Context; each node spins on its own background thread.
 """
 from __future__ import annotations
 

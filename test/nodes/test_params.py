@@ -120,3 +120,14 @@ def test_trainer_defaults_are_the_options_defaults():
     assert config.demo == DemoOptions() and config.parametric is None
     parametric = TrainingConfig.from_mapping(dict(defaults, parametric=True))
     assert parametric.parametric == ParametricOptions()
+
+
+def test_a_refused_choice_says_why_and_what_to_use():
+    spec = ParamSpec('executor_type', Kind.STRING, 'a', 'executor', choices=('a', 'b'),
+                     refused=(('c', 'it starves the timer'),))
+    assert spec.check('b') == 'b'
+    with pytest.raises(ValueError, match=r"'c' is refused: it starves the timer; use one of "
+                                         r"\['a', 'b'\]"):
+        spec.check('c')
+    with pytest.raises(ValueError, match=r"must be one of \['a', 'b'\], got 'd'"):
+        spec.check('d')

@@ -22,8 +22,8 @@
 """
 The trainer node with real rclpy: ~/train, the latched model, bad input, refusal, recording.
 
-Each test owns a Context; the trainer and a client node spin in a MultiThreadedExecutor on a
-background thread, as in a running system.
+Each test owns a Context; the trainer and a client node each spin on a background thread
+(the trainer on the SingleThreadedExecutor its executable uses), as in a running system.
 """
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ FAST = {'n_updates': 3, 'n_samples': 4, 'report': False}
 
 
 class TrainerGraph(Graph):
-    """A trainer and a client node spinning on a background MultiThreadedExecutor."""
+    """A trainer and a client node, each spinning on a background thread."""
 
     def __init__(self, tmp_path: Path, **overrides) -> None:
         super().__init__('trainer_test_client')

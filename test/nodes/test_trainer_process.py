@@ -125,8 +125,9 @@ class Client:
 class Streamer:
     """Publish JointStates 0, 1, 2, ... (position[0] = index) at about 200 Hz on a thread."""
 
-    def __init__(self, publisher) -> None:
+    def __init__(self, publisher, period: float = 0.005) -> None:
         self.publisher = publisher
+        self.period = period
         self.sent = 0
         self.started = time.monotonic()
         self._stop = threading.Event()
@@ -140,7 +141,7 @@ class Streamer:
                 (self.sent % 200) * 5_000_000
             self.publisher.publish(msg)
             self.sent += 1
-            self._stop.wait(0.005)
+            self._stop.wait(self.period)
 
     def stop(self) -> None:
         self._stop.set()
@@ -161,7 +162,8 @@ def _bag_positions(path: Path) -> List[float]:
                 for conn, _, raw in reader.messages()]
 
 
-def _start_recording(client: Client, folder: Path, *extra: str, umask: int = 0o022):
+def _start_recording(client: Client, folder: Path, *extra: str, umask: int = 0o022,
+                     period: float = 0.005):
     trainer = TrainerProcess(folder, *extra, umask=umask)
     trainer.wait_ready()
     client.use(trainer)
@@ -169,7 +171,41 @@ def _start_recording(client: Client, folder: Path, *extra: str, umask: int = 0o0
     assert reply.success, reply.message
     wait_for(lambda: client.publisher.get_subscription_count() > 0, 20.0,
              'the recorder to subscribe')
-    return trainer, Streamer(client.publisher)
+    return trainer, Streamer(client.publisher, period)
+
+
+def test_recording_keeps_every_message_of_a_fast_stream_while_a_training_runs(client, tmp_path):
+    """
+    A stream at up to 1 kHz for ~3 s, with a ~/train running in the middle: the bag has them all.
+
+    rclpy 7.1's MultiThreadedExecutor, which the trainer used, kept 31 of ~2500 messages.
+    """
+    trainer, stream = _start_recording(client, tmp_path, period=0.001)
+    try:
+        wait_for(lambda: time.monotonic() - stream.started > 1.0, 20.0, '1 s of publishing')
+        reply = client.call('train')  # the training runs beside the recording
+        assert reply.success, reply.message
+        wait_for(lambda: time.monotonic() - stream.started > 3.0, 20.0, '3 s of publishing')
+    finally:
+        stream.stop()
+    sent = stream.sent
+    elapsed = time.monotonic() - stream.started
+    try:
+        # The stream is over: wait for the recorder's word that it has taken them all.
+        wait_for(lambda: any(e.get('stage') == 'recording' and e['messages'] >= sent
+                             for e in client.events), 20.0,
+                 f'{sent} messages reported on ~/progress (last: '
+                 f'{[e for e in client.events if e.get("stage") == "recording"][-1:]})')
+        reply = client.call('record_stop')
+        assert reply.success, reply.message
+    finally:
+        code = trainer.stop(signal.SIGINT)
+    assert_clean_exit(trainer, code)
+    print(f'recorded {sent} messages sent at {sent / elapsed:.0f} Hz')
+    assert sent / elapsed > 200.0  # a fast stream, even on a loaded machine
+    bags = [p for p in tmp_path.iterdir() if p.name.startswith('demo_')]
+    assert len(bags) == 1
+    assert _bag_positions(bags[0]) == [float(k) for k in range(sent)]
 
 
 @pytest.mark.parametrize('storage', ['sqlite3', 'mcap'])
