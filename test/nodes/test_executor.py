@@ -320,7 +320,7 @@ def test_config_errors_exit_non_zero(tmp_path):
 
 
 def test_installed_executor_refuses_the_multi_threaded_executor(model_file, tmp_path):
-    """rclpy 7.1's MultiThreadedExecutor ran the control timer at 4 of 500 ticks/s."""
+    """Refused: rclpy 7.1's MultiThreadedExecutor ran the control timer at 4 ticks/s of 500."""
     result = subprocess.run([str(installed('executor')), '--ros-args',
                              '-p', 'executor_type:=multi_threaded',
                              '-p', f'model_path:={model_file}'],
