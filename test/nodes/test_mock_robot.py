@@ -124,6 +124,30 @@ def steady(stamps: np.ndarray, events: Sequence[np.ndarray], longest: Sequence[f
     return mask
 
 
+def stale_reference(stamps: np.ndarray, received: np.ndarray, sent: np.ndarray,
+                    limit: float, settle: float) -> np.ndarray:
+    """
+    Return which ``stamps`` (K,) followed a stale reference: a boolean mask.
+
+    ``received`` (N,) are the times the robot took each command, ``sent`` (N,) the times
+    each was made for. The reference at a state is the last command taken before it; it is
+    stale when made more than ``limit`` s before the state (a publisher, the middleware or
+    the robot's callback held up by a loaded machine), and the states up to ``settle`` s
+    after a stale one are not judged either (the lag's transient).
+    """
+    order = np.argsort(received)
+    received, sent = received[order], sent[order]
+    last = np.searchsorted(received, stamps, side='right') - 1
+    age = np.where(last >= 0, stamps - sent[np.maximum(last, 0)], np.inf)
+    stale_times = stamps[age > limit]
+    if not len(stale_times):
+        return np.zeros(len(stamps), dtype=bool)
+    # A state is out if a stale state lies in [stamp - settle, stamp].
+    first = np.searchsorted(stale_times, stamps - settle, side='left')
+    return (first < len(stale_times)) & (stale_times[np.minimum(first, len(stale_times) - 1)]
+                                          <= stamps)
+
+
 def accelerations(stamps: np.ndarray, velocities: np.ndarray) -> np.ndarray:
     """|dv/dt| between consecutive states closer than the robot's longest step (0.1 s)."""
     dt = np.diff(stamps)
@@ -149,22 +173,36 @@ def test_streamed_sine_is_followed_within_lag_and_limits(graph_factory):
         v = amplitude * omega * math.cos(omega * s)
         return trajectory(['b', 'a'], [point([y, y], [v, v])])
 
-    sent: List[float] = []
-    stream(g, 3.0, sine_point, sent=sent)
+    # When the robot took each command, and the time the point was made for (from its sine
+    # phase: y = A sin(w s), v = A w cos(w s), s = t + 0.01 - t0).
+    taken: List[tuple] = []
+    command = g.robot.follower.command
+
+    def timed_command(now, times, positions, velocities=None):
+        s = math.atan2(positions[-1][0], velocities[-1][0] / omega) / omega
+        taken.append((g.now(), s - 0.01 + t0))
+        return command(now, times, positions, velocities)
+
+    g.robot.follower.command = timed_command
+    stream(g, 3.0, sine_point)
     all_stamps = g.recorded()[0]
     stamps, y, v = g.recorded(t0 + 1.0, t0 + 2.95)
     assert len(stamps) > 200
+    received = np.array([r for r, _ in taken])
+    period = 2 * math.pi / omega  # the phase gives the making time up to whole periods
+    made = received - np.mod(received - np.array([m for _, m in taken]), period)
     # Joint a: the steady-state response of a first-order lag to the sine, judged where the
-    # stream was steady: a stalled publisher leaves the reference at its last point, and a
-    # stalled robot loop jumps its reference on (a loaded machine does both); 5 lags after
-    # either, the transient is under 1 % of the jump.
-    keep = steady(stamps, [sent, all_stamps], [2.5 * 0.01, 2.5 * 0.005], 5 * lag)
+    # robot had a fresh reference (made at most a command period + 5 ms before) and its own
+    # loop ran on time; a loaded machine holds up either. 5 lags after, the transient is
+    # under 1 % of the jump. (The 5 ms of staleness allowed add at most 0.005 rad.)
+    keep = (steady(stamps, [all_stamps], [2.5 * 0.005], 5 * lag)
+            & ~stale_reference(stamps, received, made, 0.01 + 0.005, 5 * lag))
     gain, phase = 1.0 / math.hypot(1.0, omega * lag), math.atan(omega * lag)
     expected = amplitude * gain * np.sin(omega * (stamps - t0) - phase)
     error = np.abs(y[:, 0] - expected)
     print(f'sine tracking error (lag {lag} s): median {np.median(error):.2e}, p95 '
           f'{np.percentile(error, 95):.2e}, max {error.max():.2e} rad over {len(stamps)} states; '
-          f'after no stall: max {error[keep].max():.2e} rad over {keep.sum()} states')
+          f'with a fresh reference: max {error[keep].max():.2e} rad over {keep.sum()} states')
     assert keep.sum() > 100
     assert np.median(error) < 0.005
     assert error[keep].max() < 0.01
