@@ -144,8 +144,8 @@ def stale_reference(stamps: np.ndarray, received: np.ndarray, sent: np.ndarray,
         return np.zeros(len(stamps), dtype=bool)
     # A state is out if a stale state lies in [stamp - settle, stamp].
     first = np.searchsorted(stale_times, stamps - settle, side='left')
-    return (first < len(stale_times)) & (stale_times[np.minimum(first, len(stale_times) - 1)]
-                                          <= stamps)
+    nearest = stale_times[np.minimum(first, len(stale_times) - 1)]
+    return (first < len(stale_times)) & (nearest <= stamps)
 
 
 def accelerations(stamps: np.ndarray, velocities: np.ndarray) -> np.ndarray:
