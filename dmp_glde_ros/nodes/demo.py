@@ -283,6 +283,7 @@ def run_demo(settings: DemoSettings = DemoSettings()) -> dict:
         'setpoints': len(messages), 'rate_hz': float(settings.rate_hz),
         'achieved_rate_hz': status.get('achieved_rate_hz'),
         'late_ticks': status.get('late_ticks'), 'ticks': status.get('ticks'),
+        'largest_gap_ms': status.get('largest_gap_ms'),
         'tick_error_p50_us': status.get('tick_error_p50_us'),
         'tick_error_p99_us': status.get('tick_error_p99_us'),
         'goal_switch_time': switch_time, 'state': status.get('state'),

@@ -42,4 +42,10 @@ def test_demo_plays_the_movement_on_the_mock_robot_from_its_own_state(tmp_path):
     assert summary['final_error'] < 2e-3
     assert summary['robot_final_error'] < 5e-3
     assert summary['robot_states'] > 100
-    assert 0.0 < summary['tracking_error_median'] <= summary['tracking_error_max'] < 0.1
+    # The robot trails the setpoints by its lag (< 0.1 rad); a stall of the process (the
+    # executor reports its largest gap between ticks) adds at most the motion over it, at
+    # the setpoints' peak speed (their largest step over one period).
+    period = 1.0 / summary['rate_hz']
+    stall_s = max(summary['largest_gap_ms'] * 1e-3 - period, 0.0)
+    allowed = 0.1 + summary['max_step'] / period * stall_s
+    assert 0.0 < summary['tracking_error_median'] <= summary['tracking_error_max'] < allowed
