@@ -26,11 +26,12 @@ from dmp_glde_ros.nodes.params import Kind, ParamSpec
 
 EXECUTOR_TYPES = ('single_threaded', 'events')
 # rclpy 7.1's MultiThreadedExecutor re-queues callbacks that have not started yet: with the
-# robot's 500 Hz states coming in it ran 4 ticks/s and took 9 states/s
-# (bench/rclpy_executors.py; ros2/rclpy#1452, fixed upstream after 7.1).
+# robot's 500 Hz states coming in it ran 4.0 ticks/s and took 12.8 states/s
+# (bench/results/rclpy_executors.json; ros2/rclpy#1452, fixed upstream after 7.1).
 REFUSED_EXECUTOR_TYPES = (('multi_threaded', "rclpy 7.1's MultiThreadedExecutor starves the "
-                           'control timer and the robot state subscription (4 ticks/s and 9 '
-                           'states/s of 500 measured; see the README, "MultiThreadedExecutor")'),)
+                           'control timer and the robot state subscription (4.0 ticks/s and '
+                           '12.8 states/s of 500 measured; see the README, '
+                           '"MultiThreadedExecutor")'),)
 JOINT_OUTPUT_TOPIC = '/joint_trajectory_controller/joint_trajectory'
 POSE_OUTPUT_TOPIC = '~/pose_setpoint'
 JOINT_STATE_TOPIC = '/joint_states'
