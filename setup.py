@@ -54,6 +54,10 @@ setup(
         (os.path.join('share', package_name, bag), glob(os.path.join(bag, '*')))
         for bag in sorted(glob('bags/*_demos') + glob('bags/*_demo'))
     ],
+    # The node executables: shell launchers that start `dmp-glde-node <node>` with SIGINT and
+    # SIGTERM blocked until its handlers are in (dmp_glde_ros/nodes/start.py says why).
+    scripts=[os.path.join('dmp_glde_ros', 'nodes', 'launchers', node)
+             for node in ('executor', 'trainer', 'mock_robot', 'sim_robot')],
     package_data={'dmp_glde_ros.physics': ['models/*.xml']},
     install_requires=['setuptools', 'numpy', 'scipy', 'rosbags', 'mujoco'],
     zip_safe=True,
@@ -64,10 +68,8 @@ setup(
     entry_points={
         'console_scripts': [
             'dmp-glde = dmp_glde_ros.cli:main',
-            'trainer = dmp_glde_ros.nodes.start:trainer',
-            'executor = dmp_glde_ros.nodes.start:executor',
-            'mock_robot = dmp_glde_ros.nodes.start:mock_robot',
-            'sim_robot = dmp_glde_ros.nodes.start:sim_robot',
+            # The nodes' Python half; the launchers below run it with stop signals held.
+            'dmp-glde-node = dmp_glde_ros.nodes.start:main',
             'dmp-glde-call = dmp_glde_ros.nodes.call:main',
         ],
     },

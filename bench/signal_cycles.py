@@ -31,17 +31,19 @@ Each cycle starts the console script and sends SIGINT (or SIGTERM, every other c
 yet", the trainer's "ready", mock_robot's "publishing"); with ``--random R`` at a uniform
 random moment in the first R s after the spawn, start-up line or not (imports, ROS
 initialization, building the node). It records the exit code, whether a traceback was
-printed, and whether the node's own handlers were in when the signal was sent (read from
-``/proc/<pid>/status``: before them the interpreter itself is starting, tens of ms).
+printed, and what the process did with SIGTERM when it was sent (``/proc/<pid>/status``:
+``default`` while the kernel still executes the launcher, ``blocked`` while Python starts
+under the launcher's block, ``caught`` once a handler is in).
 ``--parallel`` cycles run at a time; ``--hogs`` busy-looping processes compete for the cores.
 With rclpy 7.1's own signal handlers a SIGINT just after start-up ended the executor now and
 then with SIGSEGV or ``RCLError: rcl_shutdown already called``, and one during the imports
 with a ``KeyboardInterrupt`` traceback (SIGTERM: -15); the nodes now handle the signals
-themselves from their entry point's first line (README, "Signals on rclpy 7.1").
+themselves, and their launchers hold both signals while Python starts (README, "Signals on
+rclpy 7.1").
 
 ROS traffic stays on loopback (own domain id; a private network namespace as root). Prints
-one JSON object: cycles, exit codes and their counts, tracebacks, signals sent before the
-handlers were in, and the first bad output.
+one JSON object: cycles, exit codes and their counts, tracebacks, the SIGTERM states at the
+signals (all and bad ones), and the first bad output.
 """
 from __future__ import annotations
 
@@ -56,27 +58,14 @@ import sys
 import threading
 import time
 
+from dmp_glde_ros.nodes.start import stop_signal_state
+
 STARTED = {'executor': 'no model yet', 'trainer': 'ready: call ~/train',
            'mock_robot': 'publishing'}
 ARGS = {'mock_robot': ['--ros-args', '-p', 'joint_names:=[joint1, joint2]']}
-SIGTERM_BIT = 1 << (signal.SIGTERM - 1)
-
-
-def handlers_installed(pid: int) -> bool:
-    """Return whether process ``pid`` catches SIGTERM (the node's own handler is in)."""
-    try:
-        with open(f'/proc/{pid}/status') as status:
-            for line in status:
-                if line.startswith('SigCgt:'):
-                    return bool(int(line.split()[1], 16) & SIGTERM_BIT)
-    except OSError:
-        pass
-    return False
-
-
 def one_cycle(exe: Path, started: str, sig: int, delay: float, at_random: bool,
               timeout: float = 30.0):
-    """Return (exit code or None, output, handlers in at the signal) of one cycle."""
+    """Return (exit code or None, output, what the process did with SIGTERM then) of one cycle."""
     spawned = time.monotonic()
     proc = subprocess.Popen([str(exe), *ARGS.get(exe.name, [])], stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
@@ -97,7 +86,7 @@ def one_cycle(exe: Path, started: str, sig: int, delay: float, at_random: bool,
         seen.wait(timeout)
         if delay:
             time.sleep(delay)
-    handlers = handlers_installed(proc.pid)
+    state = stop_signal_state(proc.pid)
     proc.send_signal(sig)
     try:
         code = proc.wait(timeout=timeout)
@@ -106,7 +95,7 @@ def one_cycle(exe: Path, started: str, sig: int, delay: float, at_random: bool,
         proc.wait()
         code = None
     reader.join(5.0)
-    return code, ''.join(lines), handlers
+    return code, ''.join(lines), state
 
 
 def main(argv=None) -> int:
@@ -138,7 +127,7 @@ def main(argv=None) -> int:
             for i in range(args.cycles)]
     hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
             for _ in range(args.hogs)]
-    codes, tracebacks, before, first_bad = {}, 0, 0, None
+    codes, tracebacks, states, bad_states, first_bad = {}, 0, {}, {}, None
     try:
         with ThreadPoolExecutor(max_workers=max(1, args.parallel)) as pool:
             results = list(pool.map(
@@ -148,22 +137,22 @@ def main(argv=None) -> int:
         for hog in hogs:
             hog.kill()
             hog.wait()
-    bad_after = 0
-    for i, ((sig, delay), (code, output, handlers)) in enumerate(zip(plan, results)):
+    for i, ((sig, delay), (code, output, state)) in enumerate(zip(plan, results)):
         codes[str(code)] = codes.get(str(code), 0) + 1
         bad = code != 0 or 'Traceback' in output
         tracebacks += 'Traceback' in output
-        before += not handlers
-        bad_after += bad and handlers
+        states[state] = states.get(state, 0) + 1
+        if bad:
+            bad_states[state] = bad_states.get(state, 0) + 1
         if bad and first_bad is None:
             first_bad = {'cycle': i, 'signal': signal.Signals(sig).name, 'code': code,
-                         'delay_s': delay, 'handlers_in': handlers,
+                         'delay_s': delay, 'sigterm_was': state,
                          'output_tail': output[-1500:]}
     print(json.dumps({'exe': args.exe, 'cycles': args.cycles, 'hogs': args.hogs,
                       'delay_s': args.delay, 'random_s': args.random,
                       'parallel': args.parallel, 'exit_codes': codes, 'tracebacks': tracebacks,
-                      'signalled_before_handlers': before,
-                      'bad_after_handlers': int(bad_after), 'first_bad': first_bad}, indent=1))
+                      'sigterm_was': states, 'bad_by_sigterm_state': bad_states,
+                      'first_bad': first_bad}, indent=1))
     return 0 if codes.get('0', 0) == args.cycles and not tracebacks else 1
 
 

@@ -21,29 +21,36 @@
 
 
 """
-The node executables' entry points: stop signals are ours from the first line that runs.
+The node executables' entry point: stop signals are ours from the first instruction that runs.
 
-The console scripts ``executor``, ``trainer``, ``mock_robot`` and ``sim_robot`` start here, not
-in the node modules: importing those (rclpy, numpy, scipy, the message types) takes a second or
-two on a loaded machine, and a SIGINT in that time ended the process with a
-``KeyboardInterrupt`` traceback (or an ``ImportError`` of ``_rclpy_pybind11`` when it landed
-inside that import), a SIGTERM killed it (exit -15). This module imports nothing but the
-standard library, installs `StopRequest` for SIGINT and SIGTERM first, then imports the node
-and runs its ``main``; a stop signal during the imports is remembered and the process exits 0
-before ROS starts (``runner.run_node`` takes the same request over, so one arriving later is
-seen by the spin loop). Once ``main`` has returned, the exit code is decided and stop signals
-are ignored while the interpreter finishes (its own shutdown would otherwise restore the
-default action, and a late SIGTERM turned an exit 0 into -15). What the interpreter does before
-this module runs (tens of ms) is Python's own start-up, outside any code of ours.
+``executor``, ``trainer``, ``mock_robot`` and ``sim_robot`` are small bash launchers
+(``dmp_glde_ros/nodes/launchers/``, installed beside the console scripts) whose interpreter line
+is ``/usr/bin/env -S --block-signal=INT,TERM /bin/bash``: the kernel runs ``env`` first, which
+blocks both signals and runs the launcher, which executes ``dmp-glde-node <node>``. A process's
+signal mask survives ``exec`` and a blocked signal waits instead of acting, so Python's own
+start-up (its ``site`` import and ``.pth`` hooks, and the second interpreter the ROS wheels'
+bootstrap hook re-executes: 0.1-0.5 s, in which a SIGINT gave a ``KeyboardInterrupt`` traceback
+and a SIGTERM killed the process) runs with both signals held. `main` (the console script
+``dmp-glde-node``) imports nothing but the standard library, installs `StopRequest` for both
+signals, and only then unblocks them: a stop that came meanwhile is delivered to it, and the
+process exits 0 before ROS starts (``runner.run_node`` takes the same request over, so one
+arriving later is seen by the spin loop). What remains outside our hands is the kernel's
+``exec`` of ``env`` and env's first instructions (well under a millisecond; no program can
+handle a signal before its first instruction runs). Once the node's ``main`` has returned, the
+exit code is decided and stop signals are ignored while the interpreter finishes (its own
+shutdown would otherwise restore the default action, and a late SIGTERM turned an exit 0 into
+-15).
 """
 from __future__ import annotations
 
 import importlib
 import signal
+import sys
 import threading
-from typing import Optional
+from typing import Optional, Sequence
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+NODES = ('executor', 'trainer', 'mock_robot', 'sim_robot')  # dmp_glde_ros.nodes.<name>.main
 
 
 class StopRequest:
@@ -80,51 +87,78 @@ class StopRequest:
 _installed: Optional[StopRequest] = None
 
 
+def stop_signal_state(pid: int) -> str:
+    """
+    Return what process ``pid`` does with SIGTERM now, read from ``/proc/<pid>/status``.
+
+    ``'default'`` (it would die: the kernel is still executing the launcher, or the process is
+    no node of ours), ``'blocked'`` (the launcher holds it: Python is starting), ``'caught'``
+    (a handler is in: the node's, or the launcher shell's) or ``'gone'``. From ``'blocked'``
+    on, a stop signal ends a node with exit 0.
+    """
+    bit = 1 << (signal.SIGTERM - 1)
+    masks = {}
+    try:
+        with open(f'/proc/{pid}/status') as status:
+            for line in status:
+                key, _, value = line.partition(':')
+                if key in ('SigBlk', 'SigCgt'):
+                    masks[key] = int(value.split()[0], 16)
+    except (OSError, ValueError, IndexError):
+        return 'gone'
+    if len(masks) < 2:
+        return 'gone'
+    if masks['SigCgt'] & bit:
+        return 'caught'
+    return 'blocked' if masks['SigBlk'] & bit else 'default'
+
+
 def installed() -> Optional[StopRequest]:
     """Return the request an entry point of this module installed, or None (tests, scripts)."""
     return _installed
 
 
 def install() -> StopRequest:
-    """Handle SIGINT and SIGTERM with one `StopRequest` from now on (main thread only)."""
+    """
+    Handle SIGINT and SIGTERM with one `StopRequest` from now on (main thread only).
+
+    Then unblock both: the launchers start the interpreter with them blocked, and one that
+    arrived during its start-up is delivered now, to the request.
+    """
     global _installed
     if _installed is None:
         stop = StopRequest()
         for sig in STOP_SIGNALS:
             signal.signal(sig, stop)
         _installed = stop
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
     return _installed
 
 
-def _run(module: str) -> int:
-    stop = install()
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """
+    Run the node named by ``argv[1]`` (console script ``dmp-glde-node``, the launchers' half).
+
+    ``dmp-glde-node executor --ros-args ...`` runs the ``executor`` node with the rest of the
+    arguments, ``sys.argv[0]`` naming the node's launcher (as ``ros2 run`` would start it).
+    """
+    stop = install()  # first: a stop from here on is remembered, never a traceback
+    argv = list(sys.argv if argv is None else argv)
+    if len(argv) < 2 or argv[1] not in NODES:
+        print(f'usage: dmp-glde-node {{{",".join(NODES)}}} [--ros-args ...]\n'
+              f'(the launchers executor, trainer, mock_robot and sim_robot run it)',
+              file=sys.stderr)
+        return 2
+    name = argv[1]
+    launcher = argv[0].rsplit('/', 1)[0] + '/' + name if '/' in argv[0] else name
+    sys.argv = [launcher, *argv[2:]]
     try:
-        main = importlib.import_module(f'dmp_glde_ros.nodes.{module}').main
+        node_main = importlib.import_module(f'dmp_glde_ros.nodes.{name}').main
         if stop.is_set():  # stopped while importing: nothing of ROS exists yet
             return 0
-        return main()
+        return node_main()
     finally:
         # The exit code is decided. The interpreter's exit resets handlers it holds to the
         # default (a signal then kills the process, -2 or -15), but leaves ignored ones alone.
         for sig in STOP_SIGNALS:
             signal.signal(sig, signal.SIG_IGN)
-
-
-def executor() -> int:
-    """Run the ``executor`` node (console script ``executor``)."""
-    return _run('executor')
-
-
-def trainer() -> int:
-    """Run the ``trainer`` node (console script ``trainer``)."""
-    return _run('trainer')
-
-
-def mock_robot() -> int:
-    """Run the ``mock_robot`` node (console script ``mock_robot``)."""
-    return _run('mock_robot')
-
-
-def sim_robot() -> int:
-    """Run the ``sim_robot`` node (console script ``sim_robot``)."""
-    return _run('sim_robot')

@@ -52,9 +52,16 @@ def test_package_and_executables_resolve_like_ros2_run(colcon_install):
         assert os.path.isfile(marker)
         # ros2 run looks for executables in <prefix>/lib/<package>/.
         lib = os.path.join(get_package_prefix('dmp_glde_ros'), 'lib', 'dmp_glde_ros')
-        for exe in ('trainer', 'executor', 'dmp-glde'):
+        for exe in ('trainer', 'executor', 'mock_robot', 'sim_robot', 'dmp-glde',
+                    'dmp-glde-call', 'dmp-glde-node'):
             path = os.path.join(lib, exe)
             assert os.path.isfile(path) and os.access(path, os.X_OK), path
+        # The nodes are launchers that hold stop signals while Python starts, beside the
+        # console script they run (found next to them, wherever the install puts both).
+        for node in ('trainer', 'executor', 'mock_robot', 'sim_robot'):
+            with open(os.path.join(lib, node), encoding='utf-8') as launcher:
+                assert launcher.readline().startswith(
+                    '#!/usr/bin/env -S --block-signal=INT,TERM '), node
         assert os.listdir(os.path.join(share, 'config')), 'config files are installed'
         for bag in ('joint_demos', 'cartesian_demos'):
             assert os.path.isfile(os.path.join(share, 'bags', bag, 'metadata.yaml')), bag

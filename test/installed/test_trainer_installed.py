@@ -29,7 +29,6 @@ from __future__ import annotations
 import os
 from pathlib import Path
 import signal
-import sys
 
 from dmp_glde_ros.core.model import model as model_io
 from dmp_glde_ros.io import model_files
@@ -51,7 +50,8 @@ def install_prefix(colcon_install, monkeypatch) -> Path:
 def test_installed_trainer_resolves_through_ament_index_and_trains(install_prefix, tmp_path):
     from ament_index_python.packages import get_package_prefix, get_package_share_directory
 
-    # What `ros2 run dmp_glde_ros trainer` does: <package prefix>/lib/<package>/<executable>.
+    # What `ros2 run dmp_glde_ros trainer` runs: <package prefix>/lib/<package>/<executable>,
+    # itself (a launcher: its interpreter line holds stop signals while Python starts).
     prefix = Path(get_package_prefix('dmp_glde_ros'))
     assert prefix == install_prefix
     exe = prefix / 'lib' / 'dmp_glde_ros' / 'trainer'
@@ -63,7 +63,7 @@ def test_installed_trainer_resolves_through_ament_index_and_trains(install_prefi
     model = tmp_path / 'model.json'
     # Run from an unrelated folder so nothing of the checkout but the bag is used.
     trainer = NodeProcess(
-        [sys.executable, exe, '--ros-args', '--params-file', config,
+        [exe, '--ros-args', '--params-file', config,
          '-p', f'bag_paths:=[{JOINT_BAG}]', '-p', f'model_path:={model}',
          '-p', 'n_updates:=3', '-p', 'n_samples:=4', '-p', 'report:=false'],
         cwd=tmp_path, env=env)
@@ -96,7 +96,7 @@ def test_installed_trainer_with_the_shipped_config_alone_trains_from_anywhere(in
     cwd.mkdir()
     env = dict(os.environ, PYTHONPATH=str(site), ROS_HOME=str(ros_home))
     trainer = NodeProcess(
-        [sys.executable, exe, '--ros-args', '--params-file', share / 'config' / 'trainer.yaml',
+        [exe, '--ros-args', '--params-file', share / 'config' / 'trainer.yaml',
          '-p', 'n_updates:=3', '-p', 'n_samples:=4', '-p', 'report:=false'],
         cwd=cwd, env=env)
     graph = Graph('installed_trainer_client')

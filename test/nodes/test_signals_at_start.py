@@ -19,74 +19,71 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-
 """
 A stop signal at any moment of a node's start-up ends it cleanly: exit 0, no traceback.
 
 Each installed node (``executor``, ``trainer``, ``mock_robot``) is started and sent SIGINT or
-SIGTERM (alternating) at a random moment in the first 3 s after the interpreter's own
-start-up (its ``site`` import, reported by ``PYTHONPROFILEIMPORTTIME``), i.e. while it imports
-rclpy and numpy, initializes ROS, builds the node or spins. The signal never goes out before
-the node's handlers are in if they come within `ENTRY_S` of that (the few ms the console
-script takes to reach its first line); handlers that come later (after the imports) do not
-count. Three processes run at a time. ``bench/signal_cycles.py --random 3`` runs the same
-100 times per node, counted from the spawn.
+SIGTERM (alternating) at a random moment in the first 3 s after the spawn: while Python starts
+(its ``site`` import and the ROS wheels' re-executed interpreter), imports rclpy and numpy,
+initializes ROS, builds the node or spins. Three processes run at a time. The launchers hold
+both signals from env's first instructions on (``dmp_glde_ros.nodes.start``); a moment drawn
+before those (under a millisecond after the exec, where no program can catch anything) is taken
+when the process holds them, which the test awaits (and checks: Python must start with them
+blocked). ``bench/signal_cycles.py --random 3`` runs the same 100 times per node, with no such
+wait.
 """
 from concurrent.futures import ThreadPoolExecutor
-import os
 import random
-import re
 import signal
 import time
+from typing import Tuple
 
+from dmp_glde_ros.nodes.start import stop_signal_state
 from harness.process import installed, NodeProcess
-from harness.ros import wait_for
 import pytest
 
 NODES = {'executor': [], 'trainer': [],
          'mock_robot': ['--ros-args', '-p', 'joint_names:=[joint1, joint2]']}
 CYCLES = 8  # per node
 WINDOW_S = 3.0
-ENTRY_S = 0.1
-SIGTERM_BIT = 1 << (signal.SIGTERM - 1)
-SITE = re.compile(r'^import time:.*\|\s*site$')
 
 
-def handlers_installed(pid: int) -> bool:
-    """Return whether process ``pid`` catches SIGTERM (our entry point's handler is in)."""
-    try:
-        with open(f'/proc/{pid}/status') as status:
-            for line in status:
-                if line.startswith('SigCgt:'):
-                    return bool(int(line.split()[1], 16) & SIGTERM_BIT)
-    except OSError:
-        pass
-    return False
+def held(proc: NodeProcess, timeout: float = 20.0) -> Tuple[float, str]:
+    """
+    Await the first moment process ``proc`` does anything with SIGTERM but die of it.
+
+    Returns that moment (monotonic s) and the state then: ``'blocked'`` when a launcher holds
+    the signals while Python starts; ``'caught'`` when the first thing seen is a handler.
+    """
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        state = stop_signal_state(proc.proc.pid)
+        if state in ('blocked', 'caught'):
+            return time.monotonic(), state
+        if state == 'gone' or not proc.alive():
+            raise AssertionError(f'{proc.name} ended before it held SIGTERM:\n{proc.output}')
+        time.sleep(0)  # a busy wait that yields: the launcher's env needs well under 1 ms
+    raise AssertionError(f'{proc.name}: SIGTERM neither blocked nor caught after {timeout} s')
 
 
 def one_cycle(name: str, delay: float, sig: int) -> str:
-    """Start ``name``, signal it ``delay`` s after its interpreter started; '' or what failed."""
-    env = dict(os.environ, PYTHONPROFILEIMPORTTIME='1')
-    proc = NodeProcess([installed(name), *NODES[name]], env=env)
+    """Start ``name``, signal it ``delay`` s after the spawn; '' or what failed."""
+    spawned = time.monotonic()
+    proc = NodeProcess([installed(name), *NODES[name]])
     try:
-        wait_for(lambda: any(SITE.search(ln) for ln in list(proc.lines)) or not proc.alive(),
-                 20.0, f'{name} starting its interpreter')
-        started = time.monotonic()
-        try:
-            wait_for(lambda: handlers_installed(proc.proc.pid), ENTRY_S, '')
-        except AssertionError:
-            pass  # not at the first line: they come later, if at all
-        stopped = proc.wait_exit(max(0.0, started + delay - time.monotonic()))
+        first, state = held(proc)
+        if state != 'blocked':
+            return f'{name}: Python started with SIGTERM unblocked (first seen {state!r})'
+        stopped = proc.wait_exit(max(0.0, spawned + delay - time.monotonic()))
         if stopped is not None:
             return f'{name} exited by itself ({stopped}) before the signal:\n{proc.output}'
         proc.send(sig)
         code = proc.wait_exit(30.0)
     finally:
         proc.kill()
-    what = f'{name}: {signal.Signals(sig).name} {delay:.2f} s after the interpreter started'
-    output = ''.join(ln for ln in proc.lines if not ln.startswith('import time:'))
-    if code != 0 or 'Traceback' in output:
-        return f'{what}: exit {code}\n{output[-1500:]}'
+    what = f'{name}: {signal.Signals(sig).name} {delay:.3f} s after the spawn'
+    if code != 0 or 'Traceback' in proc.output:
+        return f'{what}: exit {code}\n{proc.output[-1500:]}'
     return ''
 
 
@@ -95,8 +92,27 @@ def test_a_stop_signal_at_a_random_moment_of_start_up_exits_cleanly():
     rng = random.Random(20261222)
     cycles = [(name, rng.uniform(0.0, WINDOW_S), (signal.SIGINT, signal.SIGTERM)[i % 2])
               for name in NODES for i in range(CYCLES)]
+    # The first moments too: in the launcher, during the interpreter's own start-up.
+    cycles += [(name, delay, sig) for name in NODES
+               for delay, sig in ((0.0, signal.SIGTERM), (0.05, signal.SIGINT))]
     rng.shuffle(cycles)
     with ThreadPoolExecutor(max_workers=3) as pool:
         problems = [p for p in pool.map(lambda c: one_cycle(*c), cycles) if p]
     assert not problems, f'{len(problems)} of {len(cycles)} stops were not clean:\n' + \
         '\n'.join(problems[:3])
+
+
+def test_a_started_node_catches_stop_signals_and_holds_none():
+    """The launcher's block ends where the node's handlers begin: nothing stays blocked."""
+    proc = NodeProcess([installed('mock_robot'), *NODES['mock_robot']])
+    try:
+        proc.wait_output('publishing', 60.0)
+        with open(f'/proc/{proc.proc.pid}/status') as status:
+            blocked = next(int(ln.split()[1], 16) for ln in status if ln.startswith('SigBlk'))
+        assert stop_signal_state(proc.proc.pid) == 'caught', proc.output
+        assert not blocked & (1 << (signal.SIGINT - 1) | 1 << (signal.SIGTERM - 1)), \
+            'the node left stop signals blocked'
+        proc.send(signal.SIGTERM)
+        assert proc.wait_exit(30.0) == 0, proc.output
+    finally:
+        proc.kill()
