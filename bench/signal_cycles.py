@@ -63,6 +63,8 @@ from dmp_glde_ros.nodes.start import stop_signal_state
 STARTED = {'executor': 'no model yet', 'trainer': 'ready: call ~/train',
            'mock_robot': 'publishing'}
 ARGS = {'mock_robot': ['--ros-args', '-p', 'joint_names:=[joint1, joint2]']}
+
+
 def one_cycle(exe: Path, started: str, sig: int, delay: float, at_random: bool,
               timeout: float = 30.0):
     """Return (exit code or None, output, what the process did with SIGTERM then) of one cycle."""
