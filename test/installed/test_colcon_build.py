@@ -102,16 +102,16 @@ def test_simulated_arm_and_its_model_are_installed(colcon_install):
             os.environ['AMENT_PREFIX_PATH'] = old
 
 
-def _readme_colcon_commands():
-    text = (REPO / 'README.md').read_text(encoding='utf-8')
+def _docs_colcon_commands():
+    text = (REPO / 'docs' / 'install.md').read_text(encoding='utf-8')
     found = re.search(r'<!-- colcon commands .*?-->\s*```\n(.*?)```', text, re.S)
-    assert found, 'README.md has no marked colcon commands block'
+    assert found, 'docs/install.md has no marked colcon commands block'
     return [line.strip() for line in found.group(1).splitlines() if line.strip()]
 
 
-def test_the_readme_colcon_commands_work_as_written(tmp_path):
-    """A workspace with a copy of the checkout in src/, the README's lines run in one shell."""
-    commands = _readme_colcon_commands()
+def test_the_docs_colcon_commands_work_as_written(tmp_path):
+    """A workspace with a copy of the checkout in src/, docs/install.md's lines in one shell."""
+    commands = _docs_colcon_commands()
     assert commands[0].startswith('colcon build')
     shutil.copytree(REPO, tmp_path / 'src' / 'dmp_glde_ros', symlinks=True,
                     ignore=shutil.ignore_patterns('.git', '.venv', 'build', 'install', 'log',

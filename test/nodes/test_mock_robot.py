@@ -410,9 +410,9 @@ def test_executor_plays_a_model_on_the_mock_robot(graph_factory, tmp_path, outpu
     assert g.robot.accepted_commands >= 1
 
 
-def test_readme_table_matches_the_schema():
-    readme = (REPO / 'README.md').read_text(encoding='utf-8')
-    section = readme.split('## Simulated robot (`mock_robot`)', 1)[1]
+def test_docs_table_matches_the_schema():
+    page = (REPO / 'docs' / 'robots.md').read_text(encoding='utf-8')
+    section = page.split('## Simulated robot (`mock_robot`)', 1)[1].split('\n## ', 1)[0]
     assert schema_table(SCHEMA) in section
 
 

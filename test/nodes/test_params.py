@@ -20,11 +20,11 @@
 # THE SOFTWARE.
 
 """
-The parameter schemas: on a real node, against their option dataclasses and the README.
+The parameter schemas: on a real node, against their option dataclasses and the docs.
 
 Empty-list defaults are readable, typos are reported, nodes start without optional parameters
 (e.g. a trainer with no bags yet); the trainer's defaults are those of the io options; the
-README's parameter tables are the schemas.
+parameter table on each node's page in docs/ is its schema.
 """
 from __future__ import annotations
 
@@ -35,14 +35,23 @@ from dmp_glde_ros.io.demos import DemoOptions
 from dmp_glde_ros.io.training_job import ParametricOptions, TrainingConfig
 from dmp_glde_ros.nodes import params
 from dmp_glde_ros.nodes.executor import params as executor_params
+from dmp_glde_ros.nodes.mock_robot import params as mock_robot_params
 from dmp_glde_ros.nodes.params import Kind, ParamSpec
+from dmp_glde_ros.nodes.sim_robot import params as sim_robot_params
 from dmp_glde_ros.nodes.trainer import params as trainer_params
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.parameter import Parameter
 
-README = Path(__file__).resolve().parents[2] / 'README.md'
+REPO = Path(__file__).resolve().parents[2]
+# Where each node's parameter table lives (between its marker and `<!-- end of parameters -->`).
+PARAMETER_TABLES = {
+    'trainer': ('docs/training.md', trainer_params.SCHEMA),
+    'executor': ('docs/executor.md', executor_params.SCHEMA),
+    'mock_robot': ('docs/robots.md', mock_robot_params.SCHEMA),
+    'sim_robot': ('docs/robots.md', sim_robot_params.SCHEMA),
+}
 
 SCHEMA = [ParamSpec('names', Kind.STRING_ARRAY, [], 'names'),
           ParamSpec('limits', Kind.DOUBLE_ARRAY, [], 'limits', minimum=0.0),
@@ -98,15 +107,22 @@ def test_trainer_starts_without_bags(context):
         node.destroy_node()
 
 
-@pytest.mark.parametrize('node_name, schema', [('trainer', trainer_params.SCHEMA),
-                                               ('executor', executor_params.SCHEMA)])
-def test_readme_parameter_tables_are_the_schemas(node_name, schema):
+@pytest.mark.parametrize('node_name', sorted(PARAMETER_TABLES))
+def test_docs_parameter_tables_are_the_schemas(node_name):
+    page, schema = PARAMETER_TABLES[node_name]
     found = re.search(rf'<!-- parameters: {node_name} .*?-->\n(.*?)\n<!-- end of parameters -->',
-                      README.read_text(encoding='utf-8'), re.S)
-    assert found, f'README.md has no parameter table for the {node_name}'
+                      (REPO / page).read_text(encoding='utf-8'), re.S)
+    assert found, f'{page} has no parameter table for the {node_name}'
     assert found.group(1) == params.schema_table(schema), (
-        f'README.md: the {node_name} table differs from its schema; replace it with:\n'
+        f'{page}: the {node_name} table differs from its schema; replace it with:\n'
         f'{params.schema_table(schema)}')
+
+
+def test_every_parameter_table_in_the_docs_is_checked():
+    pages = [REPO / 'README.md', *sorted((REPO / 'docs').glob('*.md'))]
+    found = {(page.relative_to(REPO).as_posix(), name) for page in pages
+             for name in re.findall(r'<!-- parameters: (\w+) ', page.read_text(encoding='utf-8'))}
+    assert found == {(page, name) for name, (page, _) in PARAMETER_TABLES.items()}
 
 
 def test_schema_table_says_what_can_change_at_runtime():

@@ -219,7 +219,7 @@ def test_cartesian_interface_follows_pose_setpoints_and_publishes_the_pose(sim):
     assert len(g.wait_states(2).position) == 7
 
 
-def test_readme_table_matches_the_schema():
-    readme = (REPO / 'README.md').read_text(encoding='utf-8')
-    section = readme.split('## Simulated arm (`sim_robot`)', 1)[1]
+def test_docs_table_matches_the_schema():
+    page = (REPO / 'docs' / 'robots.md').read_text(encoding='utf-8')
+    section = page.split('## Simulated arm (`sim_robot`)', 1)[1].split('\n## ', 1)[0]
     assert schema_table(SCHEMA) in section

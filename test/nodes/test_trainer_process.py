@@ -22,7 +22,7 @@
 """
 The ``trainer`` console script as a process: kill -9 while recording, SIGINT/SIGTERM, --help.
 
-What the README's trainer section promises: a recording killed with SIGKILL loses at most
+What docs/training.md promises for the trainer: a recording killed with SIGKILL loses at most
 what arrived in its last second and is recovered into a readable bag at the next start;
 SIGINT and SIGTERM end the node with code 0 and no traceback at any moment (idle, during a
 ``~/train``, during a recording, which is then closed into its bag); ``--help`` prints the
@@ -306,7 +306,12 @@ def test_help_prints_the_parameters_and_exits_without_ros(exe):
                             env=dict(os.environ, ROS_DOMAIN_ID='250'))
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith(f'usage: {exe}')
-    assert 'README' in result.stdout and 'runtime' in result.stdout
+    # It says where the node's services and topics are documented: its page in docs/ (or the
+    # README, which links to the pages).
+    page = {'trainer': 'docs/training.md', 'executor': 'docs/executor.md',
+            'mock_robot': 'docs/robots.md'}[exe]
+    assert page in result.stdout or 'README.md' in result.stdout, result.stdout
+    assert 'runtime' in result.stdout
     assert result.stderr == ''  # no node started: nothing logged
     for spec in schema:
         assert f'  {spec.name} ' in result.stdout, spec.name

@@ -36,7 +36,7 @@ from dmp_glde_ros.core.model.model import Model, Space
 import numpy as np
 import pytest
 
-README = pathlib.Path(__file__).resolve().parents[3] / 'README.md'
+MODEL_FILES_DOC = pathlib.Path(__file__).resolve().parents[3] / 'docs' / 'model_files.md'
 
 
 def _demo(n_dims=3):
@@ -163,8 +163,8 @@ def test_too_few_ticks_is_refused(model):
         plausibility.check_execution(model.dmp, 0.0)
 
 
-def test_the_readme_shows_the_bounds_table():
-    text = README.read_text(encoding='utf-8')
+def test_the_docs_show_the_bounds_table():
+    text = MODEL_FILES_DOC.read_text(encoding='utf-8')
     assert plausibility.bounds_table() in text
     for name in ('SPEED_MULTIPLE', 'ACCELERATION_MULTIPLE', 'MIN_TICKS_PER_MOVEMENT',
                  'MAX_MODEL_CHARS', 'MAX_JSON_DEPTH'):

@@ -34,7 +34,7 @@ from dmp_glde_ros.core.model.model import Model, Space
 from harness.data import cartesian_demos, joint_demos
 import pytest
 
-README = pathlib.Path(__file__).resolve().parents[3] / 'README.md'
+MODEL_FILES_DOC = pathlib.Path(__file__).resolve().parents[3] / 'docs' / 'model_files.md'
 
 
 @pytest.fixture(scope='module')
@@ -151,8 +151,8 @@ def test_motion_limits_must_be_positive(speed, acceleration):
         plausibility.MotionLimits(speed, acceleration, 1.0)
 
 
-def test_the_readme_documents_the_movement_checks():
-    text = README.read_text(encoding='utf-8')
+def test_the_docs_document_the_movement_checks():
+    text = MODEL_FILES_DOC.read_text(encoding='utf-8')
     for name in ('SELF_SPEED_MULTIPLE', 'SELF_ACCELERATION_MULTIPLE', 'RECORD_AGREEMENT',
                  'MAX_JSON_CONTAINERS', 'MAX_JSON_VALUES', 'MAX_NAME_CHARS'):
         assert f'`{name}` = {getattr(plausibility, name):g}' in text, name
