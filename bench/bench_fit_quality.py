@@ -39,7 +39,7 @@ trajectories), the median smallest damping ratio d / (2 sqrt(k)), the fit time p
 demonstration (median, ms), and for ``new`` how often it kept the optimized LDS.
 
     python bench/bench_fit_quality.py [--datasets ../shared/datasets] [--quick]
-    python bench/bench_fit_quality.py --markdown     # the README's table from the JSON
+    python bench/bench_fit_quality.py --markdown     # the table of docs/training.md from the JSON
 
 ``--quick`` takes 3 trajectories per set and 10 basis functions (under a minute).
 Results: bench/results/fit_quality.json (full) or fit_quality_quick.json.
@@ -170,7 +170,7 @@ def criteria(rows) -> list:
 
 
 def markdown(path: str) -> str:
-    """Return the README's table: one row per set, formulation and basis size, from the JSON."""
+    """Return the table of docs/training.md: one row per set, formulation and basis size."""
     with open(path, encoding='utf-8') as f:
         rows = json.load(f)['rows']
     cells = {(r['set'], r['formulation'], r['n_basis'], r['method']): r for r in rows}
@@ -207,7 +207,7 @@ def main() -> None:
     parser.add_argument('--quick', action='store_true')
     parser.add_argument('--json', default=None)
     parser.add_argument('--markdown', action='store_true',
-                        help='print the README table from the results JSON and exit')
+                        help='print the table of docs/training.md from the results JSON and exit')
     args = parser.parse_args()
     out_path = args.json or os.path.join(
         HERE, 'results', 'fit_quality_quick.json' if args.quick else 'fit_quality.json')

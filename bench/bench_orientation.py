@@ -84,7 +84,7 @@ def lds_choice_rows(demos):
     Orientation error with the default shared LDS set vs one optimized as the trainer would.
 
     The optimized set: PI^BB, coupled, on the tangent trajectory, the trainer's default cost
-    (forcing_targets, u = 1e4); the README's "Learned orientation" explains the choice.
+    (forcing_targets, u = 1e4); docs/training.md, "Learned orientation", explains the choice.
     """
     from dmp_glde_ros.core.learning.training import Cost, OptimizationSettings
     from dmp_glde_ros.core.orientation.model import orientation_errors_deg, train_orientation

@@ -1,5 +1,5 @@
 # Parameters of the executor node (ros2 run dmp_glde_ros executor --ros-args --params-file ...).
-# Every parameter is documented by `ros2 param describe /executor <name>` and in the README.
+# Every parameter is documented by `ros2 param describe /executor <name>` and in docs/executor.md.
 executor:
   ros__parameters:
     model_path: ''                     # empty: take the trainer's model from model_topic

@@ -1,6 +1,6 @@
 # Parameters of the simulated robot (ros2 run dmp_glde_ros mock_robot --ros-args --params-file ...),
 # set up for the sample joint model (bags/joint_demos): 7 joints at the demonstrations' start.
-# Every parameter is documented by `ros2 param describe /mock_robot <name>` and in the README.
+# Every parameter is documented by `ros2 param describe /mock_robot <name>` and in docs/robots.md.
 mock_robot:
   ros__parameters:
     space: joint                       # joint | cartesian

@@ -27,7 +27,7 @@ trainer:
     n_samples: 10
     # reproduction: LDS parameters judged by the model after the forcing-term fit (and its
     # convergence to moved goals); best keeps the optimized LDS only if that model is not
-    # worse than the default LDS's (bench/bench_fit_quality.py, README "LDS optimization").
+    # worse than the default LDS's (bench/bench_fit_quality.py, docs/training.md).
     cost: reproduction
     goal_cost_weight: -1.0
     lds_selection: best

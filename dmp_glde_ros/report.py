@@ -93,7 +93,7 @@ def training_report(demos: Sequence[Trajectory], before: Model, after: Model,
     fig = Figure(figsize=(2.6 * n_dims + 1.0, 9.0))
     fig.subplots_adjust(left=0.06, right=0.99, bottom=0.06, top=0.88, wspace=0.35, hspace=0.3)
     # Shared time axes and three ticks per axis: drawing ticks is most of a report's time
-    # (28 axes for 7 joints: 2.2-3.1 s before, 1.0-1.7 s with this; README, trainer).
+    # (28 axes for 7 joints: 2.2-3.1 s before, 1.0-1.7 s with this; docs/training.md).
     axes = fig.subplots(4, n_dims, squeeze=False)
     for d in range(n_dims):
         for r in (0, 1):

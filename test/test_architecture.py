@@ -20,7 +20,7 @@
 # THE SOFTWARE.
 
 """
-The README's layering holds for the whole import graph, checked statically with `ast`.
+The layering of docs/layout.md holds for the whole import graph, checked statically with `ast`.
 
 Layers, each importing only itself and the ones below (imports inside functions count):
 core <- msg_adapters <- io <- nodes <- experiments <- cli. ``cli`` and ``experiments`` are the
@@ -123,7 +123,7 @@ def _graph() -> Dict[str, Set[str]]:
 
 def test_every_module_has_a_layer():
     unassigned = [n for n in MODULES if _layer(n)[0] == 99]
-    assert not unassigned, f'modules outside every layer of the README: {unassigned}'
+    assert not unassigned, f'modules outside every layer of docs/layout.md: {unassigned}'
 
 
 def test_imports_point_down_the_layers():

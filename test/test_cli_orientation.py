@@ -20,7 +20,7 @@
 # THE SOFTWARE.
 
 
-"""dmp-glde fit / evaluate / rollout on pose bags: the learned orientation (README, Cartesian)."""
+"""dmp-glde fit / evaluate / rollout on pose bags: the learned orientation (docs/training.md)."""
 import json
 
 from dmp_glde_ros.cli import main
@@ -32,7 +32,7 @@ from harness.data import CART_BAG, TWIST_BAG, write_pose_bag
 import numpy as np
 import pytest
 
-# The README's table: SCT and KUL within 1 deg on both twisting demonstrations; IJS is not.
+# docs/training.md's table: SCT and KUL within 1 deg on both twisting demonstrations; IJS not.
 BOUNDS_DEG = {'sct': 1.0, 'kul': 1.0, 'ijs': 8.0}
 
 

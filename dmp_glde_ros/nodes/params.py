@@ -246,7 +246,7 @@ def install_validation(node: Node, schema: Sequence[ParamSpec]) -> None:
 
 def schema_table(schema: Sequence[ParamSpec]) -> str:
     """
-    Return the schema as the README's markdown table, one row per parameter.
+    Return the schema as the markdown table of the node's page in docs/, one row each.
 
     The ``runtime`` column says whether ``ros2 param set`` can change the parameter while
     the node runs (``no`` for ``read_only`` ones, which are set at start-up only).

@@ -19,7 +19,7 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""Quality-of-service profiles used by the nodes (the README's topic tables name each one)."""
+"""Quality-of-service profiles used by the nodes (the topic tables in docs/ name each one)."""
 from __future__ import annotations
 
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile,

@@ -75,7 +75,7 @@ class Graph:
 
     One SingleThreadedExecutor per node, as if each were its own process. Not rclpy 7.1's
     MultiThreadedExecutor: it re-queues callbacks that have not started yet and starves
-    subscriptions (about 20 of 500 messages/s here; see the README, "MultiThreadedExecutor").
+    subscriptions (about 20 of 500 messages/s here; docs/executor.md, "MultiThreadedExecutor").
     """
 
     def __init__(self, client_name: str = 'test_client') -> None:

@@ -21,7 +21,7 @@
 
 
 """
-The executor fails closed when its inputs stop, lie or grow (README: executor safety).
+The executor fails closed when its inputs stop, lie or grow (docs/executor.md, Safety).
 
 A closed-loop movement without fresh feedback holds; parameters that ~/execute would refuse,
 or limits changed mid-movement, are refused by set_parameters; a 15 MB model is parsed off

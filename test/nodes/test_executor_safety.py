@@ -20,7 +20,7 @@
 # THE SOFTWARE.
 
 """
-The executor under hostile input, broken state streams and stalls (README: executor safety).
+The executor under hostile input, broken state streams and stalls (docs/executor.md, Safety).
 
 Each test drives the real node (rclpy, in process) and judges what it promises: no setpoint
 asks for more motion than its own time_from_start carries, a refused input leaves the node

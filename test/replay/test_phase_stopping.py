@@ -32,7 +32,7 @@ a joint until the error passes ``max_tracking_error``.
 
 Every wait is on a condition (a DMP time reached, a robot state stamped after an instant), and
 every figure is computed from the robot's own stamps, so a loaded machine changes timing but
-not what is judged. Run with ``-s`` to see the figures the README quotes.
+not what is judged. Run with ``-s`` to see the figures docs/executor.md quotes.
 """
 from __future__ import annotations
 

@@ -45,7 +45,7 @@ INTERPOLATIONS = ('linear', 'nearest')
 @dataclass(frozen=True)
 class CleaningOptions:
     """
-    How `clean_pieces` treats a raw stream (see the README, "Demonstrations from rosbag2 bags").
+    How `clean_pieces` treats a raw stream (see docs/demonstrations.md, "Cleaning").
 
     Attributes
     ----------

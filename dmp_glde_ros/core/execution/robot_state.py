@@ -25,7 +25,7 @@ What the executor knows about the robot's measured state, and whether it may sta
 `StateMonitor` takes every robot state message the executor's subscription delivers (already
 reduced to the model's dimensions) and keeps the newest usable one. It refuses to let a
 movement start blind: `StateMonitor.usable` answers with the state or one sentence saying
-why not. The rules (each a parameter of the executor, see the README):
+why not. The rules (each a parameter of the executor, see docs/executor.md):
 
 - complete and finite: every model dimension present (the caller checks names), no NaN/inf;
 - fresh: stamped no older than ``max_age`` (s) against the node's clock, and not in the

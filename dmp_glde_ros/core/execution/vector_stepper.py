@@ -52,7 +52,7 @@ kappa^2 d2y/dt2 + (dkappa/dt) dy/dt); ``time`` is the DMP's time.
 Bounded per-movement work: the time-only rows are computed in chunks of `TABLE_CHUNK` steps,
 on demand, into buffers allocated once per stepper and refilled in place, so ``reset`` costs
 the same at any tau and memory does not grow with the movement. A refill (the closed forms for
-2048 steps) takes ~0.2 ms for 7 dimensions here (README, "Model files"); the step that
+2048 steps) takes ~0.2 ms for 7 dimensions here (docs/model_files.md); the step that
 crosses a chunk boundary pays it, every 2048 steps (2 s at 1 kHz). ``plan`` (its scan and
 the transition are in ``vector_plan``) computes its own rows for its horizon, in O(points
 kept); plans longer than `MAX_PLAN_POINTS` points are refused.

@@ -24,7 +24,7 @@ Fitting DMPs to demonstrations: forcing-term targets, least-squares fit, fit mea
 
 The paper trains in two phases: (1) LDS parameters (see ``optimize`` and ``training``), then
 (2) the forcing term, here. Targets come from inverting the transformation system on the
-demonstration (the README's method section; paper eq. 1):
+demonstration (docs/method.md, Formulations; paper eq. 1):
 
     v f = F = tau^2 ydd - k (g_hat - y) + d tau yd.
 """

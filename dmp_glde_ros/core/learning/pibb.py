@@ -22,7 +22,7 @@
 """
 PI^BB, black-box policy improvement, as an ask/tell optimizer with explicit state.
 
-One update (Stulp and Sigaud 2012; the README's method section):
+One update (Stulp and Sigaud 2012; docs/method.md, LDS optimization):
 
 1. ``ask``: draw K samples from N(mean, C) and clip each one to the bounds;
 2. evaluate their costs c_k (the caller does this, all K at once if it can);

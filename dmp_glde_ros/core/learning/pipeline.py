@@ -35,7 +35,7 @@ the demonstrations, saves the model and draws the report):
    for the default LDS and for the optimized one, and the two models are scored and one kept
    by ``lds_selection`` (`selection`, `lds_choice.choose_lds`);
 3. the learned orientation for demonstrations with orientations (pose bags), always with the
-   formulation's default LDS set (README, "Learned orientation": optimizing it with the
+   formulation's default LDS set (docs/training.md, "Learned orientation": optimizing it with the
    trainer's cost made the orientation worse on the sample bag).
 
 The model's tau is the mean duration, start and goal the mean endpoints. The result also

@@ -26,8 +26,8 @@ Phase 1 of the training pipeline (`dmp_glde_ros.core.learning.pipeline.train_mod
 then fits the forcing term); the paper reproductions (Fig. 3, Table II) call `optimize_lds`
 directly.
 
-Search space per formulation (``FormulationSpec.free_parameters``; the README's method
-section; dmpbbo-glde-evaluation):
+Search space per formulation (``FormulationSpec.free_parameters``; docs/method.md, LDS
+optimization; dmpbbo-glde-evaluation):
 
 ====  ==========================  =====================================================
 IJS   k                           d = 2 sqrt(k) (critical damping)

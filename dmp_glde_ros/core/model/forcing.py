@@ -31,7 +31,7 @@ chosen from the local spacing so that neighbouring basis functions intersect at 
 
 The transformation system receives v(t) f(s(t)). We fit the weights on the *gated* design
 matrix, v Psi w = F, rather than on F / v: the gating v goes to zero at the end of the
-movement and dividing by it makes the targets explode (the README's method section). The
+movement and dividing by it makes the targets explode (docs/method.md, Formulations). The
 plain fit on F / v that the authors' evaluation uses is ``fit_weights_on_quotient``.
 """
 from __future__ import annotations

@@ -41,7 +41,7 @@ Floats are written with ``repr`` precision, so a dumps/loads round trip is exact
 validates every field and names the first one that is wrong: text size and nesting depth
 are limited before parsing (in memory and time linear in the text: `json_depth`), names are
 at most ``MAX_NAME_CHARS`` long, every number must be finite, and every DMP number must lie
-within the plausibility bounds of ``core.model.plausibility`` (README, "Model files"). Reading
+within the plausibility bounds of ``core.model.plausibility`` (docs/model_files.md). Reading
 and writing files (atomically) is ``dmp_glde_ros.io.model_files``; this module only
 converts.
 """

@@ -24,7 +24,7 @@
 Plausibility of a model: parsing limits, bounds on every number, and a movement check.
 
 A model file comes from anyone who can write a file or publish on the model topic. Before a
-model is played it must pass three gates (the README's "Model files" section shows the table):
+model is played it must pass three gates (docs/model_files.md shows the table):
 
 1. parsing limits (`MAX_MODEL_CHARS`, `MAX_JSON_DEPTH`, `MAX_JSON_CONTAINERS`,
    `MAX_JSON_VALUES`, `MAX_NAME_CHARS`; ``model.loads`` enforces them);
@@ -37,8 +37,8 @@ model is played it must pass three gates (the README's "Model files" section sho
    movement spans at least `MIN_TICKS_PER_MOVEMENT` control periods.
 
 The bounds and multiples were chosen from the models the package trains (IJS, KUL, SCT,
-optimized or not, every dataset file and sample bag, parametric models); the README gives
-the measured ranges and the command.
+optimized or not, every dataset file and sample bag, parametric models); docs/model_files.md
+gives the measured ranges and the command.
 """
 from __future__ import annotations
 
@@ -91,9 +91,9 @@ class Bound:
     ----------
     field : the model-file field ('tau', 'lds.spring_constant', ...)
     low, high : inclusive range of the value (of its magnitude when ``magnitude``)
-    unit : unit of the value, for the README
+    unit : unit of the value, for the table of docs/model_files.md
     magnitude : the bound applies to the absolute value
-    trained : the range measured on the package's own models (README), as text
+    trained : the range measured on the package's own models (docs/model_files.md), as text
 
     """
 
@@ -144,7 +144,7 @@ BOUNDS: Dict[str, Bound] = {b.field: b for b in (
 
 
 def bounds_table() -> str:
-    """Return `BOUNDS` as the Markdown table the README shows."""
+    """Return `BOUNDS` as the Markdown table docs/model_files.md shows."""
     rows = ['| field | plausible range | unit | range in our trained models |',
             '|---|---|---|---|']
     for b in BOUNDS.values():

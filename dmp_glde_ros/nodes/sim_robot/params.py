@@ -19,7 +19,7 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-"""The sim_robot node's parameter schema (the README's table is generated from it)."""
+"""The sim_robot node's parameter schema (the table in docs/robots.md is generated from it)."""
 from __future__ import annotations
 
 from dmp_glde_ros.nodes.params import Kind, ParamSpec

@@ -38,7 +38,7 @@ recording is the `Recorder` of `.recording`. The node spins on a ``SingleThreade
 (`runner.spin_node`): rclpy 7.1's ``MultiThreadedExecutor`` starves subscriptions (a
 recording kept 31 of ~2500 messages). Recordings go through a `RecordingJournal` (a kill -9
 loses at most the last second; the next start recovers them, see `TrainerNode.destroy_node`
-for a clean shutdown). The README's trainer section documents all of it.
+for a clean shutdown). docs/training.md documents all of it.
 """
 from __future__ import annotations
 
