@@ -38,8 +38,8 @@ under the launcher's block, ``caught`` once a handler is in).
 With rclpy 7.1's own signal handlers a SIGINT just after start-up ended the executor now and
 then with SIGSEGV or ``RCLError: rcl_shutdown already called``, and one during the imports
 with a ``KeyboardInterrupt`` traceback (SIGTERM: -15); the nodes now handle the signals
-themselves, and their launchers hold both signals while Python starts (README, "Signals on
-rclpy 7.1").
+themselves, and their launchers hold both signals while Python starts (docs/executor.md,
+"Signals from the first instruction").
 
 ROS traffic stays on loopback (own domain id; a private network namespace as root). Prints
 one JSON object: cycles, exit codes and their counts, tracebacks, the SIGTERM states at the

@@ -59,7 +59,9 @@ from rclpy.signals import SignalHandlerOptions
 CONFIG_ERRORS = (ValueError, ParameterException, InvalidParameterValueException)
 SPIN_SLICE_S = 0.2  # also the longest a SIGINT/SIGTERM waits to be seen by the spin loop
 HELP_FLAGS = ('-h', '--help')
-README_URL = "dmp_glde_ros's README.md"
+# Where each node's services, topics and examples are documented (pages of the repository).
+NODE_PAGES = {'trainer': 'docs/training.md', 'executor': 'docs/executor.md',
+              'mock_robot': 'docs/robots.md', 'sim_robot': 'docs/robots.md'}
 
 
 def wants_help(args: Sequence[str]) -> bool:
@@ -77,8 +79,8 @@ def usage(name: str, schema: Sequence = (), out: Optional[TextIO] = None) -> Non
     Print how to start node ``name`` and its parameters (``ParamSpec``s) to ``out``.
 
     One line per parameter: name, type, default, whether ``ros2 param set`` can change it
-    while the node runs, and the description; the README's section on the node has the
-    same table and the services and topics.
+    while the node runs, and the description; the node's page in docs/ has the same
+    table and the services and topics.
     """
     out = out or sys.stdout
     print(f'usage: {name} [-h] [--ros-args [-p NAME:=VALUE]... [--params-file FILE]]\n'
@@ -93,8 +95,8 @@ def usage(name: str, schema: Sequence = (), out: Optional[TextIO] = None) -> Non
             print(f'  {spec.name:<{width}}  {spec.kind.name.lower()}, default {default}, '
                   f'{runtime}: {spec.descriptor().description}', file=out)
         print(file=out)
-    print(f'Services, topics, QoS and examples: see the {name} section of {README_URL}.',
-          file=out)
+    page = NODE_PAGES.get(name, 'README.md')
+    print(f"Services, topics, QoS and examples: see dmp_glde_ros's {page}.", file=out)
 
 
 _NEVER = StopRequest()  # spin_until_shutdown outside run_node: only the context stops it

@@ -22,11 +22,12 @@
 """
 How every node process starts and stops (``dmp_glde_ros.nodes.runner.run_node``).
 
-What the README promises for ``trainer``, ``executor`` and ``mock_robot``: SIGINT and SIGTERM
-end the process with code 0 and no traceback at any moment, start-up included, and the
-shutdown runs in order: the node is destroyed while its context is still valid, then the
-context is shut down. These tests run a small node under `run_node` in a child process and
-signal it at chosen points: the node says (on stdout) what it saw at each step.
+What docs/executor.md ("Signals on rclpy 7.1") promises for ``trainer``, ``executor`` and
+``mock_robot``: SIGINT and SIGTERM end the process with code 0 and no traceback at any moment,
+start-up included, and the shutdown runs in order: the node is destroyed while its context is
+still valid, then the context is shut down. These tests run a small node under `run_node` in a
+child process and signal it at chosen points: the node says (on stdout) what it saw at each
+step.
 """
 from __future__ import annotations
 

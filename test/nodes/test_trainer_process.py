@@ -306,11 +306,10 @@ def test_help_prints_the_parameters_and_exits_without_ros(exe):
                             env=dict(os.environ, ROS_DOMAIN_ID='250'))
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith(f'usage: {exe}')
-    # It says where the node's services and topics are documented: its page in docs/ (or the
-    # README, which links to the pages).
+    # It says where the node's services and topics are documented: its page in docs/.
     page = {'trainer': 'docs/training.md', 'executor': 'docs/executor.md',
             'mock_robot': 'docs/robots.md'}[exe]
-    assert page in result.stdout or 'README.md' in result.stdout, result.stdout
+    assert page in result.stdout, result.stdout
     assert 'runtime' in result.stdout
     assert result.stderr == ''  # no node started: nothing logged
     for spec in schema:

@@ -43,9 +43,9 @@ per dimension, in this order (the first failure is the one sentence of the Value
    agrees with the rollout: its largest peak is at most `RECORD_AGREEMENT` times the
    rollout's (a record with faked peaks is refused, not believed).
 
-The multiples come from the 972 models of ``python bench/bench_plausibility.py`` (IJS, KUL
-and SCT on every dataset file and sample bag); README, "Model files", gives the measured
-ranges.
+The multiples come from the 972 models of ``python bench/bench_plausibility.py`` (IJS, KUL and
+SCT on every dataset file and sample bag); docs/model_files.md, "The movement, judged from the
+model itself", gives the measured ranges.
 """
 from __future__ import annotations
 

@@ -46,8 +46,8 @@ EXECUTOR_TYPES = ('single_threaded', 'events')
 # (bench/results/rclpy_executors.json; ros2/rclpy#1452, fixed upstream after 7.1).
 REFUSED_EXECUTOR_TYPES = (('multi_threaded', "rclpy 7.1's MultiThreadedExecutor starves the "
                            'control timer and the robot state subscription (4.0 ticks/s and '
-                           '12.8 states/s of 500 measured; see the README, '
-                           '"MultiThreadedExecutor")'),)
+                           '12.8 states/s of 500 measured; see docs/executor.md, '
+                           '"MultiThreadedExecutor on rclpy 7.1")'),)
 
 SCHEMA = (
     ParamSpec('model_path', Kind.STRING, '', 'model file to play (JSON, from the trainer); '
