@@ -50,13 +50,19 @@ from sensor_msgs.msg import JointState
 
 
 _PUBLISH = """
-import sys, time, rclpy
+import signal, sys, time, rclpy
 from dmp_glde_ros.nodes.qos import LATCHED
 from std_msgs.msg import String
+signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGUSR1])
 rclpy.init()
 node = rclpy.create_node('big_model_publisher')
 pub = node.create_publisher(String, '/big/model', LATCHED)
-pub.publish(String(data=open(sys.argv[1]).read()))
+msg = String(data=open(sys.argv[1]).read())
+while pub.get_subscription_count() < 1:
+    time.sleep(0.01)
+print('ready', flush=True)
+signal.sigwait([signal.SIGUSR1])
+pub.publish(msg)
 print('published', flush=True)
 try:
     rclpy.spin(node)
@@ -224,12 +230,16 @@ def test_a_15_mb_model_is_parsed_off_the_control_path(graph_factory, tmp_path, d
     spent = []
     _thread_time_of(g.node, spent)
     assert _set(g.node, time_scale=12.0)[0].successful  # long enough for the parse
-    assert g.call('execute').success
-    wait_for(lambda: g.node.stepper.time > 0.2, 10.0, 'the movement under way')
     # Published by another process, as a trainer would (in this one, the publisher's own
-    # serialization would take the interpreter from the executor's thread).
+    # serialization would take the interpreter from the executor's thread). It starts and
+    # reads the file before the movement (on two cores its start-up would otherwise compete
+    # with the executor: that is this test's machine, not the executor) and publishes on cue.
     publisher = NodeProcess([sys.executable, '-c', _PUBLISH, str(tmp_path / 'big.json')])
     try:
+        publisher.wait_output('ready', 60.0)
+        assert g.call('execute').success
+        wait_for(lambda: g.node.stepper.time > 0.2, 10.0, 'the movement under way')
+        publisher.send(signal.SIGUSR1)
         wait_for(lambda: g.node.models.pending is not None or g.node.state != 'executing'
                  or not publisher.alive(), 60.0, 'the large model parsed')
         assert g.node.state == 'executing' and g.node.parser.parsed == 1, publisher.output

@@ -61,6 +61,7 @@ INLINE_MODEL_BYTES = 256 * 1024
 PARSER_POLL_PERIOD = 0.05
 #: Training-record entries longer than this (as JSON) are not kept by the executor.
 TRAINING_ENTRY_CHARS = 64 * 1024
+WORKER_NICENESS = 10  # the worker's nice increment: the control loop preempts a parse
 
 Result = Tuple[Optional[Model], str]  # the checked model, or None and why it was refused
 _LENGTH = struct.Struct('<Q')
@@ -203,6 +204,11 @@ class ModelParser:
 
 def main() -> None:
     """Entry point of the worker process (stdin: messages, stdout: answers)."""
+    # Parsing is background work: the node's control loop, on the same cores, goes first.
+    try:
+        os.nice(WORKER_NICENESS)
+    except OSError:  # not permitted here: parse at the node's priority
+        pass
     # The answers get the pipe; anything else printed goes to stderr, never into the pipe.
     answers = os.fdopen(os.dup(1), 'wb')
     os.dup2(2, 1)
