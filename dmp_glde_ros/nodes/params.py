@@ -32,6 +32,7 @@ type ``100`` as an integer, and refusing it would be a trap.
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 import enum
 import math
@@ -192,12 +193,21 @@ def declare(node: Node, schema: Sequence[ParamSpec]) -> None:
             node.declare_parameter(spec.name, spec.default, spec.descriptor())
             continue
         # An empty list has no type of its own in rclpy: declare the type, then give it a typed
-        # empty value unless an override did, so that get/list/dump services can read it.
-        node.declare_parameter(spec.name, spec.kind.value, spec.descriptor())
+        # empty value unless an override did, so that get/list/dump services can read it. A
+        # read-only one is declared writable for that, then made read-only.
+        descriptor = spec.descriptor()
+        writable = copy.deepcopy(descriptor)
+        writable.read_only = False
+        node.declare_parameter(spec.name, spec.kind.value,
+                               writable if spec.read_only else descriptor)
         try:
             node.get_parameter(spec.name)
         except ParameterUninitializedException:
             node.set_parameters([Parameter(spec.name, spec.kind.value, [])])
+        if spec.read_only:
+            declared = copy.deepcopy(node.describe_parameter(spec.name))  # with its type
+            declared.read_only = True
+            node.set_descriptor(spec.name, declared)
     names = {spec.name for spec in schema}
     unknown = sorted(n for n in getattr(node, '_parameter_overrides', {})
                      if n not in names and n != 'use_sim_time')

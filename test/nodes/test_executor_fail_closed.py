@@ -33,7 +33,6 @@ import json
 import os
 import signal
 import sys
-import time
 import warnings
 
 from dmp_glde_ros.core.model import model as model_io
@@ -191,73 +190,86 @@ def test_a_movement_after_a_finished_one_may_end_any_way(graph_factory, tmp_path
     assert status['faults'] == 0 and status['fault'] == ''
 
 
-def _thread_time_of(node, wrapped):
-    """Wrap the node's model callbacks: record the executor thread's CPU time in each (ms)."""
-    def timed(callback):
-        def run(*args):
-            t0 = time.thread_time()
-            try:
-                return callback(*args)
-            finally:
-                wrapped.append((time.thread_time() - t0) * 1e3)
-        return run
-    for sub in node.subscriptions:
-        if sub.topic_name == '/big/model':
-            sub.callback = timed(sub.callback)
-    for timer in node.timers:
-        if timer.callback == node._on_parsed:
-            timer.callback = timed(timer.callback)
+def _peak_rss_mb(pid: int) -> float:
+    """Return process ``pid``'s peak resident memory (VmHWM), MB."""
+    with open(f'/proc/{pid}/status') as status:
+        line = next(ln for ln in status if ln.startswith('VmHWM:'))
+    return int(line.split()[1]) / 1024.0
 
 
-def test_a_15_mb_model_is_parsed_off_the_control_path(graph_factory, tmp_path, demo):
+def _children(pid: int):
+    with open(f'/proc/{pid}/task/{pid}/children') as f:
+        return [int(c) for c in f.read().split()]
+
+
+def test_a_15_mb_model_is_parsed_off_the_control_path(tmp_path, demo):
     """
-    A valid 15 MB model on the model topic mid-movement is parsed off the executor's thread.
+    A valid 15 MB model on the model topic mid-movement costs the control loop nothing.
 
-    It used to be parsed in the callback (a 2169 ms stall). The executor's thread spends a
-    few ms of CPU on it (copying bytes, taking the result); the tick's largest gap (as the
-    tick schedule reports it) stays under 20 ms where the machine's own gaps allow judging
-    it. The model waits for the end of the movement, then is installed without its padded
-    training record.
+    It used to be parsed in the callback (a 2169 ms stall, 1.9 GB); parsed in a worker
+    process, rclpy's own take of the 15 MB in the executor's process still held the tick 70-150
+    ms. Now that process never takes it: its listener process does, and hands back the checked
+    model, which waits for the end of the movement and is then installed without its padded
+    training record. The installed executor, as it runs on a robot: the tick's largest gap (as
+    the tick schedule reports it in ~/status) stays under 20 ms where the same movement without
+    the model allows judging it, and neither process's peak memory reaches 200 MB.
     """
+    from dmp_glde_ros.nodes.qos import LATCHED
+    from harness.ros import Graph
+    from std_msgs.msg import String
+
     big = model_io.model_to_dict(joint_model(demo, 'kul'))
     big['training'] = {'padding': [0.123456789] * 1_150_000}
     (tmp_path / 'big.json').write_text(json.dumps(big))
     assert 14e6 < os.path.getsize(tmp_path / 'big.json') < 16e6
-    g = graph_factory(model_path=write_model(joint_model(demo), tmp_path / 'm.json'),
-                      time_scale=4.0, model_topic='/big/model')
-    assert g.call('execute').success
-    ambient = g.wait_state('finished', timeout=30.0)['largest_gap_ms']
-    spent = []
-    _thread_time_of(g.node, spent)
-    assert _set(g.node, time_scale=12.0)[0].successful  # long enough for the parse
-    # Published by another process, as a trainer would (in this one, the publisher's own
-    # serialization would take the interpreter from the executor's thread). It starts and
-    # reads the file before the movement (on two cores its start-up would otherwise compete
-    # with the executor: that is this test's machine, not the executor) and publishes on cue.
+    small = write_model(joint_model(demo), tmp_path / 'm.json')
+    executor = NodeProcess([installed('executor'), '--ros-args', '-p', 'start_without_state:=true',
+                            '-p', f'model_path:={small}', '-p', 'model_topic:=/big/model',
+                            '-p', 'time_scale:=12.0'], cwd=tmp_path)
+    graph = Graph('big_model_client')
+    statuses = []
+    graph.client.create_subscription(String, '/executor/status',
+                                     lambda m: statuses.append(json.loads(m.data)), LATCHED)
+    graph.start()
+    # Published by another process, as a trainer would; it starts and reads the file before the
+    # movement (on two cores its start-up would compete with the executor: that is this test's
+    # machine, not the executor) and publishes on cue.
     publisher = NodeProcess([sys.executable, '-c', _PUBLISH, str(tmp_path / 'big.json')])
     try:
-        publisher.wait_output('ready', 60.0)
-        assert g.call('execute').success
-        wait_for(lambda: g.node.stepper.time > 0.2, 10.0, 'the movement under way')
+        wait_for(lambda: statuses and statuses[-1]['model'].startswith('file'), 60.0, 'the model')
+        publisher.wait_output('ready', 60.0)  # the listener has subscribed
+        assert graph.trigger('/executor/execute').success
+        wait_for(lambda: statuses[-1]['state'] in ('finished', 'fault'), 60.0, 'a plain movement')
+        ambient = statuses[-1]['largest_gap_ms']
+        assert graph.trigger('/executor/execute').success
+        wait_for(lambda: statuses[-1]['state'] == 'executing' and statuses[-1]['time'] > 0.2,
+                 20.0, 'the movement under way')
         publisher.send(signal.SIGUSR1)
-        wait_for(lambda: g.node.models.pending is not None or g.node.state != 'executing'
-                 or not publisher.alive(), 60.0, 'the large model parsed')
-        assert g.node.state == 'executing' and g.node.parser.parsed == 1, publisher.output
-        status = g.wait_state('finished', timeout=30.0)
+        publisher.wait_output('published', 30.0)
+        wait_for(lambda: statuses[-1]['state'] != 'executing', 60.0, 'the end of the movement')
+        status = statuses[-1]
+        wait_for(lambda: statuses[-1]['model'].startswith('topic'), 30.0, 'the large model')
+        listener = _children(executor.proc.pid)
+        assert len(listener) == 1, listener
+        peaks = {'executor': _peak_rss_mb(executor.proc.pid),
+                 'listener': _peak_rss_mb(listener[0])}
     finally:
         publisher.stop(signal.SIGTERM)
+        graph.close()
+        code = executor.stop(signal.SIGTERM)
+    assert code == 0, executor.output
+    assert status['state'] == 'finished', status
     gap = status['largest_gap_ms']
     print(f'15 MB model mid-movement: largest tick gap {gap:.2f} ms (the same movement '
-          f'without it: {ambient:.2f} ms); executor thread CPU in the model callbacks '
-          f'{sum(spent):.2f} ms, longest {max(spent):.2f} ms')
-    assert max(spent) < 20.0 and sum(spent) < 40.0
+          f'without it: {ambient:.2f} ms); peak memory executor {peaks["executor"]:.0f} MB, '
+          f'listener {peaks["listener"]:.0f} MB')
+    assert max(peaks.values()) < 200.0, peaks
     if ambient < 10.0:
         assert gap < 20.0
     else:
         warnings.warn(f'the machine itself stalls the tick {ambient:.1f} ms: the 20 ms gap '
                       'bound cannot be judged here')
-    wait_for(lambda: g.node.model.dmp.formulation.value == 'kul', 5.0, 'the large model')
-    assert 'padding' not in g.node.model.training
+    assert 'refused' not in executor.output and 'ignoring model' not in executor.output
 
 
 def test_a_goal_naming_100000_joints_does_not_grow_the_status(graph_factory, tmp_path, demo):

@@ -19,58 +19,88 @@
 # OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN
 # THE SOFTWARE.
 
-
 """
-Model messages parsed off the control path: `ModelParser`, a part of `ExecutorNode`.
+The model topic, taken and parsed in a process of its own: `ModelListener`.
 
-A model message can be as large as ``MAX_MODEL_CHARS`` (16 MiB); parsing and checking one
-holds the interpreter (``json.loads`` is one call that keeps the GIL throughout), so a thread
-would still stall the tick. Messages above `INLINE_MODEL_BYTES` go, still serialized, to one
-worker process (this module's `main`, started at the first one; not multiprocessing, whose
-spawn re-imports the caller's main script); a thread of the node's process feeds it through
-a pipe (pipe I/O releases the interpreter), and the node's executor thread takes the checked
-model from `ModelParser.results`, polled every `PARSER_POLL_PERIOD`. At most one message is
-parsed and one waits (a newer one replaces the waiting one), so a flood costs neither memory
-nor time.
+`ModelListener` is a part of `ExecutorNode`.
+A model message can be as large as ``MAX_MODEL_CHARS`` (16 MiB), and no part of taking one
+may hold the control loop. rclpy takes a message with the interpreter held: a bare rclpy node
+taking a 15 MB ``std_msgs/String`` (raw, its callback empty) missed its 500 Hz timer by 37-49
+ms, the same with the subscription on an executor of its own in a second thread. Parsing and
+checking one holds it longer (``json.loads`` is one call). So the executor's process does not
+subscribe to the model topic at all: a listener process (this module's `main`: a hidden rclpy
+node of its own, ``_<executor>_model_listener`` in the executor's namespace, niced) takes each
+message, parses and checks it (`parse_model_message`: the same checks as a model file), and
+answers with the checked model, pickled, on a pipe. A thread of the node's process reads the
+pipe (pipe I/O releases the interpreter); the node's executor thread takes the answers from
+`ModelListener.results`, polled every `PARSER_POLL_PERIOD`. The listener keeps one message
+(the topic's history depth), so a flood costs neither memory nor time. Its stdin is its
+lifeline: when the node's process ends, so does the listener. If it dies, the node starts a
+new one (at most once per `RESTART_PERIOD`) and says so in ``~/status``.
 
 The model handed back keeps of its training record only entries up to
 `TRAINING_ENTRY_CHARS` each (its checks read the demonstration peaks): a record padded to
-megabytes would otherwise be rebuilt in the node's process, holding the GIL again.
+megabytes would otherwise be rebuilt in the node's process, holding the interpreter again.
 """
 from __future__ import annotations
 
+import argparse
 import dataclasses
+import functools
 import json
 import os
 import pickle
+import signal
 import struct
 import subprocess
 import sys
 import threading
-from typing import BinaryIO, Callable, List, Optional, Tuple
+import time
+from typing import BinaryIO, Callable, List, Mapping, Optional, Sequence, Tuple
 
 from dmp_glde_ros.core.model import model as model_io
 from dmp_glde_ros.core.model.model import Model
 
-__all__ = ['INLINE_MODEL_BYTES', 'ModelParser', 'PARSER_POLL_PERIOD', 'TRAINING_ENTRY_CHARS',
+__all__ = ['ModelListener', 'PARSER_POLL_PERIOD', 'RESTART_PERIOD', 'TRAINING_ENTRY_CHARS',
            'parse_model_message']
 
-#: Model messages up to this size (serialized) are parsed in the callback (a few ms).
-INLINE_MODEL_BYTES = 256 * 1024
-#: How often the node takes the worker's results, s.
 PARSER_POLL_PERIOD = 0.05
-#: Training-record entries longer than this (as JSON) are not kept by the executor.
+RESTART_PERIOD = 5.0  # s: the least time between two starts of the listener
 TRAINING_ENTRY_CHARS = 64 * 1024
-WORKER_NICENESS = 10  # the worker's nice increment: the control loop preempts a parse
+WORKER_NICENESS = 10  # the listener's nice increment: the control loop preempts a parse
 
 Result = Tuple[Optional[Model], str]  # the checked model, or None and why it was refused
 _LENGTH = struct.Struct('<Q')
 
 
+def _longer_than(value, limit: int) -> bool:
+    """Return whether ``value`` (parsed JSON) takes more than ``limit`` characters as JSON."""
+    budget = [limit]
+
+    def spend(item) -> bool:  # False once the budget is spent (stops the walk early)
+        if isinstance(item, dict):
+            budget[0] -= 2
+            for key, inner in item.items():
+                budget[0] -= len(str(key)) + 4
+                if budget[0] < 0 or not spend(inner):
+                    return False
+        elif isinstance(item, (list, tuple)):
+            budget[0] -= 2
+            for inner in item:
+                if budget[0] < 0 or not spend(inner):
+                    return False
+        else:
+            budget[0] -= len(json.dumps(item)) + 2
+        return budget[0] >= 0
+
+    return not spend(value)
+
+
 def _lean(model: Model) -> Model:
     """Return ``model`` without training-record entries longer than TRAINING_ENTRY_CHARS."""
+    # Measured by a walk that stops at the limit: a padded entry is never serialized again.
     kept = {key: value for key, value in model.training.items()
-            if len(json.dumps(value)) <= TRAINING_ENTRY_CHARS}
+            if not _longer_than(value, TRAINING_ENTRY_CHARS)}
     if len(kept) == len(model.training):
         return model
     return dataclasses.replace(model, training=kept)
@@ -87,6 +117,7 @@ def parse_model_message(raw: bytes, check: Callable[[Model], None]) -> Result:
         return None, f'cannot deserialize the message: {type(exc).__name__}'
     try:
         model = model_io.loads(text)
+        del text  # the model is built: its 16 MiB of text need not wait for the checks
         check(model)
     except ValueError as exc:
         return None, str(exc)
@@ -102,114 +133,146 @@ def _send(pipe: BinaryIO, data: bytes) -> None:
 def _receive(pipe: BinaryIO) -> bytes:
     head = pipe.read(_LENGTH.size)
     if len(head) != _LENGTH.size:
-        raise EOFError('the model parser closed its pipe')
+        raise EOFError('the model listener closed its pipe')
     data = pipe.read(_LENGTH.unpack(head)[0])
     if len(data) != _LENGTH.unpack(head)[0]:
-        raise EOFError('the model parser closed its pipe')
+        raise EOFError('the model listener closed its pipe')
     return data
 
 
-def serve(source: BinaryIO, sink: BinaryIO) -> None:
-    """Worker loop: parse each serialized message from ``source``, answer on ``sink``."""
-    from dmp_glde_ros.nodes.executor.models import check_movement
-
-    while True:
-        try:
-            raw = _receive(source)
-        except EOFError:
-            return
-        _send(sink, pickle.dumps(parse_model_message(raw, check_movement)))
-
-
-class ModelParser:
+class ModelListener:
     """
-    Parses model messages: small ones at once, large ones in a worker process, in order.
+    The model topic's messages, parsed and checked in the listener process, in order.
 
     Parameters
     ----------
-    check
-        Raises ValueError for a model that cannot be played (the checks that need its
-        motion); the worker runs ``models.check_movement``, the same function.
+    topic
+        The model topic, fully resolved (the node's namespace and remappings applied).
+    node_name, namespace
+        The executor's; the listener is ``_<node_name>_model_listener`` in ``namespace``.
+    bounds
+        The executor's absolute motion bounds (``models.check_movement``'s ``bounds``).
 
     """
 
-    def __init__(self, check: Callable[[Model], None]) -> None:
-        self._check = check
-        self._lock = threading.Condition()
-        self._waiting: Optional[bytes] = None
+    def __init__(self, topic: str, node_name: str, namespace: str,
+                 bounds: Mapping[str, Sequence[float]]) -> None:
+        self._cmd = [sys.executable, '-c', f'from {__name__} import main; main()',
+                     '--topic', topic, '--node-name', f'_{node_name}_model_listener',
+                     '--namespace', namespace or '/',
+                     '--bounds', json.dumps({k: list(v) for k, v in bounds.items()})]
+        self._lock = threading.Lock()
         self._results: List[Result] = []
         self._closed = False
-        self._thread: Optional[threading.Thread] = None
         self._worker: Optional[subprocess.Popen] = None
-        self.parsed = 0  # messages parsed in the worker
+        self._started_at = -RESTART_PERIOD
+        self.starts = 0  # listener processes started
+        self.parsed = 0  # messages answered
+        self.error = ''  # how the last listener ended, if it died
 
-    def take(self, raw: bytes) -> Optional[Result]:
-        """Return the parse of a small message now; submit a large one (None: see results)."""
-        if len(raw) <= INLINE_MODEL_BYTES:
-            return parse_model_message(raw, self._check)
+    def ensure_running(self) -> None:
+        """Start the listener if none runs (at most once per RESTART_PERIOD)."""
         with self._lock:
-            self._waiting = raw  # a newer message replaces one not yet started
-            if self._thread is None:
-                self._thread = threading.Thread(target=self._run, name='model_parser',
-                                                daemon=True)
-                self._thread.start()
-            self._lock.notify()
-        return None
+            if self._closed or (self._worker is not None and self._worker.poll() is None):
+                return
+            if self._worker is not None and not self.error:
+                self.error = f'the model listener ended (exit {self._worker.returncode})'
+            if time.monotonic() - self._started_at < RESTART_PERIOD:
+                return
+            self._started_at = time.monotonic()
+            try:
+                worker = subprocess.Popen(self._cmd, stdin=subprocess.PIPE,
+                                          stdout=subprocess.PIPE)
+            except OSError as exc:
+                self.error = f'cannot start the model listener: {exc}'
+                return
+            self._worker = worker
+            self.starts += 1
+        threading.Thread(target=self._read, args=(worker,), name='model_listener',
+                         daemon=True).start()
 
-    def _run(self) -> None:
+    def _read(self, worker: subprocess.Popen) -> None:
         while True:
-            with self._lock:
-                while self._waiting is None and not self._closed:
-                    self._lock.wait()
-                if self._closed:
-                    return
-                raw, self._waiting = self._waiting, None
-            result = self._exchange(raw)
+            try:
+                result = pickle.loads(_receive(worker.stdout))
+            except (OSError, EOFError, pickle.UnpicklingError, AttributeError,
+                    ImportError, IndexError, TypeError, ValueError):
+                return  # ended or broken: ensure_running sees it and starts a new one
             with self._lock:
                 self._results.append(result)
                 self.parsed += 1
 
-    def _exchange(self, raw: bytes) -> Result:
-        try:
-            if self._worker is None or self._worker.poll() is not None:
-                self._worker = subprocess.Popen(
-                    [sys.executable, '-c', f'from {__name__} import main; main()'],
-                    stdin=subprocess.PIPE, stdout=subprocess.PIPE)
-            _send(self._worker.stdin, raw)
-            return pickle.loads(_receive(self._worker.stdout))
-        except (OSError, EOFError, pickle.UnpicklingError) as exc:
-            self._stop_worker()
-            return None, f'the model parser failed: {type(exc).__name__}: {exc}'
-
     def results(self) -> List[Result]:
-        """Return (and forget) the results of large messages parsed so far."""
+        """Return (and forget) the answers so far; start the listener if it is not running."""
+        self.ensure_running()
         with self._lock:
             out, self._results = self._results, []
         return out
 
-    def _stop_worker(self) -> None:
-        worker, self._worker = self._worker, None
-        if worker is not None and worker.poll() is None:
-            worker.kill()
-            worker.wait()
-
     def close(self) -> None:
-        """Stop the worker (at node shutdown); a parse under way is abandoned."""
+        """Stop the listener (at node shutdown); a parse under way is abandoned."""
         with self._lock:
             self._closed = True
-            self._waiting = None
-            self._lock.notify()
-        self._stop_worker()
+            worker, self._worker = self._worker, None
+        if worker is not None and worker.poll() is None:
+            worker.terminate()
+            try:
+                worker.wait(timeout=2.0)
+            except subprocess.TimeoutExpired:
+                worker.kill()
+                worker.wait()
 
 
-def main() -> None:
-    """Entry point of the worker process (stdin: messages, stdout: answers)."""
-    # Parsing is background work: the node's control loop, on the same cores, goes first.
+def _lifeline() -> None:
+    """End this process when the node's ends (its end of our stdin closes)."""
     try:
+        while sys.stdin.buffer.read(65536):
+            pass
+    finally:
+        os._exit(0)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> None:
+    """Entry point of the listener process (stdout: answers; stdin: the lifeline)."""
+    parser = argparse.ArgumentParser(description='the executor model listener')
+    parser.add_argument('--topic', required=True)
+    parser.add_argument('--node-name', required=True)
+    parser.add_argument('--namespace', default='/')
+    parser.add_argument('--bounds', default='{}')
+    args = parser.parse_args(argv)
+    # A Ctrl-C in the terminal reaches the whole process group: the node ends us.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:  # background work: the node's control loop, on the same cores, goes first
         os.nice(WORKER_NICENESS)
-    except OSError:  # not permitted here: parse at the node's priority
+    except OSError:
         pass
     # The answers get the pipe; anything else printed goes to stderr, never into the pipe.
     answers = os.fdopen(os.dup(1), 'wb')
     os.dup2(2, 1)
-    serve(sys.stdin.buffer, answers)
+    threading.Thread(target=_lifeline, daemon=True).start()
+
+    from dmp_glde_ros.nodes import qos
+    from dmp_glde_ros.nodes.executor.models import check_movement
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
+    from std_msgs.msg import String
+
+    check = functools.partial(check_movement, bounds=json.loads(args.bounds))
+    lock = threading.Lock()
+
+    def on_message(raw: bytes) -> None:
+        result = parse_model_message(raw, check)
+        with lock:
+            _send(answers, pickle.dumps(result))
+
+    rclpy.init(args=[sys.argv[0]], signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node(args.node_name, namespace=args.namespace,
+                             start_parameter_services=False)
+    node.create_subscription(String, args.topic, on_message, qos.LATCHED, raw=True)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException, BrokenPipeError):
+        pass
+    finally:
+        os._exit(0)

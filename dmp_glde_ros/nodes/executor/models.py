@@ -31,16 +31,17 @@ it the config, its logger and the callable that wires a model in (topics of its 
 from __future__ import annotations
 
 import os
-from typing import Callable, Optional, Tuple
+from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple
 
 from dmp_glde_ros.core import parametric
-from dmp_glde_ros.core.model import plausibility
+from dmp_glde_ros.core.model import movement_check, plausibility
 from dmp_glde_ros.core.model.model import Model, Space
 from dmp_glde_ros.io import model_files
 from dmp_glde_ros.nodes.executor.params import ExecutorConfig
 from dmp_glde_ros.nodes.executor.texts import brief
 
-__all__ = ['ModelSource', 'NOT_A_MODEL', 'check_movement']
+__all__ = ['BOUND_PARAMETERS', 'ModelSource', 'NOT_A_MODEL', 'check_movement', 'motion_bounds',
+           'motion_limits']
 
 #: What a model_path refusal says of a file that is not a model file of this package.
 NOT_A_MODEL = 'cannot read model (not a readable model file of this package)'
@@ -52,11 +53,41 @@ def _file_signature(path: str) -> Tuple[int, int, int]:
     return st.st_ino, st.st_size, st.st_mtime_ns
 
 
-def check_movement(model: Model) -> None:
-    """Raise ValueError if the movement ``model`` makes is implausible (picklable: workers)."""
-    # Bounds are checked when the model is parsed; the movement it makes here.
-    # The absolute bounds are those of the model's space (joint: rad, Cartesian: m).
-    plausibility.check_model(model)
+#: The executor parameters that set the absolute motion bounds, by `MotionLimits` field.
+BOUND_PARAMETERS = {'speed': 'model_speed_max', 'acceleration': 'model_acceleration_max',
+                    'displacement': 'model_displacement_max'}
+
+
+def motion_bounds(cfg: ExecutorConfig) -> Dict[str, Tuple[float, ...]]:
+    """Return the config's absolute motion bounds, by `MotionLimits` field (empty: default)."""
+    return {field: tuple(getattr(cfg, name)) for field, name in BOUND_PARAMETERS.items()}
+
+
+def motion_limits(space, bounds: Mapping[str, Sequence[float]]) -> movement_check.MotionLimits:
+    """
+    Return the absolute bounds for a model of ``space``.
+
+    Its space's defaults (`movement_check.DEFAULT_LIMITS`), each replaced where ``bounds``
+    has values (one for every dimension, or one per dimension).
+    """
+    default = movement_check.default_limits(space)
+    values = {}
+    for field in BOUND_PARAMETERS:
+        given = tuple(bounds.get(field) or ())
+        values[field] = (getattr(default, field) if not given
+                         else given[0] if len(given) == 1 else given)
+    return movement_check.MotionLimits(**values, unit=default.unit)
+
+
+def check_movement(model: Model, bounds: Optional[Mapping[str, Sequence[float]]] = None) -> None:
+    """
+    Raise ValueError if the movement ``model`` makes is implausible (picklable: workers).
+
+    The absolute bounds are those of the model's space (joint: rad, Cartesian: m), raised or
+    lowered where ``bounds`` (`motion_bounds`) has values. Bounds of the model's numbers are
+    checked when it is parsed; the movement it makes here.
+    """
+    plausibility.check_model(model, limits=motion_limits(model.space, bounds or {}))
 
 
 def orientation_note(model: Model, kind: str) -> str:
@@ -112,7 +143,7 @@ class ModelSource:
 
     def check(self, model: Model) -> None:
         """Raise ValueError if ``model`` cannot be played here (kind) or is implausible."""
-        check_movement(model)
+        check_movement(model, motion_bounds(self._config()))
         self.check_kind(model)
 
     def check_kind(self, model: Model) -> None:
@@ -133,7 +164,8 @@ class ModelSource:
         if source is not model.dmp:  # a DMP generated for a task parameter
             plausibility.check_bounds(source)
             plausibility.check_rollout(source, model.training.get(plausibility.PEAKS_KEY),
-                                       space=model.space)
+                                       space=model.space,
+                                       limits=motion_limits(model.space, motion_bounds(cfg)))
         return source
 
     def load_path(self, path: str) -> str:

@@ -39,8 +39,8 @@ from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.s
 from dmp_glde_ros.nodes import params, qos
 from dmp_glde_ros.nodes.executor.diagnostics import ExecutorDiagnostics
 from dmp_glde_ros.nodes.executor.inputs import guarded, StartGate
-from dmp_glde_ros.nodes.executor.model_worker import ModelParser, PARSER_POLL_PERIOD
-from dmp_glde_ros.nodes.executor.models import check_movement, ModelSource
+from dmp_glde_ros.nodes.executor.model_worker import ModelListener, PARSER_POLL_PERIOD
+from dmp_glde_ros.nodes.executor.models import ModelSource, motion_bounds
 from dmp_glde_ros.nodes.executor.movement import Movement
 from dmp_glde_ros.nodes.executor.obstacles import ExecutorObstacles
 from dmp_glde_ros.nodes.executor.outputs import Outputs
@@ -55,7 +55,7 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, String
+from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 __all__ = ['ExecutorNode']
@@ -86,7 +86,6 @@ class ExecutorNode(Node):
         self.tracking = Tracking(period, self._now_ns)
         self.outputs = Outputs(period, self.create_publisher, self.destroy_publisher,
                                self._now_ns)
-        self.parser = ModelParser(check_movement)
         self.movement: Optional[Movement] = None
         self.obstacles = ExecutorObstacles(self)  # couplings: obstacles, joint-limit barrier
         self.state = ExecutorState.IDLE
@@ -102,16 +101,19 @@ class ExecutorNode(Node):
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._timer = self.create_timer(period, self._tick, clock=steady, autostart=False)
         self.create_timer(1.0 / cfg.status_rate_hz, self._idle_status, clock=steady)
-        # Large models come back from the parser's worker here (rclpy 7.1's EventsExecutor
-        # has no guard conditions); a poll is a lock and an empty list.
+        # Models come back from the listener process here (rclpy 7.1's EventsExecutor has
+        # no guard conditions); a poll is a lock and an empty list.
         self.create_timer(PARSER_POLL_PERIOD, self._on_parsed, clock=steady)
         self.create_service(Trigger, '~/execute', self._on_execute)
         self.create_service(Trigger, '~/stop', self._on_stop)
-        if cfg.model_topic:
-            self.create_subscription(String, cfg.model_topic, self._on_model_msg,
-                                     qos.LATCHED, raw=True)
-        # The model topic as resolved in the node's namespace, for the texts.
+        # The model topic as resolved in the node's namespace: the listener process takes it
+        # (never this process: rclpy takes a message with the interpreter held).
         self.models.topic = self.resolve_topic_name(cfg.model_topic) if cfg.model_topic else ''
+        self.listener = (ModelListener(self.models.topic, self.get_name(), self.get_namespace(),
+                                       motion_bounds(cfg)) if cfg.model_topic else None)
+        self._listener_error = ''
+        if self.listener is not None:
+            self.listener.ensure_running()
         self.diagnostics = ExecutorDiagnostics(self, period, self.status,
                                                lambda: self.models.error)
         self.message = self.models.first(cfg) or self.message
@@ -136,19 +138,21 @@ class ExecutorNode(Node):
         return self.get_clock().now().nanoseconds
 
     # ---------------------------------------------------------------- models
-    @guarded('model topic callback')
-    def _on_model_msg(self, raw: bytes) -> None:
-        self._on_parsed([self.parser.take(raw)])  # a large one: None now, later from parser
-
-    @guarded('model parser result')
-    def _on_parsed(self, results=None) -> None:
-        if not self.models.offer_all(self.parser.results() if results is None else results,
-                                     self.state == ExecutorState.EXECUTING):
+    @guarded('model listener result')
+    def _on_parsed(self) -> None:
+        if self.listener is None:
+            return
+        results = self.listener.results()
+        if self.listener.error != self._listener_error:  # it died: said once, then restarted
+            self._listener_error = self.listener.error
+            self.get_logger().error(f'{self._listener_error}; starting a new one')
+        if not self.models.offer_all(results, self.state == ExecutorState.EXECUTING):
             self._counters_changed()
 
     def destroy_node(self) -> None:
-        """Stop the model parser's worker, then destroy the node."""
-        self.parser.close()
+        """Stop the model listener process, then destroy the node."""
+        if self.listener is not None:
+            self.listener.close()
         super().destroy_node()
 
     def _wire(self, model, source: str, kind: str, same_robot: bool) -> None:

@@ -29,6 +29,7 @@ parameter is written once.
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any, Mapping
 
 from dmp_glde_ros.core.execution.limits import Limits
@@ -94,6 +95,16 @@ SCHEMA = (
     ParamSpec('position_max', Kind.DOUBLE_ARRAY, [], 'upper position limits; empty: none'),
     ParamSpec('velocity_max', Kind.DOUBLE_ARRAY, [], 'speed limits (rad/s or m/s, > 0); '
               'empty: none'),
+    # The absolute bounds a model's movement is checked against (its rollout, as played).
+    ParamSpec('model_speed_max', Kind.DOUBLE_ARRAY, [], 'a model whose movement is faster '
+              'than this is refused, rad/s or m/s (> 0, one value or one per dimension); '
+              'empty: pi rad/s per joint, 2 m/s per Cartesian axis', read_only=True),
+    ParamSpec('model_acceleration_max', Kind.DOUBLE_ARRAY, [], 'a model whose movement '
+              'accelerates harder than this is refused, rad/s^2 or m/s^2; empty: 25',
+              read_only=True),
+    ParamSpec('model_displacement_max', Kind.DOUBLE_ARRAY, [], 'a model whose goal or path '
+              'lies farther than this from its start is refused, rad or m; empty: 2 pi rad, '
+              '2 m', read_only=True),
     ParamSpec('limit_action', Kind.STRING, 'clamp', 'a setpoint outside the limits is clamped '
               '(with a warning) or stops the execution with an error',
               choices=('clamp', 'stop')),
@@ -199,6 +210,9 @@ def config_problem(values: Mapping[str, Any], n_dims: int = 0) -> str:
                 'later, replace it (the robot would be asked for the stalled motion in one '
                 'period); use slow_down, or output_mode trajectory (the controller plays the '
                 'plan on its own clock)')
+    for name in ('model_speed_max', 'model_acceleration_max', 'model_displacement_max'):
+        if not all(math.isfinite(v) and v > 0.0 or v == math.inf for v in values[name]):
+            return f'{name} must hold numbers > 0 (inf: no bound), got {list(values[name])[:8]}'
     lists = [values[name] for name in ('position_min', 'position_max', 'velocity_max')]
     n = n_dims or max(1, *(len(v) for v in lists))
     try:
