@@ -112,3 +112,18 @@ def test_the_absolute_motion_bounds_are_the_executors_parameters(graph_factory, 
     for bad in ([-1.0], [0.0], [float('nan')]):
         with pytest.raises(ValueError, match="model_speed_max'? must"):
             graph_factory(model_speed_max=bad)
+
+
+def test_a_time_scale_that_speeds_a_movement_past_the_bounds_is_refused(graph_factory,
+                                                                        tmp_path):
+    """The model passed at its own tau; time_scale 0.05 plays it 20 times faster."""
+    demo = joint_demos()[0]
+    model = Model(fit_dmp('sct', demo), Space.JOINT, tuple(demo.names))
+    path = tmp_path / 'sample.json'
+    path.write_text(model_io.dumps(model))
+    g = graph_factory(model_path=str(path), time_scale=0.05)
+    reply = g.call('execute')
+    assert not reply.success and 'beyond the absolute bound' in reply.message, reply.message
+    assert not g.setpoints
+    g.node.set_parameters([rclpy.parameter.Parameter('time_scale', value=1.0)])
+    assert g.call('execute').success

@@ -44,7 +44,6 @@ megabytes would otherwise be rebuilt in the node's process, holding the interpre
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import functools
 import json
@@ -61,8 +60,8 @@ from typing import BinaryIO, Callable, List, Mapping, Optional, Sequence, Tuple
 from dmp_glde_ros.core.model import model as model_io
 from dmp_glde_ros.core.model.model import Model
 
-__all__ = ['ModelListener', 'PARSER_POLL_PERIOD', 'RESTART_PERIOD', 'TRAINING_ENTRY_CHARS',
-           'parse_model_message']
+__all__ = ['enclave_of', 'ModelListener', 'PARSER_POLL_PERIOD', 'RESTART_PERIOD',
+           'TRAINING_ENTRY_CHARS', 'parse_model_message']
 
 PARSER_POLL_PERIOD = 0.05
 RESTART_PERIOD = 5.0  # s: the least time between two starts of the listener
@@ -140,6 +139,20 @@ def _receive(pipe: BinaryIO) -> bytes:
     return data
 
 
+def enclave_of(argv: Sequence[str]) -> str:
+    """Return the SROS2 enclave that ``argv``'s ``--ros-args`` name (``--enclave``/``-e``)."""
+    args = list(argv)
+    if '--ros-args' not in args:
+        return ''
+    ros = args[args.index('--ros-args') + 1:]
+    for i, arg in enumerate(ros[:-1]):
+        if arg == '--':
+            break
+        if arg in ('--enclave', '-e'):
+            return ros[i + 1]
+    return ''
+
+
 class ModelListener:
     """
     The model topic's messages, parsed and checked in the listener process, in order.
@@ -151,16 +164,19 @@ class ModelListener:
     node_name, namespace
         The executor's; the listener is ``_<node_name>_model_listener`` in ``namespace``.
     bounds
-        The executor's absolute motion bounds (``models.check_movement``'s ``bounds``).
+        The executor's absolute motion bounds (``model_checks.check_movement``'s ``bounds``).
+    enclave
+        The executor's SROS2 enclave (``--ros-args --enclave``), if it was given one: the
+        listener runs in it ('' : none given; the environment's security settings apply).
 
     """
 
     def __init__(self, topic: str, node_name: str, namespace: str,
-                 bounds: Mapping[str, Sequence[float]]) -> None:
+                 bounds: Mapping[str, Sequence[float]], enclave: str = '') -> None:
         self._cmd = [sys.executable, '-c', f'from {__name__} import main; main()',
-                     '--topic', topic, '--node-name', f'_{node_name}_model_listener',
-                     '--namespace', namespace or '/',
-                     '--bounds', json.dumps({k: list(v) for k, v in bounds.items()})]
+                     json.dumps({'topic': topic, 'node_name': f'_{node_name}_model_listener',
+                                 'namespace': namespace or '/', 'enclave': enclave,
+                                 'bounds': {k: list(v) for k, v in bounds.items()}})]
         self._lock = threading.Lock()
         self._results: List[Result] = []
         self._closed = False
@@ -233,13 +249,13 @@ def _lifeline() -> None:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> None:
-    """Entry point of the listener process (stdout: answers; stdin: the lifeline)."""
-    parser = argparse.ArgumentParser(description='the executor model listener')
-    parser.add_argument('--topic', required=True)
-    parser.add_argument('--node-name', required=True)
-    parser.add_argument('--namespace', default='/')
-    parser.add_argument('--bounds', default='{}')
-    args = parser.parse_args(argv)
+    """
+    Entry point of the listener process (stdout: answers; stdin: the lifeline).
+
+    ``argv[1]`` (default: ``sys.argv``) is one JSON object: ``topic``, ``node_name``,
+    ``namespace``, ``enclave`` and ``bounds``, as `ModelListener` writes it.
+    """
+    args = json.loads(list(sys.argv if argv is None else argv)[1])
     # A Ctrl-C in the terminal reaches the whole process group: the node ends us.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:  # background work: the node's control loop, on the same cores, goes first
@@ -252,13 +268,13 @@ def main(argv: Optional[Sequence[str]] = None) -> None:
     threading.Thread(target=_lifeline, daemon=True).start()
 
     from dmp_glde_ros.nodes import qos
-    from dmp_glde_ros.nodes.executor.models import check_movement
+    from dmp_glde_ros.nodes.executor.model_checks import check_movement
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.signals import SignalHandlerOptions
     from std_msgs.msg import String
 
-    check = functools.partial(check_movement, bounds=json.loads(args.bounds))
+    check = functools.partial(check_movement, bounds=args['bounds'])
     lock = threading.Lock()
 
     def on_message(raw: bytes) -> None:
@@ -266,10 +282,11 @@ def main(argv: Optional[Sequence[str]] = None) -> None:
         with lock:
             _send(answers, pickle.dumps(result))
 
-    rclpy.init(args=[sys.argv[0]], signal_handler_options=SignalHandlerOptions.NO)
-    node = rclpy.create_node(args.node_name, namespace=args.namespace,
+    ros_args = ['--ros-args', '--enclave', args['enclave']] if args['enclave'] else []
+    rclpy.init(args=[sys.argv[0], *ros_args], signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node(args['node_name'], namespace=args['namespace'],
                              start_parameter_services=False)
-    node.create_subscription(String, args.topic, on_message, qos.LATCHED, raw=True)
+    node.create_subscription(String, args['topic'], on_message, qos.LATCHED, raw=True)
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException, BrokenPipeError):

@@ -31,17 +31,19 @@ it the config, its logger and the callable that wires a model in (topics of its 
 from __future__ import annotations
 
 import os
-from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple
+import sys
+from typing import Callable, Optional, Tuple
 
 from dmp_glde_ros.core import parametric
-from dmp_glde_ros.core.model import movement_check, plausibility
+from dmp_glde_ros.core.model import plausibility
 from dmp_glde_ros.core.model.model import Model, Space
 from dmp_glde_ros.io import model_files
+from dmp_glde_ros.nodes.executor.model_checks import check_movement, motion_bounds, motion_limits
+from dmp_glde_ros.nodes.executor.model_worker import enclave_of, ModelListener
 from dmp_glde_ros.nodes.executor.params import ExecutorConfig
 from dmp_glde_ros.nodes.executor.texts import brief
 
-__all__ = ['BOUND_PARAMETERS', 'ModelSource', 'NOT_A_MODEL', 'check_movement', 'motion_bounds',
-           'motion_limits']
+__all__ = ['ModelSource', 'NOT_A_MODEL']
 
 #: What a model_path refusal says of a file that is not a model file of this package.
 NOT_A_MODEL = 'cannot read model (not a readable model file of this package)'
@@ -51,43 +53,6 @@ def _file_signature(path: str) -> Tuple[int, int, int]:
     """(inode, size, mtime ns) of ``path``: a model rewritten in place changes it."""
     st = os.stat(path)
     return st.st_ino, st.st_size, st.st_mtime_ns
-
-
-#: The executor parameters that set the absolute motion bounds, by `MotionLimits` field.
-BOUND_PARAMETERS = {'speed': 'model_speed_max', 'acceleration': 'model_acceleration_max',
-                    'displacement': 'model_displacement_max'}
-
-
-def motion_bounds(cfg: ExecutorConfig) -> Dict[str, Tuple[float, ...]]:
-    """Return the config's absolute motion bounds, by `MotionLimits` field (empty: default)."""
-    return {field: tuple(getattr(cfg, name)) for field, name in BOUND_PARAMETERS.items()}
-
-
-def motion_limits(space, bounds: Mapping[str, Sequence[float]]) -> movement_check.MotionLimits:
-    """
-    Return the absolute bounds for a model of ``space``.
-
-    Its space's defaults (`movement_check.DEFAULT_LIMITS`), each replaced where ``bounds``
-    has values (one for every dimension, or one per dimension).
-    """
-    default = movement_check.default_limits(space)
-    values = {}
-    for field in BOUND_PARAMETERS:
-        given = tuple(bounds.get(field) or ())
-        values[field] = (getattr(default, field) if not given
-                         else given[0] if len(given) == 1 else given)
-    return movement_check.MotionLimits(**values, unit=default.unit)
-
-
-def check_movement(model: Model, bounds: Optional[Mapping[str, Sequence[float]]] = None) -> None:
-    """
-    Raise ValueError if the movement ``model`` makes is implausible (picklable: workers).
-
-    The absolute bounds are those of the model's space (joint: rad, Cartesian: m), raised or
-    lowered where ``bounds`` (`motion_bounds`) has values. Bounds of the model's numbers are
-    checked when it is parsed; the movement it makes here.
-    """
-    plausibility.check_model(model, limits=motion_limits(model.space, bounds or {}))
 
 
 def orientation_note(model: Model, kind: str) -> str:
@@ -128,6 +93,35 @@ class ModelSource:
         self.path_error = ''  # why model_path cannot be used ('' if it can)
         self.error = ''  # why the last model offered was refused ('' if it was not)
         self._file: Tuple[str, Optional[tuple]] = ('', None)  # path, signature loaded
+        self.listener: Optional[ModelListener] = None  # the model topic's, if there is one
+        self._listener_error = ''
+
+    def listen(self, topic: str, node_name: str, namespace: str) -> None:
+        """
+        Take models from ``topic`` (resolved) through a `ModelListener` process from now on.
+
+        Never in the node's process: rclpy takes a message with the interpreter held (a 15 MB
+        model stalled the tick 37-49 ms even on a thread of its own); see ``model_worker``.
+        """
+        self.topic = topic
+        self.listener = ModelListener(topic, node_name, namespace, motion_bounds(self._config()),
+                                      enclave_of(sys.argv))
+        self.listener.ensure_running()
+
+    def take_listened(self, executing: bool) -> bool:
+        """`offer_all` what the listener parsed since; False if one was refused."""
+        if self.listener is None:
+            return True
+        results = self.listener.results()
+        if self.listener.error != self._listener_error:  # it died: said once, then restarted
+            self._listener_error = self.listener.error
+            self._log.error(f'{self._listener_error}; starting a new one')
+        return self.offer_all(results, executing)
+
+    def close(self) -> None:
+        """Stop the listener process (at node shutdown)."""
+        if self.listener is not None:
+            self.listener.close()
 
     def output_kind(self, model: Model) -> str:
         """Return the output kind ``model`` is played with ('pose' or 'joint_trajectory')."""
@@ -159,13 +153,22 @@ class ModelSource:
                                 ' (output_kind pose plays it as x, y, z)'))
 
     def dmp_for(self, model: Model, task_parameter, cfg: ExecutorConfig):
-        """Return the DMP to play (a parametric model's for ``task_parameter``), checked."""
+        """
+        Return the DMP to play (a parametric model's for ``task_parameter``), checked.
+
+        A generated DMP gets every movement check; and whenever ``time_scale`` speeds the
+        movement up (< 1), the absolute bounds are checked again as it will be played (the
+        model in hand passed them at its own tau).
+        """
         source = parametric.dmp_for_model(model, task_parameter, cfg.allow_extrapolation)
-        if source is not model.dmp:  # a DMP generated for a task parameter
+        generated = source is not model.dmp
+        if generated:
             plausibility.check_bounds(source)
+        if generated or cfg.time_scale < 1.0:
             plausibility.check_rollout(source, model.training.get(plausibility.PEAKS_KEY),
                                        space=model.space,
-                                       limits=motion_limits(model.space, motion_bounds(cfg)))
+                                       limits=motion_limits(model.space, motion_bounds(cfg)),
+                                       time_scale=cfg.time_scale)
         return source
 
     def load_path(self, path: str) -> str:

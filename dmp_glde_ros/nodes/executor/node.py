@@ -39,8 +39,8 @@ from builtin_interfaces.msg import Duration, Time  # noqa: F401  (msg_adapters.s
 from dmp_glde_ros.nodes import params, qos
 from dmp_glde_ros.nodes.executor.diagnostics import ExecutorDiagnostics
 from dmp_glde_ros.nodes.executor.inputs import guarded, StartGate
-from dmp_glde_ros.nodes.executor.model_worker import ModelListener, PARSER_POLL_PERIOD
-from dmp_glde_ros.nodes.executor.models import ModelSource, motion_bounds
+from dmp_glde_ros.nodes.executor.model_worker import PARSER_POLL_PERIOD
+from dmp_glde_ros.nodes.executor.models import ModelSource
 from dmp_glde_ros.nodes.executor.movement import Movement
 from dmp_glde_ros.nodes.executor.obstacles import ExecutorObstacles
 from dmp_glde_ros.nodes.executor.outputs import Outputs
@@ -72,9 +72,8 @@ class ExecutorNode(Node):
         super().__init__(node_name, **kwargs)
         params.declare(self, SCHEMA)
         self.config = cfg = ExecutorConfig.from_values(params.read(self, SCHEMA))
-        problem = config_problem(vars(cfg))
-        if problem:
-            raise ValueError(problem)
+        if config_problem(vars(cfg)):
+            raise ValueError(config_problem(vars(cfg)))
         params.install_validation(self, SCHEMA)
         ParameterGuard(lambda: self.state == ExecutorState.EXECUTING,
                        lambda: 0 if self.model is None else self.model.dmp.n_dims).install(self)
@@ -106,14 +105,9 @@ class ExecutorNode(Node):
         self.create_timer(PARSER_POLL_PERIOD, self._on_parsed, clock=steady)
         self.create_service(Trigger, '~/execute', self._on_execute)
         self.create_service(Trigger, '~/stop', self._on_stop)
-        # The model topic as resolved in the node's namespace: the listener process takes it
-        # (never this process: rclpy takes a message with the interpreter held).
-        self.models.topic = self.resolve_topic_name(cfg.model_topic) if cfg.model_topic else ''
-        self.listener = (ModelListener(self.models.topic, self.get_name(), self.get_namespace(),
-                                       motion_bounds(cfg)) if cfg.model_topic else None)
-        self._listener_error = ''
-        if self.listener is not None:
-            self.listener.ensure_running()
+        if cfg.model_topic:  # taken by a listener process, never by this one (models.py)
+            self.models.listen(self.resolve_topic_name(cfg.model_topic), self.get_name(),
+                               self.get_namespace())
         self.diagnostics = ExecutorDiagnostics(self, period, self.status,
                                                lambda: self.models.error)
         self.message = self.models.first(cfg) or self.message
@@ -140,28 +134,20 @@ class ExecutorNode(Node):
     # ---------------------------------------------------------------- models
     @guarded('model listener result')
     def _on_parsed(self) -> None:
-        if self.listener is None:
-            return
-        results = self.listener.results()
-        if self.listener.error != self._listener_error:  # it died: said once, then restarted
-            self._listener_error = self.listener.error
-            self.get_logger().error(f'{self._listener_error}; starting a new one')
-        if not self.models.offer_all(results, self.state == ExecutorState.EXECUTING):
+        if not self.models.take_listened(self.state == ExecutorState.EXECUTING):
             self._counters_changed()
 
     def destroy_node(self) -> None:
         """Stop the model listener process, then destroy the node."""
-        if self.listener is not None:
-            self.listener.close()
+        self.models.close()
         super().destroy_node()
 
     def _wire(self, model, source: str, kind: str, same_robot: bool) -> None:
         """Play ``model`` with output ``kind``: (re)create the topics that kind needs."""
-        cfg = self.config
+        cfg, pose = self.config, kind == 'pose'
         if kind != self.outputs.kind:
             for handle in self._model_topics:
                 self.destroy_subscription(handle)
-            pose = kind == 'pose'
             StateType = PoseStamped if pose else JointState
             state_topic = cfg.state_topic or (POSE_STATE_TOPIC if pose else JOINT_STATE_TOPIC)
             self._model_topics = (
@@ -335,10 +321,10 @@ class ExecutorNode(Node):
 
     def _send_plan(self, plan, step_index: int) -> None:
         """Publish ``plan`` stamped with the ROS time step ``step_index`` was due at."""
-        movement = self.movement
-        stamp_ns = movement.stamp_ns(step_index, self._now_ns(), time.monotonic_ns())
-        self.outputs.plan(plan, movement.limits, movement.stepper.time, stamp_ns)
-        self.tracking.planned(movement.stepper, plan, stamp_ns)
+        mv = self.movement
+        stamp_ns = mv.stamp_ns(step_index, self._now_ns(), time.monotonic_ns())
+        self.outputs.plan(plan, mv.limits, mv.stepper.time, stamp_ns)
+        self.tracking.planned(mv.stepper, plan, stamp_ns)
 
     def _hold(self) -> None:
         """Command the current setpoint at rest (after ~/stop, a limit stop or a fault)."""
@@ -399,8 +385,7 @@ class ExecutorNode(Node):
             'state': self.state.value, 'message': brief(self.message),
             'model': self.models.source, 'output_kind': self.outputs.kind,
             'rate_hz': 1.0 / self.tracking.period, 'fault': brief(self.fault_reason),
-            'faults': self.faults,
-            'model_path_error': self.models.path_error,
+            'faults': self.faults, 'model_path_error': self.models.path_error,
             'clamped_ticks': 0 if movement is None else movement.clamped_ticks,
             'last_movement': self.last_movement}
         out.update(self.gate.status())
