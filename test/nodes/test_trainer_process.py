@@ -285,6 +285,8 @@ def test_sigint_and_sigterm_stop_the_trainer_cleanly_at_any_moment(client, tmp_p
         what = f'run {i}: {signal.Signals(sig).name} while {moment}'
         assert code == 0, f'{what}: exit code {code}\n{trainer.output}'
         assert 'Traceback' not in trainer.output, f'{what}\n{trainer.output}'
+        if moment == 'idle':  # nothing ran: nothing to warn about (it said a training ran)
+            assert 'a training still runs' not in trainer.output, f'{what}\n{trainer.output}'
         if moment == 'recording':  # closed into its bag at shutdown, nothing left behind
             bags = [p for p in folder.iterdir() if p.name.startswith('demo_')]
             assert len(bags) == 1, (what, list(folder.iterdir()))

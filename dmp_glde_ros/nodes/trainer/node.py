@@ -378,11 +378,11 @@ class TrainerNode(Node):
         self._stopping.set()
         if self._train_lock.acquire(timeout=SHUTDOWN_WAIT_S):
             self._train_lock.release()
-        if self._report_thread is not None:  # let a report being drawn finish its file
-            self._report_thread.join(timeout=SHUTDOWN_WAIT_S)
         else:
             self.get_logger().warning(f'a training still runs after {SHUTDOWN_WAIT_S} s of '
                                       'shutdown; destroying the node anyway')
+        if self._report_thread is not None:  # let a report being drawn finish its file
+            self._report_thread.join(timeout=SHUTDOWN_WAIT_S)
         self.recorder.close_at_shutdown()
         super().destroy_node()
 
