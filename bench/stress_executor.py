@@ -60,6 +60,7 @@ import time
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 BIN = Path(sys.executable).parent
+EXECUTOR = [str(BIN / 'executor')]  # what is stressed (--executor)
 OUTPUT = '/joint_trajectory_controller/joint_trajectory'
 
 
@@ -107,7 +108,7 @@ def stress_one_rate(rate_hz: float, duration: float, n_hogs: int, model: Path,
     floor = 1e-9 + 1e-6 * np.abs(np.concatenate(paths)).max()
 
     proc = subprocess.Popen(
-        [str(BIN / 'executor'), '--ros-args', '-p', f'model_path:={model}',
+        [EXECUTOR[0], '--ros-args', '-p', f'model_path:={model}',
          '-p', f'rate_hz:={rate_hz}'],
         stdout=subprocess.DEVNULL, stderr=open(work / f'executor_{rate_hz:g}.log', 'w'))
     ctx = Context()
@@ -242,7 +243,11 @@ def main(argv=None) -> int:
     parser.add_argument('--quick', action='store_true',
                         help='2 s at 500 and 1000 Hz without hogs; prints the lines, writes '
                         'no JSON or log')
+    parser.add_argument('--executor', default=EXECUTOR[0],
+                        help='the executor executable to stress (default: the installed one; '
+                        'e.g. one of another version, for a before/after run)')
     args = parser.parse_args(argv)
+    EXECUTOR[0] = args.executor
     if args.quick:
         args.duration, args.rates, args.hogs = 2.0, '500,1000', 0
     from dmp_glde_ros.loopback import confine_to_loopback

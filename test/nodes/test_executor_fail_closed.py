@@ -52,7 +52,7 @@ _PUBLISH = """
 import signal, sys, time, rclpy
 from dmp_glde_ros.nodes.qos import LATCHED
 from std_msgs.msg import String
-signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGUSR1])
+signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGUSR1, signal.SIGTERM])
 rclpy.init()
 node = rclpy.create_node('big_model_publisher')
 pub = node.create_publisher(String, '/big/model', LATCHED)
@@ -60,7 +60,9 @@ msg = String(data=open(sys.argv[1]).read())
 while pub.get_subscription_count() < 1:
     time.sleep(0.01)
 print('ready', flush=True)
-signal.sigwait([signal.SIGUSR1])
+if signal.sigwait([signal.SIGUSR1, signal.SIGTERM]) == signal.SIGTERM:
+    sys.exit(0)
+signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGTERM])
 pub.publish(msg)
 print('published', flush=True)
 try:
@@ -211,8 +213,9 @@ def test_a_15_mb_model_is_parsed_off_the_control_path(tmp_path, demo):
     ms. Now that process never takes it: its listener process does, and hands back the checked
     model, which waits for the end of the movement and is then installed without its padded
     training record. The installed executor, as it runs on a robot: the tick's largest gap (as
-    the tick schedule reports it in ~/status) stays under 20 ms where the same movement without
-    the model allows judging it, and neither process's peak memory reaches 200 MB.
+    the tick schedule reports it in ~/status) stays under 20 ms (no tick missed at 100 Hz)
+    where the same movement without the model allows judging it, and neither process's peak
+    memory reaches 200 MB.
     """
     from dmp_glde_ros.nodes.qos import LATCHED
     from harness.ros import Graph
@@ -254,9 +257,11 @@ def test_a_15_mb_model_is_parsed_off_the_control_path(tmp_path, demo):
         peaks = {'executor': _peak_rss_mb(executor.proc.pid),
                  'listener': _peak_rss_mb(listener[0])}
     finally:
-        publisher.stop(signal.SIGTERM)
-        graph.close()
-        code = executor.stop(signal.SIGTERM)
+        try:
+            publisher.stop(signal.SIGTERM)
+        finally:
+            graph.close()
+            code = executor.stop(signal.SIGTERM)
     assert code == 0, executor.output
     assert status['state'] == 'finished', status
     gap = status['largest_gap_ms']
@@ -264,11 +269,15 @@ def test_a_15_mb_model_is_parsed_off_the_control_path(tmp_path, demo):
           f'without it: {ambient:.2f} ms); peak memory executor {peaks["executor"]:.0f} MB, '
           f'listener {peaks["listener"]:.0f} MB')
     assert max(peaks.values()) < 200.0, peaks
-    if ambient < 10.0:
-        assert gap < 20.0
+    # At 100 Hz a gap is 10 ms: under 20 ms, no tick was missed. Where the machine itself
+    # stalls the movement without the model past 15 ms, the model may add no more than
+    # a period to what the machine gives.
+    if ambient < 15.0:
+        assert gap < 20.0, (gap, ambient)
     else:
+        assert gap < ambient + 10.0, (gap, ambient)
         warnings.warn(f'the machine itself stalls the tick {ambient:.1f} ms: the 20 ms gap '
-                      'bound cannot be judged here')
+                      'bound could only be judged against it')
     assert 'refused' not in executor.output and 'ignoring model' not in executor.output
 
 

@@ -68,6 +68,11 @@ RESTART_PERIOD = 5.0  # s: the least time between two starts of the listener
 TRAINING_ENTRY_CHARS = 64 * 1024
 WORKER_NICENESS = 10  # the listener's nice increment: the control loop preempts a parse
 
+# glibc's malloc raises its mmap threshold after a large block is freed (up to 32 MiB), so the
+# next message's 16 MiB buffers would come from a heap that does not shrink: keeping them
+# mmapped gives each one back as it is freed, and the listener's peak memory stays one
+# message deep.
+LISTENER_MALLOC = {'MALLOC_MMAP_THRESHOLD_': '131072'}
 Result = Tuple[Optional[Model], str]  # the checked model, or None and why it was refused
 _LENGTH = struct.Struct('<Q')
 
@@ -198,7 +203,8 @@ class ModelListener:
             self._started_at = time.monotonic()
             try:
                 worker = subprocess.Popen(self._cmd, stdin=subprocess.PIPE,
-                                          stdout=subprocess.PIPE)
+                                          stdout=subprocess.PIPE,
+                                          env=dict(os.environ, **LISTENER_MALLOC))
             except OSError as exc:
                 self.error = f'cannot start the model listener: {exc}'
                 return
