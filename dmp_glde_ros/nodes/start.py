@@ -93,7 +93,7 @@ def stop_signal_state(pid: int) -> str:
 
     ``'default'`` (it would die: the kernel is still executing the launcher, or the process is
     no node of ours), ``'blocked'`` (the launcher holds it: Python is starting), ``'caught'``
-    (a handler is in: the node's, or the launcher shell's) or ``'gone'``. From ``'blocked'``
+    (the node's handler is in) or ``'gone'``. From ``'blocked'``
     on, a stop signal ends a node with exit 0.
     """
     bit = 1 << (signal.SIGTERM - 1)

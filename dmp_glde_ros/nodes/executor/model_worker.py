@@ -23,6 +23,7 @@
 The model topic, taken and parsed in a process of its own: `ModelListener`.
 
 `ModelListener` is a part of `ExecutorNode`.
+
 A model message can be as large as ``MAX_MODEL_CHARS`` (16 MiB), and no part of taking one
 may hold the control loop. rclpy takes a message with the interpreter held: a bare rclpy node
 taking a 15 MB ``std_msgs/String`` (raw, its callback empty) missed its 500 Hz timer by 37-49
@@ -36,7 +37,7 @@ pipe (pipe I/O releases the interpreter); the node's executor thread takes the a
 `ModelListener.results`, polled every `PARSER_POLL_PERIOD`. The listener keeps one message
 (the topic's history depth), so a flood costs neither memory nor time. Its stdin is its
 lifeline: when the node's process ends, so does the listener. If it dies, the node starts a
-new one (at most once per `RESTART_PERIOD`) and says so in ``~/status``.
+new one (at most once per `RESTART_PERIOD`) and logs it.
 
 The model handed back keeps of its training record only entries up to
 `TRAINING_ENTRY_CHARS` each (its checks read the demonstration peaks): a record padded to
