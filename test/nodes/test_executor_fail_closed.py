@@ -49,11 +49,12 @@ from sensor_msgs.msg import JointState
 
 
 _PUBLISH = """
-import signal, sys, time, rclpy
+import os, signal, sys, time, rclpy
 from dmp_glde_ros.nodes.qos import LATCHED
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGUSR1, signal.SIGTERM])
-rclpy.init()
+rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = rclpy.create_node('big_model_publisher')
 pub = node.create_publisher(String, '/big/model', LATCHED)
 msg = String(data=open(sys.argv[1]).read())
@@ -61,14 +62,15 @@ while pub.get_subscription_count() < 1:
     time.sleep(0.01)
 print('ready', flush=True)
 if signal.sigwait([signal.SIGUSR1, signal.SIGTERM]) == signal.SIGTERM:
-    sys.exit(0)
-signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGTERM])
+    os._exit(0)
 pub.publish(msg)
 print('published', flush=True)
-try:
-    rclpy.spin(node)
-except BaseException:
-    pass
+# The middleware's own threads keep serving the latched message; nothing here needs a spin.
+# SIGTERM ends the helper at once, with no rclpy shutdown: a helper that spun and shut down
+# rclpy on SIGTERM once outlived the harness's 15 s wait on a CI machine, failing this test
+# for a reason outside the executor.
+signal.sigwait([signal.SIGTERM])
+os._exit(0)
 """
 
 

@@ -265,10 +265,6 @@ def main(argv: Optional[Sequence[str]] = None) -> None:
     args = json.loads(list(sys.argv if argv is None else argv)[1])
     # A Ctrl-C in the terminal reaches the whole process group: the node ends us.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:  # background work: the node's control loop, on the same cores, goes first
-        os.nice(WORKER_NICENESS)
-    except OSError:
-        pass
     # The answers get the pipe; anything else printed goes to stderr, never into the pipe.
     answers = os.fdopen(os.dup(1), 'wb')
     os.dup2(2, 1)
@@ -294,6 +290,10 @@ def main(argv: Optional[Sequence[str]] = None) -> None:
     node = rclpy.create_node(args['node_name'], namespace=args['namespace'],
                              start_parameter_services=False)
     node.create_subscription(String, args['topic'], on_message, qos.LATCHED, raw=True)
+    try:  # background work from here: the node's control loop, on the same cores, goes first
+        os.nice(WORKER_NICENESS)
+    except OSError:
+        pass
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException, BrokenPipeError):
