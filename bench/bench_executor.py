@@ -162,7 +162,7 @@ from rclpy.clock import Clock, ClockType
 from dmp_glde_ros.nodes.executor import make_executor
 rate, kind, duration = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
 rclpy.init()
-node = rclpy.create_node('empty_timer')
+node = rclpy.create_node('empty_timer', start_parameter_services=False)
 period = int(round(1e9 / rate))
 ticks = []
 done = rclpy.task.Future()
@@ -240,10 +240,23 @@ class _Client:
                                + (f': {self.proc.stderr.read()[-500:]}'
                                   if self.proc is not None and self.proc.poll() is not None
                                   else ''))
-        fut = cli.call_async(Trigger.Request())
-        while not fut.done():
-            time.sleep(0.005)
+        # Bounded: a reply lost between two fresh participants is asked for once more (and
+        # said); an executor that answers neither is an error, never a hang.
+        for attempt in range(2):
+            fut = cli.call_async(Trigger.Request())
+            deadline = time.monotonic() + 10.0
+            while not fut.done() and time.monotonic() < deadline:
+                time.sleep(0.005)
+            if fut.done():
+                break
+            print(f'  (no reply from /executor/{name} in 10 s, attempt {attempt + 1})',
+                  flush=True)
         self.node.destroy_client(cli)
+        if not fut.done():
+            raise RuntimeError(f'/executor/{name} did not reply'
+                               + (f': {self.proc.stderr.read()[-500:]}'
+                                  if self.proc is not None and self.proc.poll() is not None
+                                  else ''))
         return fut.result().message
 
     def wait_state(self, states, timeout: float) -> dict:
@@ -266,10 +279,14 @@ def rate_timing(model_path: str, rates, kinds, duration: float, tau: float) -> l
     rows = []
     for kind in kinds:
         for rate in rates:
-            empty = subprocess.run([sys.executable, '-c', _EMPTY_TIMER, str(rate), kind,
-                                    str(duration)], capture_output=True, text=True, timeout=60)
-            floor = json.loads(empty.stdout) if empty.returncode == 0 else {
-                'error': empty.stderr[-300:]}
+            try:
+                empty = subprocess.run([sys.executable, '-c', _EMPTY_TIMER, str(rate), kind,
+                                        str(duration)], capture_output=True, text=True,
+                                       timeout=duration + 20.0)
+                floor = json.loads(empty.stdout) if empty.returncode == 0 else {
+                    'error': empty.stderr[-300:]}
+            except subprocess.TimeoutExpired:
+                floor = {'error': f'the empty timer did not end in {duration + 20.0:g} s'}
             proc = _start_executor(model_path, rate, kind, time_scale=duration / tau,
                                    max_duration_ratio=1.0)
             client = _Client(proc)
