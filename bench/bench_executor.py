@@ -411,7 +411,8 @@ def goal_switch_jumps() -> list:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--quick', action='store_true', help='fewer calls, shorter runs')
+    parser.add_argument('--quick', action='store_true',
+                        help='fewer calls, shorter runs, 100 and 1000 Hz only')
     parser.add_argument('--calls', type=int, default=20000)
     args = parser.parse_args()
     confine_to_loopback([sys.executable, *sys.argv])
@@ -441,7 +442,8 @@ def main() -> int:
         model = Model(fit_dmp('sct', demo), Space.JOINT, tuple(demo.names))
         model_files.save(model, tmp / 'model.json')
         print('2. rate and tick timing of the executor node vs an empty timer', flush=True)
-        out['rate_timing'] = rate_timing(str(tmp / 'model.json'), (100.0, 500.0, 1000.0),
+        rates = (100.0, 1000.0) if args.quick else (100.0, 500.0, 1000.0)
+        out['rate_timing'] = rate_timing(str(tmp / 'model.json'), rates,
                                          ('single_threaded', 'events'), duration,
                                          model.dmp.tau)
         print('3. goal message -> first setpoint computed with it', flush=True)

@@ -270,7 +270,8 @@ def scenario_cartesian(work: Path, model: str) -> dict:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--quick', action='store_true', help='physics windows of 2 s')
+    parser.add_argument('--quick', action='store_true',
+                        help='physics windows of 2 s, one Cartesian scenario')
     parser.add_argument('--hogs', type=int, default=0, help='busy processes beside it')
     parser.add_argument('--only', default='controllers,physics,joint,contact,cartesian')
     parser.add_argument('--phase-stop-gain', type=float, default=2e4)
@@ -301,9 +302,10 @@ def main(argv=None) -> int:
             if 'cartesian' in only:
                 cart = fit(str(REPO / 'bags' / 'cartesian_demos'), work / 'cart.json',
                            '--topic', '/demo_pose', '--segment', '0')
-                twist = fit(str(REPO / 'bags' / 'twisting_demo'), work / 'twist.json')
                 results['cartesian_sample'] = scenario_cartesian(work, cart)
-                results['cartesian_twisting'] = scenario_cartesian(work, twist)
+                if not args.quick:  # the bench test's run: one Cartesian scenario is enough
+                    twist = fit(str(REPO / 'bags' / 'twisting_demo'), work / 'twist.json')
+                    results['cartesian_twisting'] = scenario_cartesian(work, twist)
             for name in ('sim_robot.log', 'executor.log'):
                 log = work / name
                 if log.exists():

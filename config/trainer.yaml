@@ -15,6 +15,7 @@ trainer:
     time_base: header
     non_finite: drop
     rest_speed: 0.0
+    rest_speed_floor: 0.01             # below it a recording is no demonstration (0: no floor)
     min_rest: 0.3
     min_duration: 0.2
     trim: true

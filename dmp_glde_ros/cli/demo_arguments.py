@@ -102,6 +102,10 @@ def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument('--rest-speed', type=float, default=_DEFAULTS.rest_speed,
                    help='speed below which the demonstrator is at rest, rad/s or m/s '
                    '(default: 5%% of the peak speed, at least 3 times the noise at rest)')
+    g.add_argument('--rest-speed-floor', type=float, default=_DEFAULTS.rest_speed_floor,
+                   help='the automatic rest threshold is never below this, rad/s or m/s: a '
+                   'recording that never moves faster holds no demonstration (default: '
+                   '%(default)s; 0: no floor)')
     g.add_argument('--min-rest', type=float, default=_DEFAULTS.min_rest,
                    help='shortest rest that separates two demonstrations, s (default: '
                    '%(default)s)')
@@ -129,6 +133,6 @@ def demo_options(args: argparse.Namespace) -> DemoOptions:
                        parent_frame=args.parent_frame, child_frame=args.child_frame,
                        time_base=args.time_base, dt=args.dt, cutoff_hz=args.cutoff_hz,
                        max_gap=args.max_gap, non_finite=args.non_finite,
-                       rest_speed=args.rest_speed,
+                       rest_speed=args.rest_speed, rest_speed_floor=args.rest_speed_floor,
                        min_rest=args.min_rest, min_duration=args.min_duration,
                        windows=args.windows, trim=args.trim, segments=segments)

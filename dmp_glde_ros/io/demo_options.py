@@ -30,6 +30,7 @@ turn them into the core's options.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+import math
 from typing import Any, Mapping, Optional, Tuple
 
 from dmp_glde_ros.core.demonstrations.options import AUTO, CleaningOptions
@@ -80,6 +81,9 @@ class DemoOptions:
     non_finite : ``'drop'`` NaN/inf samples or ``'reject'`` the bag.
     rest_speed : speed below which the demonstrator is at rest, rad/s or m/s; 0: a fraction of
         the peak speed.
+    rest_speed_floor : the automatic rest threshold (``rest_speed`` 0) is never below this
+        absolute speed, rad/s or m/s: a recording that never moves faster holds no
+        demonstration, however small its own peak (a robot standing still). 0 turns it off.
     min_rest : shortest rest that separates two demonstrations, s.
     min_duration : movements shorter than this are ignored, s.
     windows : explicit (start, end) windows, s from the first sample, instead of rest detection.
@@ -106,6 +110,7 @@ class DemoOptions:
     max_gap: float = 0.0
     non_finite: str = _CLEANING.non_finite
     rest_speed: float = 0.0
+    rest_speed_floor: float = _SEGMENTATION.rest_speed_floor
     min_rest: float = _SEGMENTATION.min_rest
     min_duration: float = _SEGMENTATION.min_duration
     windows: Tuple[Tuple[float, float], ...] = _SEGMENTATION.windows
@@ -134,6 +139,9 @@ class DemoOptions:
             value = getattr(self, name)
             if not (float(value) >= 0.0):
                 raise ValueError(f'{name} must be >= 0 (0: the default), got {value!r}')
+        if not (float(self.rest_speed_floor) >= 0.0 and math.isfinite(self.rest_speed_floor)):
+            raise ValueError(f'rest_speed_floor must be a finite number >= 0 (0: no floor), '
+                             f'got {self.rest_speed_floor!r}')
         if any(i < 0 for i in self.segments):
             raise ValueError(f'segments must be indices >= 0, got {list(self.segments)}')
         if (self.parent_frame == '') != (self.child_frame == ''):
@@ -169,4 +177,4 @@ class DemoOptions:
         """Return the core's segmentation options."""
         return SegmentationOptions(rest_speed=self.rest_speed or None, min_rest=self.min_rest,
                                    min_duration=self.min_duration, windows=self.windows,
-                                   trim=self.trim)
+                                   trim=self.trim, rest_speed_floor=self.rest_speed_floor)

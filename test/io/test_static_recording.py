@@ -38,3 +38,25 @@ def test_a_recorded_reach_is_one_demonstration(tmp_path):
     t, positions = reach()
     bag = write_joint_bag(tmp_path / 'reach', t, positions)
     assert load_bags([str(bag)], DemoOptions()).n_found == 1
+
+
+def test_the_motion_floor_is_an_option_of_the_trainer_and_the_command_line(tmp_path):
+    """A 1 mrad creep (peak 5 mrad/s): no demonstration at the default floor, one without it."""
+    import argparse
+
+    from dmp_glde_ros.cli.demo_arguments import add_demo_arguments, demo_options
+    from dmp_glde_ros.nodes.trainer.params import SCHEMA
+
+    t, positions = reach(amplitude=(0.001, -0.001))
+    bag = str(write_joint_bag(tmp_path / 'creep', t, 0.3 + positions))
+    with pytest.raises(ValueError, match='no demonstration found'):
+        load_bags([bag], DemoOptions())
+    assert load_bags([bag], DemoOptions(rest_speed_floor=0.0)).n_found == 1
+    parser = argparse.ArgumentParser()
+    add_demo_arguments(parser)
+    assert demo_options(parser.parse_args(['--rest-speed-floor', '0'])).rest_speed_floor == 0.0
+    spec = next(s for s in SCHEMA if s.name == 'rest_speed_floor')
+    assert spec.default == 0.01 and DemoOptions.from_mapping(
+        {'rest_speed_floor': 0.5}).segmentation().rest_speed_floor == 0.5
+    with pytest.raises(ValueError, match='rest_speed_floor'):
+        DemoOptions(rest_speed_floor=-1.0)

@@ -458,3 +458,12 @@ def test_the_reply_comes_before_the_report_picture(graph, tmp_path, monkeypatch)
     event = graph.report_event()
     assert event == {'stage': 'report_written', 'path': str(picture), 'message': ''}
     assert picture.stat().st_size > 0
+
+
+def test_the_motion_floor_parameter_reaches_the_training(graph):
+    """rest_speed_floor above every reach's speed: the sample bag holds no demonstration."""
+    graph.configure(rest_speed_floor=100.0, optimize_lds=False)
+    reply = graph.call('train')
+    assert not reply.success and 'no demonstration found' in reply.message, reply.message
+    graph.configure(rest_speed_floor=0.01)
+    assert graph.call('train').success

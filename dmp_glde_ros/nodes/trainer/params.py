@@ -86,6 +86,10 @@ SCHEMA = (
               'speed below which the demonstrator is at '
               'rest, rad/s or m/s (0: 5 % of the peak speed, at least 3 times the noise at rest)',
               minimum=0.0),
+    ParamSpec('rest_speed_floor', Kind.DOUBLE, _DEMO.rest_speed_floor,
+              'the automatic rest threshold (rest_speed 0) is never below this, rad/s or m/s: '
+              'a recording that never moves faster holds no demonstration (a robot standing '
+              'still); 0: no floor', minimum=0.0),
     ParamSpec('min_rest', Kind.DOUBLE, _DEMO.min_rest, 'shortest rest that separates two '
               'demonstrations, s', minimum=1e-3),
     ParamSpec('min_duration', Kind.DOUBLE, _DEMO.min_duration,
