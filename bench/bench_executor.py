@@ -45,7 +45,7 @@ Executor costs and timing, in one run on this machine:.
    formulation (core only).
 
 ROS traffic stays on loopback (own domain id; a private network namespace when run as root).
-Results: bench/results/bench_executor.json.
+Results: bench/results/bench_executor.json (full runs only; --quick writes nothing).
 """
 from __future__ import annotations
 
@@ -60,6 +60,7 @@ import tempfile
 import threading
 import time
 
+import bench_calls
 from dmp_glde_ros.loopback import confine_to_loopback
 
 HERE = Path(__file__).resolve().parent
@@ -231,33 +232,24 @@ class _Client:
         self.thread = threading.Thread(target=self.ex.spin, daemon=True)
         self.thread.start()
 
+    def _exit_note(self) -> str:
+        """Return ': <the end of its stderr>' if the executor has exited, else ''."""
+        if self.proc is None or self.proc.poll() is None:
+            return ''
+        return f': {self.proc.stderr.read()[-500:]}'
+
     def call(self, name: str) -> str:
         from std_srvs.srv import Trigger
 
         cli = self.node.create_client(Trigger, f'/executor/{name}')
         if not cli.wait_for_service(timeout_sec=20.0):
-            raise RuntimeError(f'/executor/{name} not available'
-                               + (f': {self.proc.stderr.read()[-500:]}'
-                                  if self.proc is not None and self.proc.poll() is not None
-                                  else ''))
-        # Bounded: a reply lost between two fresh participants is asked for once more (and
-        # said); an executor that answers neither is an error, never a hang.
-        for attempt in range(2):
-            fut = cli.call_async(Trigger.Request())
-            deadline = time.monotonic() + 10.0
-            while not fut.done() and time.monotonic() < deadline:
-                time.sleep(0.005)
-            if fut.done():
-                break
-            print(f'  (no reply from /executor/{name} in 10 s, attempt {attempt + 1})',
-                  flush=True)
-        self.node.destroy_client(cli)
-        if not fut.done():
-            raise RuntimeError(f'/executor/{name} did not reply'
-                               + (f': {self.proc.stderr.read()[-500:]}'
-                                  if self.proc is not None and self.proc.poll() is not None
-                                  else ''))
-        return fut.result().message
+            raise RuntimeError(f'/executor/{name} not available{self._exit_note()}')
+        try:  # bounded: a lost reply is asked for once more, then an error, never a hang
+            return bench_calls.call(cli, Trigger.Request(), f'/executor/{name}').message
+        except RuntimeError as error:
+            raise RuntimeError(f'{error}{self._exit_note()}') from None
+        finally:
+            self.node.destroy_client(cli)
 
     def wait_state(self, states, timeout: float) -> dict:
         deadline = time.monotonic() + timeout
@@ -460,6 +452,8 @@ def main() -> int:
               f'{row["unfiltered"]["switch_jump"]:8.3f}, filtered (T = 0.05 s) '
               f'{row["filtered"]["switch_jump"]:8.3f}; typical per-tick change '
               f'{row["unfiltered"]["typical_jump_before"]:.3f}')
+    if args.quick:  # a quick run's figures are not the recorded full run's
+        return 0
     results = HERE / 'results'
     results.mkdir(exist_ok=True)
     with open(results / 'bench_executor.json', 'w', encoding='utf-8') as f:

@@ -49,6 +49,8 @@ import tempfile
 import threading
 import time
 
+import bench_calls
+
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
 
@@ -84,14 +86,6 @@ def measure(runs: int, work: Path, quick: bool) -> dict:
     thread = threading.Thread(target=spinner.spin, daemon=True)
     thread.start()
 
-    def wait(future, what: str, timeout: float = 120.0):
-        deadline = time.monotonic() + timeout
-        while not future.done():
-            if time.monotonic() > deadline or proc.poll() is not None:
-                raise RuntimeError(f'no {what} (trainer log: {work / "trainer.log"})')
-            time.sleep(0.001)
-        return future.result()
-
     times = {'without_report': [], 'with_report': [], 'picture_after_reply': []}
     try:
         for client in (train, setter):
@@ -100,11 +94,13 @@ def measure(runs: int, work: Path, quick: bool) -> dict:
         for _ in range(runs):
             for report in (False, True):
                 value = ParameterValue(type=ParameterType.PARAMETER_BOOL, bool_value=report)
-                wait(setter.call_async(SetParameters.Request(
-                    parameters=[Parameter(name='report', value=value)])), 'set_parameters')
+                bench_calls.call(setter, SetParameters.Request(
+                    parameters=[Parameter(name='report', value=value)]),
+                    '/trainer/set_parameters', alive=lambda: proc.poll() is None)
                 del events[:]
                 start = time.monotonic()
-                reply = wait(train.call_async(Trigger.Request()), 'train reply')
+                reply = bench_calls.call(train, Trigger.Request(), '/trainer/train', 60.0,
+                                         alive=lambda: proc.poll() is None)
                 replied = time.monotonic()
                 if not reply.success:
                     raise RuntimeError(f'~/train failed: {reply.message}')

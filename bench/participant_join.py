@@ -55,6 +55,8 @@ import tempfile
 import threading
 import time
 
+import bench_calls
+
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
 MODES = ('SYNCHRONOUS', 'ASYNCHRONOUS')
@@ -102,10 +104,10 @@ def one_start(mode: str, model: Path, log: Path) -> list:
         wait(lambda: statuses and statuses[-1]['model'].startswith('file'), 'model')
         wait(execute.service_is_ready, 'execute service')
         for movement in range(3):
-            reply = execute.call_async(Trigger.Request())
-            wait(reply.done, 'execute reply')
-            if not reply.result().success:
-                raise RuntimeError(f'{mode}: execute refused: {reply.result().message}')
+            reply = bench_calls.call(execute, Trigger.Request(), '/executor/execute',
+                                     alive=lambda: proc.poll() is None)
+            if not reply.success:
+                raise RuntimeError(f'{mode}: execute refused: {reply.message}')
             wait(lambda: statuses[-1]['state'] == 'executing', 'movement')
             peer = (subprocess.Popen([sys.executable, '-c', PEER], stderr=subprocess.DEVNULL)
                     if movement == 1 else None)
